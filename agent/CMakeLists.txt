@@ -1,0 +1,32 @@
+# HAL: what a controller may touch. Standard library, Eigen and spdlog only.
+add_library(swarmsweep_hal STATIC hal/src/random.cpp hal/src/geometry.cpp)
+target_include_directories(swarmsweep_hal PUBLIC hal/include)
+target_link_libraries(swarmsweep_hal PUBLIC Eigen3::Eigen spdlog::spdlog)
+swarmsweep_forbid_includes(TARGET swarmsweep_hal DIRS ${CMAKE_CURRENT_SOURCE_DIR}/hal
+  PATTERN "fastdds|fastrtps|fastcdr|mavlink|swarmsweep/(world|dds|sim|protocol|config)"
+  REASON "the HAL depends on nothing but the standard library, Eigen and spdlog")
+
+# Controllers: the same code on every backend, so they see the HAL and nothing else.
+add_library(swarmsweep_controllers STATIC
+  controllers/src/random_billiards.cpp
+  controllers/src/controller_factory.cpp)
+target_include_directories(swarmsweep_controllers PUBLIC controllers/include)
+target_link_libraries(swarmsweep_controllers PUBLIC swarmsweep_hal)
+swarmsweep_forbid_includes(TARGET swarmsweep_controllers DIRS ${CMAKE_CURRENT_SOURCE_DIR}/controllers
+  PATTERN "fastdds|fastrtps|fastcdr|mavlink|yaml|swarmsweep/(world|dds|sim|protocol|config)"
+  REASON "controllers may include only the HAL, Eigen, spdlog and the standard library")
+
+# Scenario configuration (YAML) shared by every executable.
+add_library(swarmsweep_config STATIC config/src/scenario.cpp config/src/yaml_reader.cpp config/src/app.cpp)
+target_include_directories(swarmsweep_config PUBLIC config/include)
+target_link_libraries(swarmsweep_config PUBLIC swarmsweep_controllers yaml-cpp CLI11::CLI11 spdlog::spdlog)
+
+# Sim backend: the HAL implemented from one SensorBundle, collecting one Command.
+add_library(swarmsweep_sim_backend STATIC backends/sim/src/sim_robot.cpp backends/sim/src/sim_agent.cpp)
+target_include_directories(swarmsweep_sim_backend PUBLIC backends/sim/include)
+target_link_libraries(swarmsweep_sim_backend PUBLIC swarmsweep_hal swarmsweep_protocol swarmsweep_controllers)
+
+# The agent process: one UAV, one controller, one backend chosen at run time.
+add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
+target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_config swarmsweep_idl CLI11::CLI11)

@@ -1,0 +1,75 @@
+// agent: one UAV's process. One controller on one HAL backend, chosen at run time.
+#include "backends/dds/dds_sim_link.hpp"
+
+#include "swarmsweep/config/app.hpp"
+#include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep/sim/sim_agent.hpp"
+
+#include <csignal>
+#include <iostream>
+
+using namespace swarmsweep;
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  return config::run_main("agent", [&] {
+    CLI::App app{"One UAV agent: runs a swarm controller against a hardware abstraction layer backend."};
+    config::ScenarioOptions options;
+    options.add_to(app, true);
+    int id = -1;
+    std::string backend = "sim", log_file, log_level = "info", profile;
+    double wait_world_s = 120;
+    app.add_option("--id", id, "this agent's id, 0..agents-1")->required()->check(CLI::Range(0, 999));
+    app.add_option("--backend", backend, "sim (lockstep world simulator over DDS)")->check(CLI::IsMember({"sim"}));
+    app.add_option("--wait-world-s", wait_world_s, "give up when no world simulator appears for this long")
+        ->check(CLI::PositiveNumber);
+    app.add_option("--log-file", log_file, "log to this file as well as stderr");
+    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+    app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    auto log = config::setup_logging("agent-" + std::to_string(id), log_file, log_level);
+    const auto scenario = options.load();
+    if (id >= scenario.agents) {
+      throw config::ConfigError("--id: " + std::to_string(id) + " is not below the number of agents (" +
+                                std::to_string(scenario.agents) + ")");
+    }
+    if (!controllers::is_available(scenario.approach)) {
+      throw config::ConfigError("approach '" + scenario.approach + "' is not implemented yet");
+    }
+    swarmsweep::dds::load_profiles(profile);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    sim::SimAgent controller(id, scenario.approach, scenario.controllers, scenario.seed, log);
+    agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach, scenario.agents,
+                                       wait_world_s, std::max(30.0, 4 * scenario.lockstep.deadline_s)};
+    agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) { return controller.step(b); }, log);
+    log->info("agent {} ({}, backend {}) on domain {}: waiting for the world", id, scenario.approach, backend,
+              scenario.lockstep.domain);
+    switch (link.run(g_stop)) {
+      case agent::LinkOutcome::Finished:
+        log->info("run finished after {} steps", link.steps_done());
+        return 0;
+      case agent::LinkOutcome::Interrupted:
+        log->warn("interrupted after {} steps", link.steps_done());
+        return 130;
+      case agent::LinkOutcome::NoWorld:
+        log->error("no world simulator on domain {} after {} s", scenario.lockstep.domain, wait_world_s);
+        return 1;
+      case agent::LinkOutcome::WorldSilent:
+        log->error("the world simulator went silent after {} steps", link.steps_done());
+        return 1;
+      case agent::LinkOutcome::ControllerError:
+        return 1;
+    }
+    return 1;
+  });
+}

@@ -1,0 +1,41 @@
+// The agent's end of the lockstep: receives its SensorStep over DDS, runs one control step,
+// answers with its CommandStep. A re-sent step gets the cached answer (the controller runs once
+// per step, so its random stream never depends on the transport).
+#pragma once
+
+#include "swarmsweep/protocol/step_data.hpp"
+
+#include <spdlog/logger.h>
+
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace swarmsweep::agent {
+
+struct SimLinkOptions {
+  int id = 0;
+  int domain = 0;
+  std::string approach;
+  int max_agents = 25;
+  double wait_world_s = 120;   // give up when no world appears for this long
+  double world_silent_s = 30;  // give up when the world stops sending mid-run
+};
+
+enum class LinkOutcome { Finished, NoWorld, WorldSilent, Interrupted, ControllerError };
+
+class DdsSimLink {
+ public:
+  using StepFunction = std::function<protocol::Command(const protocol::SensorBundle&)>;
+  DdsSimLink(const SimLinkOptions& options, StepFunction step, std::shared_ptr<spdlog::logger> log);
+  ~DdsSimLink();
+  LinkOutcome run(const std::atomic<bool>& stop);
+  std::int64_t steps_done() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace swarmsweep::agent

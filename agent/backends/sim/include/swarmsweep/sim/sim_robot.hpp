@@ -1,0 +1,42 @@
+// The HAL backed by the simulator: devices read one step's SensorBundle and write one Command.
+#pragma once
+
+#include "swarmsweep/hal/robot.hpp"
+#include "swarmsweep/protocol/step_data.hpp"
+
+#include <memory>
+
+namespace swarmsweep::sim {
+
+class SimRobot : public hal::Robot {
+ public:
+  SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger);
+  ~SimRobot() override;
+
+  // Starts a step: the devices now show this bundle and the outbox is empty.
+  void load(const protocol::SensorBundle& bundle);
+  // Ends a step: the setpoints in force and the broadcasts made during it.
+  protocol::Command command() const;
+
+  int id() const override { return id_; }
+  std::string backend() const override { return "sim"; }
+  hal::FlightController& flight() override;
+  hal::SamplingPayload& payload() override;
+  const hal::Clock& clock() const override;
+  hal::Random& random() override { return random_; }
+  spdlog::logger& log() override { return *logger_; }
+  const hal::BoundaryCamera* boundary_camera() const override;
+  const hal::ObstacleSensor* obstacle_sensor() const override;
+  const hal::RelativePositioning* relative_positioning() const override;
+  hal::Radio* radio() override;
+  const hal::PheromoneSensor* pheromone_sensor() const override;
+
+ private:
+  struct Devices;
+  int id_;
+  hal::Random random_;
+  std::shared_ptr<spdlog::logger> logger_;
+  std::unique_ptr<Devices> devices_;
+};
+
+}  // namespace swarmsweep::sim

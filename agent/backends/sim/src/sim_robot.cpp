@@ -1,0 +1,188 @@
+#include "swarmsweep/sim/sim_robot.hpp"
+
+#include <stdexcept>
+
+namespace swarmsweep::sim {
+namespace {
+
+Eigen::Vector3d eig(const protocol::Vec3& v) { return {v.x, v.y, v.z}; }
+
+class Flight : public hal::FlightController {
+ public:
+  void set_body_velocity(const Eigen::Vector2d& v, double yaw_rate) override {
+    cmd.body_vx = v.x();
+    cmd.body_vy = v.y();
+    cmd.yaw_rate = yaw_rate;
+  }
+  void set_target_altitude(double altitude) override { cmd.altitude = altitude; }
+  hal::FlightState state() const override { return state_; }
+  void load(const protocol::SensorBundle& b) {
+    state_.altitude = b.altitude;
+    state_.body_velocity = eig(b.body_velocity);
+    state_.yaw = b.yaw;
+    state_.yaw_rate = b.yaw_rate;
+  }
+  protocol::Command cmd;
+
+ private:
+  hal::FlightState state_;
+};
+
+class Payload : public hal::SamplingPayload {
+ public:
+  void set_active(bool a) override { active_ = a; }
+  bool active() const override { return active_; }
+
+ private:
+  bool active_ = false;
+};
+
+class Clock : public hal::Clock {
+ public:
+  std::int64_t step() const override { return step_; }
+  double time_s() const override { return time_s_; }
+  double period_s() const override { return period_s_; }
+  void load(const protocol::SensorBundle& b) {
+    step_ = b.step;
+    time_s_ = b.time_s;
+    period_s_ = b.period_s;
+  }
+
+ private:
+  std::int64_t step_ = 0;
+  double time_s_ = 0, period_s_ = 0.1;
+};
+
+class Camera : public hal::BoundaryCamera {
+ public:
+  const std::vector<hal::BoundaryDetection>& detections() const override { return detections_; }
+  void load(const protocol::SensorBundle& b) {
+    detections_.clear();
+    for (const auto& e : b.edges) detections_.push_back({e.distance, {e.normal_x, e.normal_y}});
+  }
+
+ private:
+  std::vector<hal::BoundaryDetection> detections_;
+};
+
+class Obstacles : public hal::ObstacleSensor {
+ public:
+  const std::vector<Eigen::Vector3d>& obstacles() const override { return obstacles_; }
+  void load(const protocol::SensorBundle& b) {
+    obstacles_.clear();
+    for (const auto& o : b.obstacles) obstacles_.push_back(eig(o));
+  }
+
+ private:
+  std::vector<Eigen::Vector3d> obstacles_;
+};
+
+class Positioning : public hal::RelativePositioning {
+ public:
+  const std::vector<hal::NeighbourPose>& neighbours() const override { return neighbours_; }
+  void load(const protocol::SensorBundle& b) {
+    neighbours_.clear();
+    for (const auto& n : b.neighbours) neighbours_.push_back({n.id, eig(n.position), n.yaw});
+  }
+
+ private:
+  std::vector<hal::NeighbourPose> neighbours_;
+};
+
+class Radio : public hal::Radio {
+ public:
+  void broadcast(const hal::Payload& payload, double range_m) override {
+    if (payload.size() > protocol::kRadioPayload) {
+      throw std::length_error("radio payload of " + std::to_string(payload.size()) + " bytes exceeds " +
+                              std::to_string(protocol::kRadioPayload));
+    }
+    if (outbox.size() >= protocol::kMaxOutbox) {
+      throw std::length_error("more than " + std::to_string(protocol::kMaxOutbox) + " broadcasts in one step");
+    }
+    outbox.push_back({range_m, payload});
+  }
+  const std::vector<hal::RadioMessage>& received() const override { return received_; }
+  bool reports_sender_position() const override { return sender_positions_; }
+  std::size_t max_payload_bytes() const override { return protocol::kRadioPayload; }
+  void load(const protocol::SensorBundle& b) {
+    outbox.clear();
+    received_.clear();
+    sender_positions_ = b.sender_positions;
+    for (const auto& m : b.inbox) {
+      hal::RadioMessage r{m.sender, m.payload, std::nullopt};
+      if (m.has_position) r.sender_position = eig(m.position);
+      received_.push_back(std::move(r));
+    }
+  }
+  std::vector<protocol::Broadcast> outbox;
+
+ private:
+  std::vector<hal::RadioMessage> received_;
+  bool sender_positions_ = false;
+};
+
+class Pheromone : public hal::PheromoneSensor {
+ public:
+  hal::PheromoneReading read() const override { return reading_; }
+  void load(const protocol::SensorBundle& b) { reading_ = {b.pheromone.ahead, b.pheromone.left, b.pheromone.right}; }
+
+ private:
+  hal::PheromoneReading reading_;
+};
+
+}  // namespace
+
+struct SimRobot::Devices {
+  Flight flight;
+  Payload payload;
+  Clock clock;
+  Camera camera;
+  Obstacles obstacles;
+  Positioning positioning;
+  Radio radio;
+  Pheromone pheromone;
+  bool pheromone_available = false;
+};
+
+SimRobot::SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger)
+    : id_(id),
+      random_(hal::Random::derive(run_seed, static_cast<std::uint64_t>(id))),
+      logger_(std::move(logger)),
+      devices_(std::make_unique<Devices>()) {
+  devices_->flight.cmd.agent_id = id;
+}
+
+SimRobot::~SimRobot() = default;
+
+void SimRobot::load(const protocol::SensorBundle& b) {
+  auto& d = *devices_;
+  d.flight.load(b);
+  d.clock.load(b);
+  d.camera.load(b);
+  d.obstacles.load(b);
+  d.positioning.load(b);
+  d.radio.load(b);
+  d.pheromone.load(b);
+  d.pheromone_available = b.pheromone.available;
+}
+
+protocol::Command SimRobot::command() const {
+  protocol::Command c = devices_->flight.cmd;
+  c.step = devices_->clock.step();
+  c.sampling = devices_->payload.active();
+  c.outbox = devices_->radio.outbox;
+  return c;
+}
+
+hal::FlightController& SimRobot::flight() { return devices_->flight; }
+hal::SamplingPayload& SimRobot::payload() { return devices_->payload; }
+const hal::Clock& SimRobot::clock() const { return devices_->clock; }
+const hal::BoundaryCamera* SimRobot::boundary_camera() const { return &devices_->camera; }
+const hal::ObstacleSensor* SimRobot::obstacle_sensor() const { return &devices_->obstacles; }
+const hal::RelativePositioning* SimRobot::relative_positioning() const { return &devices_->positioning; }
+hal::Radio* SimRobot::radio() { return &devices_->radio; }
+const hal::PheromoneSensor* SimRobot::pheromone_sensor() const {
+  return devices_->pheromone_available ? &devices_->pheromone : nullptr;
+}
+
+}  // namespace swarmsweep::sim

@@ -1,0 +1,37 @@
+// What every swarmsweep executable shares on its command line: the scenario file, overrides of
+// its most used keys, and logging.
+#pragma once
+
+#include "swarmsweep/config/scenario.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/logger.h>
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace swarmsweep::config {
+
+struct ScenarioOptions {
+  std::string config_file;
+  std::optional<std::string> approach;
+  std::optional<std::uint64_t> seed;
+  std::optional<int> agents;
+  std::optional<int> domain;
+
+  void add_to(CLI::App& app, bool with_domain);
+  // Loads the file and applies the overrides; throws ConfigError.
+  Scenario load() const;
+};
+
+// Logs to stderr (and to `log_file` when given), flushing every line so nothing is lost when the
+// process is killed.
+std::shared_ptr<spdlog::logger> setup_logging(const std::string& name, const std::string& log_file,
+                                              const std::string& level);
+
+// Runs `body`, turning any exception into one line on stderr and exit code 1 (2 for bad usage).
+int run_main(const std::string& program, const std::function<int()>& body);
+
+}  // namespace swarmsweep::config

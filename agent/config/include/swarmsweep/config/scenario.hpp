@@ -1,0 +1,85 @@
+// The scenario: every number of the experiment, with the paper's setup as defaults.
+#pragma once
+
+#include "swarmsweep/config/config_error.hpp"
+#include "swarmsweep/controllers/controller_factory.hpp"
+
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace swarmsweep::config {
+
+struct UavLimits {
+  double max_speed_m_s = 3.0;
+  double max_accel_m_s2 = 2.0;
+  double max_climb_m_s = 1.0;
+  double max_yaw_rate_deg_s = 90;
+};
+
+struct SamplingRule {
+  double altitude_m = 1.5;
+  double altitude_tolerance_m = 0.1;
+  double max_speed_m_s = 1.0;
+  double speed_tolerance = 0.01;  // fraction of max_speed_m_s
+};
+
+struct StartArea {
+  double x_min = -10, x_max = 10, y_min = -20, y_max = -17;
+  double altitude_m = 1.5;
+  double min_spacing_m = 1.5;
+  double heading_min_deg = 0, heading_max_deg = 180;  // world frame, 0 = +x, ccw
+};
+
+struct WorldParams {
+  double arena_size_m = 40;
+  std::vector<std::pair<double, double>> arena_polygon;  // convex, ccw; empty = square of arena_size_m
+  double cell_m = 1.0;
+  double region_m = 10.0;  // LCU regions
+  double substep_s = 0.01;
+  double max_time_s = 3000;
+  UavLimits uav;
+  SamplingRule sampling;
+  double camera_fov_deg = 90;
+  double camera_noise_m = 0;
+  double obstacle_range_m = 2.5;
+  double obstacle_altitude_band_m = 0.5;
+  double relpos_range_m = 10;
+  double relpos_noise_m = 0;
+  double radio_max_range_m = 10;
+  double radio_loss_probability = 0;
+  bool radio_sender_position = false;
+  StartArea start;
+};
+
+struct LockstepParams {
+  int domain = 0;
+  double join_timeout_s = 60;
+  double deadline_s = 5.0;   // wall-clock time an agent may take to answer one step
+  double resend_s = 0.05;    // re-send a step to an agent that has not answered after this
+  double linger_s = 10;      // keep the result available for a late monitor this long
+  int progress_every_steps = 50;
+};
+
+struct Scenario {
+  std::string approach = "rb";
+  int agents = 25;
+  std::uint64_t seed = 1;
+  double control_rate_hz = 10;
+  double paper_step_s = 0.026;  // length of one of the paper's ARGoS steps (SPEC section 7)
+  WorldParams world;
+  LockstepParams lockstep;
+  controllers::ControllerParams controllers;
+
+  double period_s() const { return 1.0 / control_rate_hz; }
+};
+
+// Loads a scenario file; an empty path gives the defaults. Throws ConfigError (one line, naming
+// the key) for unreadable files, unknown keys, wrong types and out-of-range values.
+Scenario load_scenario(const std::string& path);
+Scenario parse_scenario(const std::string& yaml_text);
+// Checks the cross-field rules (called by the loaders; call again after command-line overrides).
+void validate(const Scenario& s);
+
+}  // namespace swarmsweep::config

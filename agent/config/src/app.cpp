@@ -1,0 +1,62 @@
+#include "swarmsweep/config/app.hpp"
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <filesystem>
+#include <iostream>
+
+namespace swarmsweep::config {
+
+void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
+  app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
+  app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
+  app.add_option("--seed", seed, "run seed");
+  app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 1000));
+  if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
+}
+
+Scenario ScenarioOptions::load() const {
+  Scenario s = load_scenario(config_file);
+  if (approach) s.approach = *approach;
+  if (seed) s.seed = *seed;
+  if (agents) s.agents = *agents;
+  if (domain) s.lockstep.domain = *domain;
+  validate(s);
+  return s;
+}
+
+std::shared_ptr<spdlog::logger> setup_logging(const std::string& name, const std::string& log_file,
+                                              const std::string& level) {
+  std::vector<spdlog::sink_ptr> sinks{std::make_shared<spdlog::sinks::stderr_sink_mt>()};
+  if (!log_file.empty()) {
+    const auto parent = std::filesystem::path(log_file).parent_path();
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+    sinks.push_back(std::make_shared<spdlog::sinks::basic_file_sink_mt>(log_file, true));
+  }
+  auto logger = std::make_shared<spdlog::logger>(name, sinks.begin(), sinks.end());
+  const auto lvl = spdlog::level::from_str(level);
+  if (lvl == spdlog::level::off && level != "off") {
+    throw ConfigError("--log-level: unknown level '" + level + "' (trace, debug, info, warn, error, off)");
+  }
+  logger->set_level(lvl);
+  logger->flush_on(spdlog::level::trace);
+  logger->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
+  spdlog::set_default_logger(logger);
+  return logger;
+}
+
+int run_main(const std::string& program, const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const ConfigError& e) {
+    std::cerr << program << ": " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+}  // namespace swarmsweep::config

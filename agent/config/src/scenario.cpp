@@ -1,0 +1,206 @@
+#include "swarmsweep/config/scenario.hpp"
+
+#include "swarmsweep/config/yaml_reader.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+
+namespace swarmsweep::config {
+namespace {
+
+void read_positive(YamlSection& s, const std::string& key, double& value) {
+  s.get(key, value);
+  require_positive(s, key, value);
+}
+
+void read_non_negative(YamlSection& s, const std::string& key, double& value) {
+  s.get(key, value);
+  require_non_negative(s, key, value);
+}
+
+void read_polygon(YamlSection& s, WorldParams& w) {
+  YAML::Node node = s.raw("polygon");
+  if (!node || node.IsNull()) return;
+  if (!node.IsSequence()) s.fail("polygon", "expected a list of [x, y] vertices");
+  for (const auto& v : node) {
+    if (!v.IsSequence() || v.size() != 2) s.fail("polygon", "every vertex must be [x, y]");
+    try {
+      w.arena_polygon.emplace_back(v[0].as<double>(), v[1].as<double>());
+    } catch (const YAML::Exception&) {
+      s.fail("polygon", "vertex coordinates must be numbers");
+    }
+  }
+  if (w.arena_polygon.size() < 3) s.fail("polygon", "needs at least 3 vertices");
+  const auto n = w.arena_polygon.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& a = w.arena_polygon[i];
+    const auto& b = w.arena_polygon[(i + 1) % n];
+    const auto& c = w.arena_polygon[(i + 2) % n];
+    const double cross = (b.first - a.first) * (c.second - b.second) - (b.second - a.second) * (c.first - b.first);
+    if (cross <= 0) s.fail("polygon", "must be convex with vertices in counter-clockwise order");
+  }
+}
+
+void read_world(YamlSection w, WorldParams& p) {
+  auto arena = w.section("arena");
+  read_positive(arena, "size_m", p.arena_size_m);
+  read_polygon(arena, p);
+  arena.finish();
+  read_positive(w, "cell_m", p.cell_m);
+  read_positive(w, "region_m", p.region_m);
+  read_positive(w, "substep_s", p.substep_s);
+  read_positive(w, "max_time_s", p.max_time_s);
+
+  auto uav = w.section("uav");
+  read_positive(uav, "max_speed_m_s", p.uav.max_speed_m_s);
+  read_positive(uav, "max_accel_m_s2", p.uav.max_accel_m_s2);
+  read_positive(uav, "max_climb_m_s", p.uav.max_climb_m_s);
+  read_positive(uav, "max_yaw_rate_deg_s", p.uav.max_yaw_rate_deg_s);
+  uav.finish();
+
+  auto sampling = w.section("sampling");
+  read_positive(sampling, "altitude_m", p.sampling.altitude_m);
+  read_non_negative(sampling, "altitude_tolerance_m", p.sampling.altitude_tolerance_m);
+  read_positive(sampling, "max_speed_m_s", p.sampling.max_speed_m_s);
+  read_non_negative(sampling, "speed_tolerance", p.sampling.speed_tolerance);
+  sampling.finish();
+
+  auto camera = w.section("camera");
+  camera.get("fov_deg", p.camera_fov_deg);
+  require_range(camera, "fov_deg", p.camera_fov_deg, 1, 179);
+  read_non_negative(camera, "noise_m", p.camera_noise_m);
+  camera.finish();
+
+  auto obstacles = w.section("obstacles");
+  read_positive(obstacles, "range_m", p.obstacle_range_m);
+  read_non_negative(obstacles, "altitude_band_m", p.obstacle_altitude_band_m);
+  obstacles.finish();
+
+  auto relpos = w.section("relative_positioning");
+  read_positive(relpos, "range_m", p.relpos_range_m);
+  read_non_negative(relpos, "noise_m", p.relpos_noise_m);
+  relpos.finish();
+
+  auto radio = w.section("radio");
+  read_positive(radio, "max_range_m", p.radio_max_range_m);
+  radio.get("loss_probability", p.radio_loss_probability);
+  require_range(radio, "loss_probability", p.radio_loss_probability, 0, 1);
+  radio.get("sender_position", p.radio_sender_position);
+  radio.finish();
+
+  auto start = w.section("start");
+  auto area = start.section("area");
+  area.get("x_min", p.start.x_min);
+  area.get("x_max", p.start.x_max);
+  area.get("y_min", p.start.y_min);
+  area.get("y_max", p.start.y_max);
+  if (p.start.x_max <= p.start.x_min) area.fail("x_max", "must be greater than x_min");
+  if (p.start.y_max <= p.start.y_min) area.fail("y_max", "must be greater than y_min");
+  area.finish();
+  read_positive(start, "altitude_m", p.start.altitude_m);
+  read_non_negative(start, "min_spacing_m", p.start.min_spacing_m);
+  start.get("heading_min_deg", p.start.heading_min_deg);
+  start.get("heading_max_deg", p.start.heading_max_deg);
+  if (p.start.heading_max_deg < p.start.heading_min_deg) {
+    start.fail("heading_max_deg", "must not be less than heading_min_deg");
+  }
+  start.finish();
+  w.finish();
+}
+
+void read_lockstep(YamlSection l, LockstepParams& p) {
+  l.get("domain", p.domain);
+  require_range(l, "domain", p.domain, 0, 232);
+  read_positive(l, "join_timeout_s", p.join_timeout_s);
+  read_positive(l, "deadline_s", p.deadline_s);
+  read_positive(l, "resend_s", p.resend_s);
+  read_non_negative(l, "linger_s", p.linger_s);
+  l.get("progress_every_steps", p.progress_every_steps);
+  require_range(l, "progress_every_steps", p.progress_every_steps, 1, 1e9);
+  l.finish();
+}
+
+void read_rb(YamlSection r, controllers::RbParams& p) {
+  read_positive(r, "speed_m_s", p.speed_m_s);
+  read_positive(r, "altitude_m", p.altitude_m);
+  read_positive(r, "turn_rate_deg_s", p.turn_rate_deg_s);
+  read_positive(r, "heading_tolerance_deg", p.heading_tolerance_deg);
+  read_non_negative(r, "boundary_distance_m", p.boundary_distance_m);
+  r.get("reverse_exclusion_deg", p.reverse_exclusion_deg);
+  require_range(r, "reverse_exclusion_deg", p.reverse_exclusion_deg, 0, 89);
+  read_positive(r, "short_range_m", p.short_range_m);
+  r.get("short_cone_deg", p.short_cone_deg);
+  require_range(r, "short_cone_deg", p.short_cone_deg, 0, 360);
+  read_non_negative(r, "short_turn_min_deg", p.short_turn_min_deg);
+  read_non_negative(r, "short_turn_max_deg", p.short_turn_max_deg);
+  read_positive(r, "medium_range_m", p.medium_range_m);
+  r.get("medium_cone_deg", p.medium_cone_deg);
+  require_range(r, "medium_cone_deg", p.medium_cone_deg, 0, 360);
+  read_non_negative(r, "medium_turn_min_deg", p.medium_turn_min_deg);
+  read_non_negative(r, "medium_turn_max_deg", p.medium_turn_max_deg);
+  if (p.short_turn_max_deg < p.short_turn_min_deg) r.fail("short_turn_max_deg", "must not be less than short_turn_min_deg");
+  if (p.medium_turn_max_deg < p.medium_turn_min_deg) r.fail("medium_turn_max_deg", "must not be less than medium_turn_min_deg");
+  r.finish();
+}
+
+Scenario from_node(const YAML::Node& root) {
+  Scenario s;
+  YamlSection top(root, "");
+  top.get("approach", s.approach);
+  top.get("agents", s.agents);
+  top.get("seed", s.seed);
+  auto control = top.section("control");
+  read_positive(control, "rate_hz", s.control_rate_hz);
+  read_positive(control, "paper_step_s", s.paper_step_s);
+  control.finish();
+  read_world(top.section("world"), s.world);
+  read_lockstep(top.section("lockstep"), s.lockstep);
+  auto ctl = top.section("controllers");
+  read_rb(ctl.section("rb"), s.controllers.rb);
+  ctl.finish();
+  top.finish();
+  validate(s);
+  return s;
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  if (s.agents < 1 || s.agents > 1000) {
+    throw ConfigError("config: agents: must be within [1, 1000], got " + std::to_string(s.agents));
+  }
+  const auto& known = controllers::paper_approaches();
+  if (std::find(known.begin(), known.end(), s.approach) == known.end()) {
+    throw ConfigError("config: approach: unknown approach '" + s.approach +
+                      "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm)");
+  }
+  if (s.world.substep_s > s.period_s()) {
+    throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
+  }
+}
+
+Scenario parse_scenario(const std::string& yaml_text) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::Exception& e) {
+    throw ConfigError("config: not valid YAML: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
+  }
+  return from_node(root);
+}
+
+Scenario load_scenario(const std::string& path) {
+  if (path.empty()) return Scenario{};
+  std::ifstream in(path);
+  if (!in) throw ConfigError("config: cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    return parse_scenario(text.str());
+  } catch (const ConfigError& e) {
+    throw ConfigError(path + ": " + e.what());
+  }
+}
+
+}  // namespace swarmsweep::config

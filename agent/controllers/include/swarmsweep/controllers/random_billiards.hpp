@@ -1,0 +1,70 @@
+// Random Billiards with randomised obstacle avoidance (the paper's RB), and the motion core that
+// the other random walks (LDR, PM) build on.
+#pragma once
+
+#include "swarmsweep/controllers/controller.hpp"
+
+#include <optional>
+
+namespace swarmsweep::controllers {
+
+struct RbParams {
+  double speed_m_s = 1.0;       // target sampling velocity
+  double altitude_m = 1.5;      // sampling altitude
+  double turn_rate_deg_s = 90;  // yaw rate while turning on the spot
+  double heading_tolerance_deg = 0.5;
+  double boundary_distance_m = 0.05;
+  double reverse_exclusion_deg = 5;
+  double short_range_m = 1.0;
+  double short_cone_deg = 90;  // full cone angle ahead
+  double short_turn_min_deg = 10;
+  double short_turn_max_deg = 30;
+  double medium_range_m = 2.5;
+  double medium_cone_deg = 60;
+  double medium_turn_min_deg = 5;
+  double medium_turn_max_deg = 70;
+};
+
+enum class Reaction { None, Boundary, Obstacle };
+
+class BilliardsCore {
+ public:
+  explicit BilliardsCore(const RbParams& params);
+  void init(hal::Robot& robot, const char* needed_by);
+
+  // Finishes a turn in progress; otherwise reacts to a boundary, then to an obstacle; otherwise
+  // flies straight at the sampling speed. Returns the reaction started in this step.
+  Reaction step();
+  // Starts a turn on the spot by `rad` relative to the current heading (ccw positive).
+  void turn_by(double rad);
+  bool turning() const { return turning_; }
+
+  // The rules, exposed for tests and for the methods built on RB.
+  // New heading relative to the current one after a boundary contact, or nothing.
+  std::optional<double> boundary_reaction();
+  // Relative turn away from an obstacle ahead, or nothing.
+  std::optional<double> obstacle_reaction();
+
+ private:
+  void command_turn(double remaining);
+  void fly_straight();
+
+  RbParams p_;
+  hal::Robot* robot_ = nullptr;
+  const hal::BoundaryCamera* camera_ = nullptr;
+  const hal::ObstacleSensor* obstacles_ = nullptr;
+  bool turning_ = false;
+  double target_yaw_ = 0;
+};
+
+class RandomBilliards : public Controller {
+ public:
+  explicit RandomBilliards(const RbParams& params) : core_(params) {}
+  void init(hal::Robot& robot) override { core_.init(robot, "RB"); }
+  void step() override { core_.step(); }
+
+ private:
+  BilliardsCore core_;
+};
+
+}  // namespace swarmsweep::controllers

@@ -1,0 +1,11 @@
+# Script mode: fail when one of the files listed in LIST_FILE includes a header matching PATTERN.
+file(STRINGS ${LIST_FILE} files)
+foreach(f ${files})
+  file(STRINGS ${f} lines REGEX "^[ \t]*#[ \t]*include")
+  foreach(line ${lines})
+    if(line MATCHES "${PATTERN}")
+      message(FATAL_ERROR "${f}: '${line}' is forbidden here: ${REASON}")
+    endif()
+  endforeach()
+endforeach()
+file(WRITE ${STAMP} "ok\n")

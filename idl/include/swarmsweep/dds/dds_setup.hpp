@@ -1,0 +1,75 @@
+// Topic names, QoS and a participant wrapper shared by the world, the agents and the monitor.
+#pragma once
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace swarmsweep::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+
+namespace topics {
+std::string sensors(int agent_id);
+inline constexpr const char* kCommands = "swarmsweep/commands";
+inline constexpr const char* kAgentStatus = "swarmsweep/agent_status";
+inline constexpr const char* kProgress = "swarmsweep/progress";
+inline constexpr const char* kResult = "swarmsweep/result";
+inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
+}  // namespace topics
+
+// Lockstep data: best effort (the world re-sends a step that got no answer), volatile, shallow.
+fdds::DataWriterQos lockstep_writer_qos();
+fdds::DataReaderQos lockstep_reader_qos(int max_instances);
+// State that late joiners must see: reliable, transient local, last value per instance.
+fdds::DataWriterQos state_writer_qos();
+fdds::DataReaderQos state_reader_qos(int max_instances);
+// Frequent, disposable updates.
+fdds::DataWriterQos stream_writer_qos();
+fdds::DataReaderQos stream_reader_qos();
+
+// Loads a Fast DDS XML profile file (option, else $SWARMSWEEP_DDS_PROFILE, else nothing).
+// Throws std::runtime_error with a one-line reason when the file cannot be loaded.
+void load_profiles(const std::string& xml_file);
+
+class Participant {
+ public:
+  Participant(int domain, const std::string& name);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // Registers the type on first use; topics are created once per name.
+  template <class PubSubType>
+  fdds::Topic* topic(const std::string& name) {
+    const std::string type_name = PubSubType().getName();
+    if (!types_.count(type_name)) register_type(new PubSubType());
+    return topic(name, type_name);
+  }
+
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                           fdds::DataWriterListener* listener = nullptr);
+  fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
+                           fdds::DataReaderListener* listener = nullptr);
+  fdds::DomainParticipant* get() { return participant_; }
+
+ private:
+  void register_type(fdds::TopicDataType* type);
+  fdds::Topic* topic(const std::string& name, const std::string& type_name);
+
+  fdds::DomainParticipant* participant_ = nullptr;
+  fdds::Publisher* publisher_ = nullptr;
+  fdds::Subscriber* subscriber_ = nullptr;
+  std::map<std::string, fdds::TypeSupport> types_;
+  std::map<std::string, fdds::Topic*> topics_;
+};
+
+}  // namespace swarmsweep::dds

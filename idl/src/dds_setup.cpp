@@ -1,0 +1,145 @@
+#include "swarmsweep/dds/dds_setup.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastrtps/types/TypesBase.h>
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace swarmsweep::dds {
+
+using eprosima::fastrtps::types::ReturnCode_t;
+
+std::string topics::sensors(int agent_id) {
+  return "swarmsweep/sensors/" + std::to_string(agent_id);
+}
+
+namespace {
+template <class Qos>
+void lockstep_common(Qos& qos) {
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 2;
+}
+
+template <class Qos>
+void state_common(Qos& qos) {
+  qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
+  qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = 1;
+}
+
+// Fast DDS readers default to 10 instances; a swarm has more agents than that.
+void allow_instances(fdds::DataReaderQos& qos, int max_instances, int depth) {
+  qos.resource_limits().max_instances = max_instances;
+  qos.resource_limits().max_samples_per_instance = depth;
+  qos.resource_limits().max_samples = max_instances * depth;
+}
+}  // namespace
+
+fdds::DataWriterQos lockstep_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  lockstep_common(qos);
+  return qos;
+}
+
+fdds::DataReaderQos lockstep_reader_qos(int max_instances) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  lockstep_common(qos);
+  allow_instances(qos, max_instances, qos.history().depth);
+  return qos;
+}
+
+fdds::DataWriterQos state_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  state_common(qos);
+  return qos;
+}
+
+fdds::DataReaderQos state_reader_qos(int max_instances) {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  state_common(qos);
+  allow_instances(qos, max_instances, 1);
+  return qos;
+}
+
+fdds::DataWriterQos stream_writer_qos() {
+  fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+fdds::DataReaderQos stream_reader_qos() {
+  fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+  qos.history().depth = 1;
+  return qos;
+}
+
+void load_profiles(const std::string& xml_file) {
+  std::string file = xml_file;
+  if (file.empty()) {
+    if (const char* env = std::getenv("SWARMSWEEP_DDS_PROFILE")) file = env;
+  }
+  if (file.empty()) return;
+  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
+      ReturnCode_t::RETCODE_OK) {
+    throw std::runtime_error("cannot load the Fast DDS profile file '" + file + "'");
+  }
+}
+
+Participant::Participant(int domain, const std::string& name) {
+  if (domain < 0 || domain > 232) {
+    throw std::invalid_argument("DDS domain " + std::to_string(domain) + " is outside 0..232");
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(name);
+  participant_ = factory->create_participant(domain, qos);
+  if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " +
+                                              std::to_string(domain));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (!participant_) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+void Participant::register_type(fdds::TopicDataType* type) {
+  fdds::TypeSupport support(type);
+  support.register_type(participant_);
+  types_.emplace(support.get_type_name(), support);
+}
+
+fdds::Topic* Participant::topic(const std::string& name, const std::string& type_name) {
+  if (auto it = topics_.find(name); it != topics_.end()) return it->second;
+  fdds::Topic* t = participant_->create_topic(name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (!t) throw std::runtime_error("cannot create DDS topic '" + name + "'");
+  topics_.emplace(name, t);
+  return t;
+}
+
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
+                                      fdds::DataWriterListener* listener) {
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
+  if (!w) throw std::runtime_error("cannot create a DDS writer on '" + topic->get_name() + "'");
+  return w;
+}
+
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
+                                      fdds::DataReaderListener* listener) {
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
+  if (!r) throw std::runtime_error("cannot create a DDS reader on '" + topic->get_name() + "'");
+  return r;
+}
+
+}  // namespace swarmsweep::dds

@@ -1,0 +1,79 @@
+#include "run_monitor.hpp"
+
+#include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweepPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+namespace swarmsweep::monitor {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using Clock = std::chrono::steady_clock;
+
+struct RunMonitor::Impl {
+  Impl(int domain, std::shared_ptr<spdlog::logger> l)
+      : log(std::move(l)), participant(domain, "swarmsweep-monitor") {
+    progress_reader = participant.reader(participant.topic<msg::RunProgressPubSubType>(dds::topics::kProgress),
+                                         dds::stream_reader_qos());
+    result_reader = participant.reader(participant.topic<msg::RunResultPubSubType>(dds::topics::kResult),
+                                       dds::state_reader_qos(4));
+    ack_writer = participant.writer(participant.topic<msg::MonitorAckPubSubType>(dds::topics::kMonitorAck),
+                                    dds::state_writer_qos());
+  }
+  std::shared_ptr<spdlog::logger> log;
+  dds::Participant participant;
+  fdds::DataReader* progress_reader = nullptr;
+  fdds::DataReader* result_reader = nullptr;
+  fdds::DataWriter* ack_writer = nullptr;
+};
+
+RunMonitor::RunMonitor(int domain, std::shared_ptr<spdlog::logger> log)
+    : impl_(std::make_unique<Impl>(domain, std::move(log))) {}
+
+RunMonitor::~RunMonitor() = default;
+
+std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(const ProgressView&)>& on_progress,
+                                                       double every_s, double timeout_s,
+                                                       const std::atomic<bool>& stop) {
+  auto& m = *impl_;
+  const auto start = Clock::now();
+  auto last_shown = start - std::chrono::hours(1);
+  msg::RunProgress progress;
+  msg::RunResult result;
+  fdds::SampleInfo info;
+  while (!stop) {
+    if (m.result_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000))) {
+      while (m.result_reader->take_next_sample(&result, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) return report::from_wire(result);
+      }
+    }
+    bool fresh = false;
+    while (m.progress_reader->take_next_sample(&progress, &info) == ReturnCode_t::RETCODE_OK) {
+      fresh = fresh || info.valid_data;
+    }
+    if (fresh && on_progress && std::chrono::duration<double>(Clock::now() - last_shown).count() >= every_s) {
+      on_progress({progress.step(), progress.time_s(), progress.covered_fraction(), progress.steps_per_s(),
+                   progress.live_agents(), progress.total_agents()});
+      last_shown = Clock::now();
+    }
+    if (timeout_s > 0 && std::chrono::duration<double>(Clock::now() - start).count() > timeout_s) break;
+  }
+  return std::nullopt;
+}
+
+void RunMonitor::acknowledge(std::int64_t steps) {
+  msg::MonitorAck ack;
+  ack.monitor_id(static_cast<std::int32_t>(getpid()));
+  ack.result_steps(steps);
+  impl_->ack_writer->write(&ack);
+  // Give the reliable writer a moment to deliver before the participant is destroyed.
+  impl_->ack_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+}
+
+}  // namespace swarmsweep::monitor

@@ -1,0 +1,31 @@
+# World model: ground truth, sensors, coverage and metrics. Plain C++: no DDS in here.
+add_library(swarmsweep_world STATIC
+  model/src/arena.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
+  model/src/sensors.cpp model/src/radio_medium.cpp model/src/start_placement.cpp model/src/world.cpp
+  model/src/coverage_run.cpp)
+target_include_directories(swarmsweep_world PUBLIC model/include)
+target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal swarmsweep_config)
+swarmsweep_forbid_includes(TARGET swarmsweep_world DIRS ${CMAKE_CURRENT_SOURCE_DIR}/model
+  PATTERN "fastdds|fastrtps|fastcdr|swarmsweep/dds" REASON "the world model is transport-free")
+
+# Run folders: metrics.json, visits.csv, coverage.csv, heatmap.png.
+add_library(swarmsweep_report STATIC report/src/run_folder.cpp)
+target_include_directories(swarmsweep_report PUBLIC report/include)
+target_link_libraries(swarmsweep_report PUBLIC swarmsweep_world nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_definitions(swarmsweep_report PRIVATE
+  SWARMSWEEP_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/monitor/plot_run.py")
+
+# The lockstep world simulator over DDS.
+add_executable(worldsim server/lockstep_server.cpp server/worldsim_main.cpp)
+target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_result_wire CLI11::CLI11)
+
+# The same world and controllers stepped in one process, no DDS.
+add_library(swarmsweep_inproc STATIC inproc/inprocess_runner.cpp)
+target_include_directories(swarmsweep_inproc PUBLIC inproc)
+target_link_libraries(swarmsweep_inproc PUBLIC swarmsweep_world swarmsweep_sim_backend)
+add_executable(inproc_run inproc/inproc_main.cpp)
+target_link_libraries(inproc_run PRIVATE swarmsweep_inproc swarmsweep_report CLI11::CLI11)
+
+# The result topic <-> run records (world server and monitor).
+add_library(swarmsweep_result_wire STATIC report/src/result_wire.cpp)
+target_link_libraries(swarmsweep_result_wire PUBLIC swarmsweep_report swarmsweep_idl)

@@ -1,0 +1,46 @@
+// inproc_run: one coverage run with every agent's controller in this process (no DDS).
+#include "inprocess_runner.hpp"
+
+#include "swarmsweep/config/app.hpp"
+#include "swarmsweep/report/run_folder.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <iostream>
+
+using namespace swarmsweep;
+
+int main(int argc, char** argv) {
+  return config::run_main("inproc_run", [&] {
+    CLI::App app{"Runs one coverage run with the world and every agent's controller in one process."};
+    config::ScenarioOptions options;
+    options.add_to(app, false);
+    std::string out_dir, log_level = "info";
+    bool quiet = false;
+    app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
+    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+    app.add_flag("--quiet", quiet, "no progress lines");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    auto log = config::setup_logging("inproc", "", log_level);
+    const auto scenario = options.load();
+    const auto dir = out_dir.empty() ? report::default_run_dir(scenario.approach, scenario.seed) : std::filesystem::path(out_dir);
+    const auto start = std::chrono::steady_clock::now();
+    const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+    const auto progress = [&](const inproc::Progress& p) {
+      if (!quiet) log->info("step {:6d}  t {:7.1f} s  covered {:5.1f} %  {:.0f} steps/s", p.step, p.time_s,
+                            100 * p.covered_fraction, p.step / std::max(1e-9, elapsed()));
+    };
+    const auto record = inproc::run_inprocess(scenario, progress, 500);
+    const double wall = elapsed();
+    auto metrics = report::metrics_json(record);
+    metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};
+    report::write_run_folder(dir, metrics, record.cells, record.coverage);
+    std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
+    return 0;
+  });
+}

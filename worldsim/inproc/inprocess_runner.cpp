@@ -1,0 +1,40 @@
+#include "inprocess_runner.hpp"
+
+#include "swarmsweep/sim/sim_agent.hpp"
+
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+
+namespace swarmsweep::inproc {
+
+world::RunRecord run_inprocess(const config::Scenario& scenario,
+                               const std::function<void(const Progress&)>& on_progress, int progress_every,
+                               std::shared_ptr<spdlog::logger> agent_logger) {
+  if (!agent_logger) agent_logger = std::make_shared<spdlog::logger>("agents", std::make_shared<spdlog::sinks::null_sink_mt>());
+  world::CoverageRun run(scenario);
+  // Controllers keep references to their robots, so agents stay where they are built.
+  std::vector<std::unique_ptr<sim::SimAgent>> agents;
+  for (int id = 0; id < scenario.agents; ++id) {
+    agents.push_back(std::make_unique<sim::SimAgent>(id, scenario.approach, scenario.controllers, scenario.seed,
+                                                     agent_logger));
+  }
+  std::vector<protocol::Command> commands(agents.size());
+  std::vector<const protocol::Command*> pointers(agents.size(), nullptr);
+  while (!run.finished()) {
+    for (std::size_t i = 0; i < agents.size(); ++i) {
+      if (!run.world().uavs()[i].alive) {
+        pointers[i] = nullptr;
+        continue;
+      }
+      commands[i] = agents[i]->step(run.world().bundle(i));
+      pointers[i] = &commands[i];
+    }
+    run.advance(pointers);
+    if (on_progress && progress_every > 0 && run.world().step() % progress_every == 0) {
+      on_progress({run.world().step(), run.world().time_s(), run.world().coverage().covered_fraction()});
+    }
+  }
+  return run.record();
+}
+
+}  // namespace swarmsweep::inproc

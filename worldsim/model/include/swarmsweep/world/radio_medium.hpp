@@ -1,0 +1,24 @@
+#pragma once
+
+#include "swarmsweep/hal/random.hpp"
+#include "swarmsweep/protocol/step_data.hpp"
+#include "swarmsweep/world/uav_model.hpp"
+
+#include <vector>
+
+namespace swarmsweep::world {
+
+struct RadioSettings {
+  double max_range_m = 10;
+  double loss_probability = 0;
+  bool sender_position = false;
+};
+
+// Delivers every live sender's broadcasts to every other live UAV within the message's range
+// (capped at max_range_m, 3-D distance), in order of sender id then message order. Loss draws come
+// from `rng` in that same order, so delivery is deterministic for a given stream.
+std::vector<std::vector<protocol::ReceivedMessage>> deliver(
+    const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
+    const RadioSettings& settings, hal::Random& rng);
+
+}  // namespace swarmsweep::world

@@ -1,0 +1,75 @@
+// The simulated world: ground truth for every UAV, stepped one control period at a time.
+// Plain C++ in and out (protocol::Command in, protocol::SensorBundle out): no transport in here.
+#pragma once
+
+#include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/hal/random.hpp"
+#include "swarmsweep/protocol/step_data.hpp"
+#include "swarmsweep/world/arena.hpp"
+#include "swarmsweep/world/coverage_grid.hpp"
+#include "swarmsweep/world/radio_medium.hpp"
+#include "swarmsweep/world/uav_model.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace swarmsweep::world {
+
+Arena make_arena(const config::WorldParams& p);
+
+struct FlightStats {
+  double min_separation_m = 1e9;  // smallest distance between two live UAVs at any control step
+  double outside_uav_s = 0;       // UAV-seconds spent outside the arena
+  double distance_flown_m = 0;    // horizontal path length, all UAVs
+};
+
+class World {
+ public:
+  World(const config::WorldParams& params, double period_s, std::vector<UavState> start, std::uint64_t seed);
+
+  std::size_t size() const { return uavs_.size(); }
+  std::int64_t step() const { return step_; }
+  double time_s() const { return static_cast<double>(step_) * period_s_; }
+  double period_s() const { return period_s_; }
+  // What UAV `id` senses at the current step.
+  const protocol::SensorBundle& bundle(std::size_t id) const { return bundles_[id]; }
+
+  // Integrates one control period. commands[i] == nullptr: UAV i gets no new command this step
+  // (it keeps its previous setpoint). Then senses for the next step.
+  void advance(const std::vector<const protocol::Command*>& commands);
+  // The UAV crashed (its agent failed): it leaves the world.
+  void remove_uav(std::size_t id);
+
+  const std::vector<UavState>& uavs() const { return uavs_; }
+  const Arena& arena() const { return arena_; }
+  const CoverageGrid& coverage() const { return grid_; }
+  const FlightStats& stats() const { return stats_; }
+  std::size_t live_count() const;
+
+ private:
+  struct Actuation {
+    UavSetpoint setpoint;
+    bool sampling = false;
+  };
+  void substep(double dt);
+  void sense();
+  void update_stats();
+  bool sampling_valid(std::size_t i) const;
+
+  config::WorldParams p_;
+  double period_s_;
+  Arena arena_;
+  CoverageGrid grid_;
+  RadioSettings radio_;
+  hal::Random noise_;
+  std::vector<UavState> uavs_;
+  std::vector<Actuation> actuation_;
+  std::vector<std::uint8_t> was_valid_;
+  std::vector<std::vector<protocol::Broadcast>> outboxes_;
+  std::vector<std::vector<protocol::ReceivedMessage>> inboxes_;
+  std::vector<protocol::SensorBundle> bundles_;
+  FlightStats stats_;
+  std::int64_t step_ = 0;
+};
+
+}  // namespace swarmsweep::world

@@ -1,0 +1,30 @@
+#include "swarmsweep/world/uav_model.hpp"
+
+#include "swarmsweep/hal/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace swarmsweep::world {
+
+void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt) {
+  const double max_rate = hal::deg2rad(limits.max_yaw_rate_deg_s);
+  s.yaw_rate = std::clamp(sp.yaw_rate, -max_rate, max_rate);
+  s.yaw = hal::wrap_angle(s.yaw + s.yaw_rate * dt);
+
+  Eigen::Vector2d target = hal::rotate({sp.body_vx, sp.body_vy}, s.yaw);
+  const double speed = target.norm();
+  if (speed > limits.max_speed_m_s) target *= limits.max_speed_m_s / speed;
+  Eigen::Vector2d v = s.velocity.head<2>();
+  const Eigen::Vector2d dv = target - v;
+  const double max_dv = limits.max_accel_m_s2 * dt;
+  v += dv.norm() > max_dv ? Eigen::Vector2d(dv * (max_dv / dv.norm())) : dv;
+
+  const double dz = sp.altitude - s.position.z();
+  const double vz = std::clamp(dz / dt, -limits.max_climb_m_s, limits.max_climb_m_s);
+
+  s.velocity = {v.x(), v.y(), vz};
+  s.position += s.velocity * dt;
+}
+
+}  // namespace swarmsweep::world

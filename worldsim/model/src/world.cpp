@@ -1,0 +1,149 @@
+#include "swarmsweep/world/world.hpp"
+
+#include "swarmsweep/world/sensors.hpp"
+
+#include <cmath>
+
+namespace swarmsweep::world {
+
+Arena make_arena(const config::WorldParams& p) {
+  if (p.arena_polygon.empty()) return Arena::square(p.arena_size_m);
+  std::vector<Eigen::Vector2d> v;
+  for (const auto& [x, y] : p.arena_polygon) v.emplace_back(x, y);
+  return Arena(std::move(v));
+}
+
+namespace {
+bool finite(const protocol::Command& c) {
+  return std::isfinite(c.body_vx) && std::isfinite(c.body_vy) && std::isfinite(c.yaw_rate) &&
+         std::isfinite(c.altitude);
+}
+// Stream id of the world's own noise, apart from every agent's stream (agents use their id).
+constexpr std::uint64_t kWorldStream = 0xFFFF'FFFF'0000'0001ULL;
+}  // namespace
+
+World::World(const config::WorldParams& params, double period_s, std::vector<UavState> start, std::uint64_t seed)
+    : p_(params),
+      period_s_(period_s),
+      arena_(make_arena(params)),
+      grid_(arena_, params.cell_m),
+      radio_{params.radio_max_range_m, params.radio_loss_probability, params.radio_sender_position},
+      noise_(hal::Random::derive(seed, kWorldStream)),
+      uavs_(std::move(start)),
+      actuation_(uavs_.size()),
+      was_valid_(uavs_.size(), 0),
+      outboxes_(uavs_.size()),
+      inboxes_(uavs_.size()),
+      bundles_(uavs_.size()) {
+  for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
+  // A UAV that starts valid counts its current cell (sampling is off until its first command).
+  update_stats();
+  sense();
+}
+
+std::size_t World::live_count() const {
+  std::size_t n = 0;
+  for (const auto& u : uavs_) n += u.alive;
+  return n;
+}
+
+void World::remove_uav(std::size_t id) {
+  if (id >= uavs_.size()) return;
+  uavs_[id].alive = false;
+  uavs_[id].velocity.setZero();
+  outboxes_[id].clear();
+}
+
+bool World::sampling_valid(std::size_t i) const {
+  const auto& u = uavs_[i];
+  const auto& rule = p_.sampling;
+  return u.alive && actuation_[i].sampling &&
+         std::abs(u.position.z() - rule.altitude_m) <= rule.altitude_tolerance_m + 1e-12 &&
+         u.velocity.head<2>().norm() <= rule.max_speed_m_s * (1 + rule.speed_tolerance);
+}
+
+void World::advance(const std::vector<const protocol::Command*>& commands) {
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    outboxes_[i].clear();
+    if (i >= commands.size() || !commands[i] || !uavs_[i].alive) continue;
+    const auto& c = *commands[i];
+    if (finite(c)) {
+      actuation_[i].setpoint = {c.body_vx, c.body_vy, c.yaw_rate, c.altitude};
+    } else {
+      actuation_[i].setpoint = {0, 0, 0, uavs_[i].position.z()};  // hover
+    }
+    actuation_[i].sampling = c.sampling;
+    outboxes_[i] = c.outbox;
+  }
+  const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
+  const double dt = period_s_ / substeps;
+  for (int k = 0; k < substeps; ++k) substep(dt);
+  ++step_;
+  inboxes_ = deliver(outboxes_, uavs_, radio_, noise_);
+  update_stats();
+  sense();
+}
+
+void World::substep(double dt) {
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    auto& u = uavs_[i];
+    if (!u.alive) continue;
+    const Eigen::Vector2d before = u.position.head<2>();
+    integrate(u, actuation_[i].setpoint, p_.uav, dt);
+    const Eigen::Vector2d after = u.position.head<2>();
+    stats_.distance_flown_m += (after - before).norm();
+    if (!arena_.contains(after)) stats_.outside_uav_s += dt;
+    const bool valid = sampling_valid(i);
+    if (valid && was_valid_[i]) {
+      grid_.visit_path(before, after);
+    } else if (valid) {
+      grid_.visit(grid_.cell_of(after));
+    }
+    was_valid_[i] = valid;
+  }
+}
+
+void World::update_stats() {
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    if (!uavs_[i].alive) continue;
+    for (std::size_t j = i + 1; j < uavs_.size(); ++j) {
+      if (!uavs_[j].alive) continue;
+      stats_.min_separation_m = std::min(stats_.min_separation_m, (uavs_[i].position - uavs_[j].position).norm());
+    }
+  }
+}
+
+void World::sense() {
+  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+    auto& b = bundles_[i];
+    const auto& u = uavs_[i];
+    b = protocol::SensorBundle{};
+    b.agent_id = static_cast<std::int32_t>(i);
+    b.step = step_;
+    b.time_s = time_s();
+    b.period_s = period_s_;
+    b.sender_positions = radio_.sender_position;
+    if (!u.alive) continue;
+    b.altitude = u.position.z();
+    const Eigen::Vector3d v = to_body(u.velocity, u.yaw);
+    b.body_velocity = {v.x(), v.y(), v.z()};
+    b.yaw = u.yaw;
+    b.yaw_rate = u.yaw_rate;
+    b.edges = detect_boundaries(arena_, u, p_.camera_fov_deg);
+    b.obstacles = detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m);
+    b.neighbours = observe_neighbours(uavs_, i, p_.relpos_range_m);
+    b.inbox = inboxes_[i];
+    if (p_.camera_noise_m > 0) {
+      for (auto& e : b.edges) e.distance += noise_.normal(0, p_.camera_noise_m);
+    }
+    if (p_.relpos_noise_m > 0) {
+      for (auto& n : b.neighbours) {
+        n.position.x += noise_.normal(0, p_.relpos_noise_m);
+        n.position.y += noise_.normal(0, p_.relpos_noise_m);
+        n.position.z += noise_.normal(0, p_.relpos_noise_m);
+      }
+    }
+  }
+}
+
+}  // namespace swarmsweep::world

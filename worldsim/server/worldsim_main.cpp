@@ -1,0 +1,64 @@
+// worldsim: the lockstep world simulator over DDS.
+#include "lockstep_server.hpp"
+
+#include "swarmsweep/config/app.hpp"
+#include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep/report/run_folder.hpp"
+
+#include <csignal>
+#include <iostream>
+
+using namespace swarmsweep;
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  return config::run_main("worldsim", [&] {
+    CLI::App app{"The lockstep world simulator: steps the world with every agent process over DDS."};
+    config::ScenarioOptions options;
+    options.add_to(app, true);
+    std::string out_dir, log_file, log_level = "info", profile;
+    app.add_option("--out", out_dir, "also write the run folder here (the monitor normally does)");
+    app.add_option("--log-file", log_file, "log to this file as well as stderr");
+    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+    app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    auto log = config::setup_logging("worldsim", log_file, log_level);
+    const auto scenario = options.load();
+    swarmsweep::dds::load_profiles(profile);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    log->info("world: {} agents, approach {}, seed {}, domain {}", scenario.agents, scenario.approach,
+              scenario.seed, scenario.lockstep.domain);
+    server::LockstepServer server(scenario, log);
+    const auto record = server.run(
+        [&](const server::LockstepProgress& p) {
+          if (p.step % (scenario.lockstep.progress_every_steps * 10) == 0) {
+            log->info("step {:6d}  t {:7.1f} s  covered {:5.1f} %  {:6.0f} steps/s  {} live", p.step, p.time_s,
+                      100 * p.covered_fraction, p.steps_per_s, p.live_agents);
+          }
+        },
+        g_stop);
+    if (g_stop) log->warn("interrupted at step {}", record.steps);
+    const auto& t = server.timing();
+    auto metrics = report::metrics_json(record);
+    metrics["timing"] = {{"wall_s", t.wall_s}, {"steps_per_s", t.steps_per_s}, {"join_wall_s", t.join_wall_s},
+                         {"resends", t.resends}, {"backend", "dds"}};
+    log->info("{}", report::summary_line(metrics));
+    log->info("lockstep: {} steps in {:.2f} s = {:.0f} steps/s ({} re-sends)", record.steps, t.wall_s,
+              t.steps_per_s, t.resends);
+    if (!out_dir.empty()) report::write_run_folder(out_dir, metrics, record.cells, record.coverage);
+    if (!server.publish_result(record, metrics, g_stop)) {
+      log->info("no monitor acknowledged the result within {} s", scenario.lockstep.linger_s);
+    }
+    return g_stop ? 130 : 0;
+  });
+}
