@@ -1,1 +1,37 @@
-# placeholder, filled below
+include(GoogleTest)
+
+# One executable per layer; each links only its layer, so the controller tests also prove that
+# the controllers build without DDS.
+function(swarmsweep_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    message(WARNING "${name}: no test sources yet")
+    return()
+  endif()
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+file(GLOB world_sources CONFIGURE_DEPENDS world/*.cpp)
+swarmsweep_test(world_tests SOURCES ${world_sources} LIBS swarmsweep_world)
+
+file(GLOB controller_sources CONFIGURE_DEPENDS controllers/*.cpp)
+swarmsweep_test(controller_tests SOURCES ${controller_sources} LIBS swarmsweep_controllers)
+
+file(GLOB config_sources CONFIGURE_DEPENDS config/*.cpp)
+swarmsweep_test(config_tests SOURCES ${config_sources} LIBS swarmsweep_config)
+target_compile_definitions(config_tests PRIVATE SWARMSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
+swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
+
+# Whole-system scenarios with real processes over DDS on this machine (label: integration).
+file(GLOB integration_scripts CONFIGURE_DEPENDS integration/test_*.sh)
+foreach(script ${integration_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME integration.${name} COMMAND bash ${script} $<TARGET_FILE_DIR:worldsim> $<TARGET_FILE_DIR:agent>
+                                            $<TARGET_FILE_DIR:monitor> $<TARGET_FILE_DIR:inproc_run>)
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()

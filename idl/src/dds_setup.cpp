@@ -3,6 +3,7 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastrtps/types/TypesBase.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
 
@@ -45,10 +46,14 @@ fdds::DataWriterQos lockstep_writer_qos() {
   return qos;
 }
 
-fdds::DataReaderQos lockstep_reader_qos(int max_instances) {
+fdds::DataReaderQos lockstep_reader_qos(int writers) {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
   lockstep_common(qos);
-  allow_instances(qos, max_instances, qos.history().depth);
+  // One unkeyed instance shared by all writers: room for a few samples from each.
+  qos.history().depth = 4 * std::max(1, writers);
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples_per_instance = qos.history().depth;
+  qos.resource_limits().max_samples = qos.history().depth;
   return qos;
 }
 

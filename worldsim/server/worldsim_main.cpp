@@ -2,6 +2,7 @@
 #include "lockstep_server.hpp"
 
 #include "swarmsweep/config/app.hpp"
+#include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
 
@@ -25,13 +26,26 @@ int main(int argc, char** argv) {
     app.add_option("--log-file", log_file, "log to this file as well as stderr");
     app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
     app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    std::string print_key;
+    app.add_option("--print", print_key, "check the scenario, print one of its values and exit")
+        ->check(CLI::IsMember({"agents", "approach", "seed", "domain"}));
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
-    auto log = config::setup_logging("worldsim", log_file, log_level);
     const auto scenario = options.load();
+    if (!controllers::is_available(scenario.approach)) {
+      throw config::ConfigError("approach '" + scenario.approach + "' is not implemented yet (available: rb)");
+    }
+    if (!print_key.empty()) {
+      if (print_key == "agents") std::cout << scenario.agents << '\n';
+      if (print_key == "approach") std::cout << scenario.approach << '\n';
+      if (print_key == "seed") std::cout << scenario.seed << '\n';
+      if (print_key == "domain") std::cout << scenario.lockstep.domain << '\n';
+      return 0;
+    }
+    auto log = config::setup_logging("worldsim", log_file, log_level);
     swarmsweep::dds::load_profiles(profile);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

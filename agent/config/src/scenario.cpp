@@ -31,6 +31,7 @@ void read_polygon(YamlSection& s, WorldParams& w) {
       s.fail("polygon", "vertex coordinates must be numbers");
     }
   }
+  if (w.arena_polygon.empty()) return;  // [] = the square of size_m
   if (w.arena_polygon.size() < 3) s.fail("polygon", "needs at least 3 vertices");
   const auto n = w.arena_polygon.size();
   for (std::size_t i = 0; i < n; ++i) {

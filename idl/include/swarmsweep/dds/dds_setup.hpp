@@ -26,9 +26,10 @@ inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
 }  // namespace topics
 
-// Lockstep data: best effort (the world re-sends a step that got no answer), volatile, shallow.
+// Lockstep data: best effort (the world re-sends a step that got no answer), volatile, shallow,
+// unkeyed and plain so that Fast DDS delivers it through data sharing on one host.
 fdds::DataWriterQos lockstep_writer_qos();
-fdds::DataReaderQos lockstep_reader_qos(int max_instances);
+fdds::DataReaderQos lockstep_reader_qos(int writers);
 // State that late joiners must see: reliable, transient local, last value per instance.
 fdds::DataWriterQos state_writer_qos();
 fdds::DataReaderQos state_reader_qos(int max_instances);

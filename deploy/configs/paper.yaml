@@ -1,0 +1,72 @@
+# The paper's setup (Jamshidpey & Liu), every key with its default. Copy and edit for your own
+# scenario; a key left out keeps its default. SI units and seconds throughout (SPEC section 7).
+approach: rb            # rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw
+agents: 25
+seed: 1
+
+control:
+  rate_hz: 10           # control steps per second
+  paper_step_s: 0.026   # length of one of the paper's ARGoS steps, for converting its numbers
+
+world:
+  arena:
+    size_m: 40          # square centred on (0, 0)
+    polygon: []         # or a convex polygon, counter-clockwise: [[x, y], ...]
+  cell_m: 1.0           # sampling cell size
+  region_m: 10.0        # LCU region size
+  substep_s: 0.01       # integration sub-step inside a control step
+  max_time_s: 3000      # stop an incomplete run here
+  uav:
+    max_speed_m_s: 3.0
+    max_accel_m_s2: 2.0
+    max_climb_m_s: 1.0
+    max_yaw_rate_deg_s: 90
+  sampling:             # when a cell visit counts
+    altitude_m: 1.5
+    altitude_tolerance_m: 0.1
+    max_speed_m_s: 1.0
+    speed_tolerance: 0.01   # fraction of max_speed_m_s
+  camera:
+    fov_deg: 90         # full angle; footprint half-width = altitude * tan(fov / 2)
+    noise_m: 0          # SD of the edge-distance noise
+  obstacles:
+    range_m: 2.5
+    altitude_band_m: 0.5
+  relative_positioning:
+    range_m: 10
+    noise_m: 0
+  radio:
+    max_range_m: 10
+    loss_probability: 0
+    sender_position: false  # does a received message carry the sender's relative position?
+  start:                # decentralised start: uniform in this area, at least min_spacing_m apart
+    area: {x_min: -10, x_max: 10, y_min: -20, y_max: -17}
+    altitude_m: 1.5
+    min_spacing_m: 1.5
+    heading_min_deg: 0  # world frame: 0 = +x (east), counter-clockwise
+    heading_max_deg: 180
+
+lockstep:
+  domain: 0             # DDS domain of the run (one per run)
+  join_timeout_s: 60    # agents missing after this are declared failed
+  deadline_s: 5.0       # an agent silent this long within one step is declared failed
+  resend_s: 0.05        # re-send a step to an agent that has not answered after this
+  linger_s: 10          # keep the result available for a late monitor this long
+  progress_every_steps: 50
+
+controllers:
+  rb:
+    speed_m_s: 1.0      # target sampling velocity
+    altitude_m: 1.5
+    turn_rate_deg_s: 90
+    heading_tolerance_deg: 0.5
+    boundary_distance_m: 0.05
+    reverse_exclusion_deg: 5
+    short_range_m: 1.0
+    short_cone_deg: 90
+    short_turn_min_deg: 10
+    short_turn_max_deg: 30
+    medium_range_m: 2.5
+    medium_cone_deg: 60
+    medium_turn_min_deg: 5
+    medium_turn_max_deg: 70

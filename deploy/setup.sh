@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs every Debian package swarmsweep needs (idempotent) and builds it into build/.
+# Usage: deploy/setup.sh [--no-build]
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+log="${root}/build/setup.log"
+mkdir -p "${root}/build"
+: > "${log}"
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
+  libeigen3-dev libspdlog-dev libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  python3 python3-matplotlib procps iproute2
+)
+
+fail() {
+  echo "setup: $1 (log: ${log})" >&2
+  tail -n 20 "${log}" >&2 || true
+  exit 1
+}
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  echo "setup: installing ${#missing[@]} Debian packages: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq >>"${log}" 2>&1 || fail "apt-get update failed"
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >>"${log}" 2>&1 || fail "apt-get install failed"
+fi
+
+[ "${1:-}" = "--no-build" ] && exit 0
+
+echo "setup: building into build/ (log: build/setup.log)"
+cmake -S "${root}" -B "${root}/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >>"${log}" 2>&1 || fail "cmake configure failed"
+cmake --build "${root}/build" -j "$(nproc)" >>"${log}" 2>&1 || fail "build failed"
+echo "setup: done"
