@@ -31,7 +31,6 @@ swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_
 file(GLOB integration_scripts CONFIGURE_DEPENDS integration/test_*.sh)
 foreach(script ${integration_scripts})
   get_filename_component(name ${script} NAME_WE)
-  add_test(NAME integration.${name} COMMAND bash ${script} $<TARGET_FILE_DIR:worldsim> $<TARGET_FILE_DIR:agent>
-                                            $<TARGET_FILE_DIR:monitor> $<TARGET_FILE_DIR:inproc_run>)
+  add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()

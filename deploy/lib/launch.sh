@@ -34,7 +34,7 @@ start_agents() {
   mkdir -p "${RUN_DIR}/logs"
   local id
   for ((id = 0; id < n; id++)); do
-    "$(bin_of agent)" --id "${id}" --domain "${DOMAIN}" --log-level warn \
+    "$(bin_of agent)" --id "${id}" --domain "${DOMAIN}" \
       --log-file "${RUN_DIR}/logs/agent_$(printf %02d "${id}").log" "$@" \
       >/dev/null 2>"${RUN_DIR}/logs/agent_$(printf %02d "${id}").stderr" &
     AGENT_PIDS[id]=$!

@@ -1,0 +1,24 @@
+# Shared set-up of the integration scenarios: sourced with the build directory as $1.
+set -euo pipefail
+BUILD_DIR="$(cd "$1" && pwd)"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+source "${here}/../../deploy/lib/launch.sh"
+PYTHON=/usr/bin/python3
+test_name="$(basename "$0" .sh)"
+OUT="${BUILD_DIR}/test-output/${test_name}"
+rm -rf "${OUT}"
+mkdir -p "${OUT}"
+trap stop_all EXIT
+
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "${RUN_DIR:-/nonexistent}"/logs/*.log; do
+    [ -f "$f" ] && { echo "--- $f" >&2; tail -n 5 "$f" >&2; }
+  done
+  exit 1
+}
+
+# json_field FILE EXPR: evaluates a Python expression over the JSON document `m`.
+json_field() {
+  "${PYTHON}" -c "import json,sys; m=json.load(open(sys.argv[1])); print($2)" "$1"
+}

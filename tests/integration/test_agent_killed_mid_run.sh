@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Agents start before the world (late world). Killing one agent process mid-run removes its UAV;
+# the run still completes with 24 UAVs and the failure is recorded in the metrics.
+source "$(dirname "$0")/common.sh"
+DOMAIN=152
+RUN_DIR="${OUT}/run"
+scenario=(--seed 5 --approach rb)
+
+start_agents 25 "${scenario[@]}"
+sleep 1
+start_world "${scenario[@]}"
+wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 25 agents" 60 || fail "lockstep never started"
+sleep 1
+kill -KILL "${AGENT_PIDS[7]}"
+run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
+wait "${WORLD_PID}" || fail "worldsim exited non-zero"
+
+m="${RUN_DIR}/metrics.json"
+[ "$(json_field "$m" 'm["completed"]')" = "True" ] || fail "run did not complete"
+[ "$(json_field "$m" '[f["id"] for f in m["failed_agents"]]')" = "[7]" ] || fail "failed_agents is not [7]: $(json_field "$m" 'm["failed_agents"]')"
+[ "$(json_field "$m" 'm["failed_agents"][0]["step"] > 0')" = "True" ] || fail "the failure was not mid-run"
+grep -q "agent 7 .*its UAV is removed" "${RUN_DIR}/logs/worldsim.log" || fail "the world did not log the removal"
+echo "PASS: agent 7 failed at step $(json_field "$m" 'm["failed_agents"][0]["step"]') ($(json_field "$m" 'm["failed_agents"][0]["reason"]')), run completed"

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# 25 agent processes run RB to full coverage in lockstep with the world over DDS, and the
+# in-process runner with the same seed gives the same per-cell visits, coverage curve and metrics.
+source "$(dirname "$0")/common.sh"
+DOMAIN=151
+RUN_DIR="${OUT}/dds"
+scenario=(--seed 11 --approach rb)
+
+start_world "${scenario[@]}"
+start_agents 25 "${scenario[@]}"
+run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
+wait "${WORLD_PID}" || fail "worldsim exited non-zero"
+
+[ "$(json_field "${RUN_DIR}/metrics.json" 'm["completed"]')" = "True" ] || fail "run did not complete"
+[ "$(json_field "${RUN_DIR}/metrics.json" 'len(m["failed_agents"])')" = "0" ] || fail "agents failed"
+[ "$(json_field "${RUN_DIR}/metrics.json" 'm["agents"]')" = "25" ] || fail "wrong agent count"
+for f in metrics.json visits.csv coverage.csv heatmap.png logs/worldsim.log logs/monitor.log logs/agent_24.log; do
+  [ -s "${RUN_DIR}/$f" ] || fail "run folder lacks $f"
+done
+[ "$(wc -l < "${RUN_DIR}/visits.csv")" = "1601" ] || fail "visits.csv should have 1600 cells"
+
+"$(bin_of inproc_run)" "${scenario[@]}" --quiet --out "${OUT}/inprocess" > "${OUT}/inproc.out" || fail "inproc_run failed"
+"${PYTHON}" "${here}/compare_runs.py" "${RUN_DIR}" "${OUT}/inprocess" || fail "DDS and in-process runs differ"
+echo "PASS: $(tail -n 2 "${OUT}/monitor.out" | head -n 1)"
