@@ -13,6 +13,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -56,26 +57,101 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     else if (reader == ack_reader) take_acks();
   }
 
+  // Runs in Fast DDS's receive thread; the last answer of a step also advances the world and
+  // publishes the next step from here, which saves a thread hand-off per step.
   void take_commands() {
     msg::CommandStep wire;
     fdds::SampleInfo info;
-    bool complete = false;
-    {
-      std::lock_guard lock(mutex);
-      while (command_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const int id = wire.agent_id();
-        if (id < 0 || id >= scenario.agents) continue;
-        writers_of[info.publication_handle] = id;
-        const auto i = static_cast<std::size_t>(id);
-        if (wire.step() != current_step || answered[i] || !expected.count(id)) continue;
-        commands[i] = dds::from_wire(wire);
-        answered[i] = 1;
-        ++answered_count;
-      }
-      complete = answered_count >= expected.size();
+    std::lock_guard lock(mutex);
+    while (command_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      const int id = wire.agent_id();
+      if (id < 0 || id >= scenario.agents) continue;
+      writers_of[info.publication_handle] = id;
+      const auto i = static_cast<std::size_t>(id);
+      if (!stepping || wire.step() != current_step || answered[i] || !expected.count(id)) continue;
+      commands[i] = dds::from_wire(wire);
+      answered[i] = 1;
+      ++answered_count;
     }
-    if (complete) cv.notify_one();
+    if (stepping && answered_count >= expected.size()) complete_step_locked();
+  }
+
+  // Publishes the world's current step to every live agent, or ends the run.
+  void begin_step_locked() {
+    if (run->finished() || stop_requested) {
+      stepping = false;
+      done = true;
+      cv.notify_all();
+      return;
+    }
+    const auto& w = run->world();
+    current_step = w.step();
+    expected.clear();
+    for (int id = 0; id < scenario.agents; ++id) {
+      if (w.uavs()[static_cast<std::size_t>(id)].alive) expected.insert(id);
+    }
+    std::fill(answered.begin(), answered.end(), 0);
+    answered_count = 0;
+    step_start = Clock::now();
+    for (int id : expected) publish(id, w.bundle(static_cast<std::size_t>(id)));
+  }
+
+  // Every live agent has answered: integrate, report progress, go on.
+  void complete_step_locked() {
+    for (std::size_t i = 0; i < pointers.size(); ++i) pointers[i] = answered[i] ? &commands[i] : nullptr;
+    run->advance(pointers);
+    const auto& w = run->world();
+    if (w.step() % scenario.lockstep.progress_every_steps == 0 || run->finished()) report_progress();
+    begin_step_locked();
+  }
+
+  void report_progress() {
+    const auto& w = run->world();
+    const double wall = seconds_since(lockstep_start);
+    LockstepProgress p{w.step(), w.time_s(), w.coverage().covered_fraction(), w.step() / std::max(wall, 1e-9),
+                       w.live_count()};
+    msg::RunProgress wire;
+    wire.step(p.step);
+    wire.time_s(p.time_s);
+    wire.covered_fraction(p.covered_fraction);
+    wire.steps_per_s(p.steps_per_s);
+    wire.live_agents(static_cast<std::int32_t>(p.live_agents));
+    wire.total_agents(scenario.agents);
+    wire.state(run->finished() ? msg::RUN_FINISHED : msg::RUN_RUNNING);
+    progress_writer->write(&wire);
+    if (on_progress) on_progress(p);
+  }
+
+  // Called by the supervising thread: liveliness losses, re-sends and deadlines.
+  void supervise_locked() {
+    std::vector<int> failed;
+    for (int id : lost) {
+      if (expected.count(id) && !answered[static_cast<std::size_t>(id)]) failed.push_back(id);
+    }
+    lost.clear();
+    for (int id : failed) {
+      log->warn("agent {} lost (DDS liveliness) at step {}: its UAV is removed", id, current_step);
+      expected.erase(id);
+      run->fail_agent(id, "liveliness lost");
+    }
+    const bool late = seconds_since(step_start) > scenario.lockstep.deadline_s;
+    std::vector<int> silent;
+    for (int id : expected) {
+      if (!answered[static_cast<std::size_t>(id)]) silent.push_back(id);
+    }
+    for (int id : silent) {
+      if (late) {
+        log->warn("agent {} missed the {} s deadline at step {}: its UAV is removed", id,
+                  scenario.lockstep.deadline_s, current_step);
+        expected.erase(id);
+        run->fail_agent(id, "missed the deadline");
+      } else if (seconds_since(step_start) > scenario.lockstep.resend_s) {
+        publish(id, run->world().bundle(static_cast<std::size_t>(id)));
+        ++resends;
+      }
+    }
+    if (answered_count >= expected.size()) complete_step_locked();
   }
 
   void take_status() {
@@ -129,9 +205,20 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     return st.current_count > 0;
   }
 
+  // Fills the sample in place in Fast DDS's shared pool (a loan): no copy, no serialisation.
   void publish(int id, const protocol::SensorBundle& bundle) {
-    dds::to_wire(bundle, sensor_sample);
-    sensor_writers[static_cast<std::size_t>(id)]->write(&sensor_sample);
+    auto* writer = sensor_writers[static_cast<std::size_t>(id)];
+    void* loaned = nullptr;
+    if (writer->loan_sample(loaned, fdds::DataWriter::LoanInitializationKind::NO_LOAN_INITIALIZATION) !=
+        ReturnCode_t::RETCODE_OK) {
+      dds::to_wire(bundle, sensor_sample);
+      writer->write(&sensor_sample);
+      return;
+    }
+    auto* sample = static_cast<msg::SensorStep*>(loaned);
+    dds::to_wire(bundle, *sample);
+    sample->end_of_run(false);
+    writer->write(sample);
   }
 
   void publish_end(int id) {
@@ -154,6 +241,14 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
 
   std::mutex mutex;
   std::condition_variable cv;
+  std::optional<world::CoverageRun> run;
+  std::function<void(const LockstepProgress&)> on_progress;
+  std::vector<const protocol::Command*> pointers;
+  bool stepping = false;
+  bool done = false;
+  bool stop_requested = false;
+  Clock::time_point step_start, lockstep_start;
+  std::int64_t resends = 0;
   std::int64_t current_step = -1;
   std::set<int> expected;  // live agents that must answer current_step
   std::vector<std::uint8_t> answered;
@@ -174,7 +269,9 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
                                      const std::atomic<bool>& stop) {
   auto& m = *impl_;
   const auto& s = m.scenario;
-  world::CoverageRun run(s);
+  m.run.emplace(s);
+  m.on_progress = on_progress;
+  m.pointers.assign(static_cast<std::size_t>(s.agents), nullptr);
   const auto n = static_cast<std::size_t>(s.agents);
 
   // Join: every agent ready and its sensor topic matched, or the join timeout.
@@ -199,94 +296,38 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     }
   }
   timing_.join_wall_s = seconds_since(join_start);
-  {
-    std::lock_guard lock(m.mutex);
-    for (int id = 0; id < s.agents; ++id) {
-      if (!m.ready.count(id) || !m.sensors_matched(id)) run.fail_agent(id, "never joined");
-    }
-  }
-  m.log->info("lockstep starts with {} agents", run.world().live_count());
 
-  std::vector<const protocol::Command*> pointers(n, nullptr);
-  const auto start = Clock::now();
+  std::unique_lock lock(m.mutex);
+  for (int id = 0; id < s.agents; ++id) {
+    if (!m.ready.count(id) || !m.sensors_matched(id)) m.run->fail_agent(id, "never joined");
+  }
+  m.log->info("lockstep starts with {} agents", m.run->world().live_count());
+  m.lockstep_start = Clock::now();
+  m.stepping = true;
+  m.begin_step_locked();
   const auto resend = std::chrono::duration<double>(s.lockstep.resend_s);
-  while (!run.finished() && !stop) {
-    const auto& w = run.world();
-    {
-      std::lock_guard lock(m.mutex);
-      m.current_step = w.step();
-      m.expected.clear();
-      for (int id = 0; id < s.agents; ++id) {
-        if (w.uavs()[static_cast<std::size_t>(id)].alive) m.expected.insert(id);
-      }
-      std::fill(m.answered.begin(), m.answered.end(), 0);
-      m.answered_count = 0;
+  while (!m.done) {
+    m.cv.wait_for(lock, resend);
+    if (stop) m.stop_requested = true;
+    if (m.done) break;
+    if (m.stop_requested) {
+      m.stepping = false;
+      break;
     }
-    for (int id : m.expected) m.publish(id, w.bundle(static_cast<std::size_t>(id)));
-    const auto step_start = Clock::now();
-    std::unique_lock lock(m.mutex);
-    while (m.answered_count < m.expected.size() && !stop) {
-      const bool all = m.cv.wait_for(lock, resend, [&] {
-        return m.answered_count >= m.expected.size() || !m.lost.empty() || stop;
-      });
-      std::vector<int> failed;
-      for (int id : m.lost) {
-        if (m.expected.count(id) && !m.answered[static_cast<std::size_t>(id)]) failed.push_back(id);
-      }
-      m.lost.clear();
-      for (int id : failed) {
-        m.log->warn("agent {} lost (DDS liveliness) at step {}: its UAV is removed", id, w.step());
-        m.expected.erase(id);
-        run.fail_agent(id, "liveliness lost");
-      }
-      if (all) continue;
-      const bool late = seconds_since(step_start) > s.lockstep.deadline_s;
-      std::vector<int> silent;
-      for (int id : m.expected) {
-        if (!m.answered[static_cast<std::size_t>(id)]) silent.push_back(id);
-      }
-      for (int id : silent) {
-        if (late) {
-          m.log->warn("agent {} missed the {} s deadline at step {}: its UAV is removed", id,
-                      s.lockstep.deadline_s, w.step());
-          m.expected.erase(id);
-          run.fail_agent(id, "missed the deadline");
-        } else {
-          lock.unlock();
-          m.publish(id, w.bundle(static_cast<std::size_t>(id)));
-          ++timing_.resends;
-          lock.lock();
-        }
-      }
-    }
-    for (std::size_t i = 0; i < n; ++i) pointers[i] = m.answered[i] ? &m.commands[i] : nullptr;
-    lock.unlock();
-    run.advance(pointers);
-
-    if (run.world().step() % s.lockstep.progress_every_steps == 0 || run.finished()) {
-      const double wall = seconds_since(start);
-      LockstepProgress p{run.world().step(), run.world().time_s(), run.world().coverage().covered_fraction(),
-                         run.world().step() / std::max(wall, 1e-9), run.world().live_count()};
-      msg::RunProgress wire;
-      wire.step(p.step);
-      wire.time_s(p.time_s);
-      wire.covered_fraction(p.covered_fraction);
-      wire.steps_per_s(p.steps_per_s);
-      wire.live_agents(static_cast<std::int32_t>(p.live_agents));
-      wire.total_agents(s.agents);
-      wire.state(run.finished() ? msg::RUN_FINISHED : msg::RUN_RUNNING);
-      m.progress_writer->write(&wire);
-      if (on_progress) on_progress(p);
-    }
+    m.supervise_locked();
   }
-  timing_.wall_s = seconds_since(start);
-  timing_.steps_per_s = run.world().step() / std::max(timing_.wall_s, 1e-9);
+  timing_.wall_s = seconds_since(m.lockstep_start);
+  timing_.steps_per_s = m.run->world().step() / std::max(timing_.wall_s, 1e-9);
+  timing_.resends = m.resends;
+  auto record = m.run->record();
+  lock.unlock();
+
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.
   for (int repeat = 0; repeat < 3; ++repeat) {
     for (int id = 0; id < s.agents; ++id) m.publish_end(id);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  return run.record();
+  return record;
 }
 
 bool LockstepServer::publish_result(const world::RunRecord& record, const nlohmann::json& metrics,

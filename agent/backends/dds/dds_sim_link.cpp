@@ -25,9 +25,10 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       : options(o), step_fn(std::move(f)), log(std::move(l)),
         participant(o.domain, "swarmsweep-agent-" + std::to_string(o.id)) {
     auto writer_qos = dds::lockstep_writer_qos();
+    // Liveliness announcements go to every participant: a short lease costs lockstep throughput.
     writer_qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    writer_qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(2, 0);
-    writer_qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(0, 500'000'000);
+    writer_qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(o.liveliness_lease_s);
+    writer_qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(o.liveliness_lease_s / 2);
     command_writer = participant.writer(participant.topic<msg::CommandStepPubSubType>(dds::topics::kCommands), writer_qos);
     status_writer = participant.writer(participant.topic<msg::AgentStatusPubSubType>(dds::topics::kAgentStatus),
                                        dds::state_writer_qos());
@@ -51,38 +52,48 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   // Runs in Fast DDS's receive thread: answering here saves a thread hand-off per step.
   void on_data_available(fdds::DataReader*) override {
-    fdds::SampleInfo info;
-    while (sensor_reader->take_next_sample(&incoming, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      std::unique_lock lock(mutex);
-      last_heard = Clock::now();
-      heard_world = true;
-      if (incoming.end_of_run()) {
-        finished = true;
-        cv.notify_all();
-        continue;
+    // Zero-copy take: the samples are read in place in the world's shared pool, then returned.
+    fdds::LoanableSequence<msg::SensorStep> samples;
+    fdds::SampleInfoSeq infos;
+    while (sensor_reader->take(samples, infos) == ReturnCode_t::RETCODE_OK) {
+      for (fdds::LoanableCollection::size_type i = 0; i < samples.length(); ++i) {
+        if (infos[i].valid_data) handle(samples[i], infos[i]);
       }
-      if (outcome_error) continue;
-      if (incoming.step() == last_step) {
-        command_writer->write(&answer);  // the world re-sent a step: same answer
-        continue;
-      }
-      if (incoming.step() < last_step) continue;
-      try {
-        const auto command = step_fn(dds::from_wire(incoming));
-        dds::to_wire(command, answer);
-      } catch (const std::exception& e) {
-        log->error("controller failed at step {}: {}", incoming.step(), e.what());
-        error_message = e.what();
-        outcome_error = true;
-        cv.notify_all();
-        continue;
-      }
-      last_step = incoming.step();
-      ++steps;
-      command_writer->write(&answer);
+      sensor_reader->return_loan(samples, infos);
     }
   }
+
+  void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
+    std::unique_lock lock(mutex);
+    last_heard = Clock::now();
+    heard_world = true;
+    if (incoming.end_of_run()) {
+      finished = true;
+      cv.notify_all();
+      return;
+    }
+    if (outcome_error || incoming.step() < last_step) return;
+    if (incoming.step() == last_step) {
+      command_writer->write(&answer);  // the world re-sent a step: same answer
+      return;
+    }
+    auto bundle = dds::from_wire(incoming);
+    // A sample read in place may have been overwritten meanwhile; the world will re-send it.
+    if (!sensor_reader->is_sample_valid(&incoming, &info)) return;
+    try {
+      dds::to_wire(step_fn(bundle), answer);
+    } catch (const std::exception& e) {
+      log->error("controller failed at step {}: {}", incoming.step(), e.what());
+      error_message = e.what();
+      outcome_error = true;
+      cv.notify_all();
+      return;
+    }
+    last_step = incoming.step();
+    ++steps;
+    command_writer->write(&answer);
+  }
+
 
   SimLinkOptions options;
   StepFunction step_fn;
@@ -91,7 +102,6 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   fdds::DataWriter* command_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
   fdds::DataReader* sensor_reader = nullptr;
-  msg::SensorStep incoming;
   msg::CommandStep answer;
 
   std::mutex mutex;

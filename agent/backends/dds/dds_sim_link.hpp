@@ -21,6 +21,7 @@ struct SimLinkOptions {
   int max_agents = 25;
   double wait_world_s = 120;   // give up when no world appears for this long
   double world_silent_s = 30;  // give up when the world stops sending mid-run
+  double liveliness_lease_s = 4;
 };
 
 enum class LinkOutcome { Finished, NoWorld, WorldSilent, Interrupted, ControllerError };

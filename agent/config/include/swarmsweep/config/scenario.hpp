@@ -57,6 +57,7 @@ struct LockstepParams {
   int domain = 0;
   double join_timeout_s = 60;
   double deadline_s = 5.0;   // wall-clock time an agent may take to answer one step
+  double liveliness_lease_s = 4;  // an agent's DDS liveliness lease (lost = failed)
   double resend_s = 0.05;    // re-send a step to an agent that has not answered after this
   double linger_s = 10;      // keep the result available for a late monitor this long
   int progress_every_steps = 50;
