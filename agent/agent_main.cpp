@@ -5,15 +5,9 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
 
-#include <csignal>
 #include <iostream>
 
 using namespace swarmsweep;
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   return config::run_main("agent", [&] {
@@ -21,21 +15,20 @@ int main(int argc, char** argv) {
     config::ScenarioOptions options;
     options.add_to(app, true);
     int id = -1;
-    std::string backend = "sim", log_file, log_level = "info", profile;
+    std::string backend = "sim";
     double wait_world_s = 120;
     app.add_option("--id", id, "this agent's id, 0..agents-1")->required()->check(CLI::Range(0, 999));
     app.add_option("--backend", backend, "sim (lockstep world simulator over DDS)")->check(CLI::IsMember({"sim"}));
     app.add_option("--wait-world-s", wait_world_s, "give up when no world simulator appears for this long")
         ->check(CLI::PositiveNumber);
-    app.add_option("--log-file", log_file, "log to this file as well as stderr");
-    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
-    app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    config::ProcessOptions process;
+    process.add_to(app, true);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
-    auto log = config::setup_logging("agent-" + std::to_string(id), log_file, log_level);
+    auto log = config::setup_logging("agent-" + std::to_string(id), process.log_file, process.log_level);
     const auto scenario = options.load();
     if (id >= scenario.agents) {
       throw config::ConfigError("--id: " + std::to_string(id) + " is not below the number of agents (" +
@@ -44,9 +37,8 @@ int main(int argc, char** argv) {
     if (!controllers::is_available(scenario.approach)) {
       throw config::ConfigError("approach '" + scenario.approach + "' is not implemented yet");
     }
-    swarmsweep::dds::load_profiles(profile);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    swarmsweep::dds::load_profiles(process.dds_profile);
+    const auto& g_stop = config::install_stop_handler();
 
     sim::SimAgent controller(id, scenario.approach, scenario.controllers, scenario.seed, log);
     agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach, scenario.agents,

@@ -5,40 +5,32 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
 
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 
 using namespace swarmsweep;
 
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
-
 int main(int argc, char** argv) {
   return config::run_main("monitor", [&] {
     CLI::App app{"Watches a swarmsweep run over DDS, shows its progress and writes its run folder."};
     int domain = 0;
-    std::string out_dir, log_file, log_level = "info", profile;
+    std::string out_dir;
     double timeout_s = 3600, every_s = 1.0;
     app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
     app.add_option("--timeout-s", timeout_s, "give up after this long without a result (0 = never)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--every-s", every_s, "seconds between progress lines")->check(CLI::PositiveNumber);
-    app.add_option("--log-file", log_file, "log to this file as well as stderr");
-    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
-    app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    config::ProcessOptions process;
+    process.add_to(app, true);
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
-    auto log = config::setup_logging("monitor", log_file, log_level);
-    swarmsweep::dds::load_profiles(profile);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    auto log = config::setup_logging("monitor", process.log_file, process.log_level);
+    swarmsweep::dds::load_profiles(process.dds_profile);
+    const auto& g_stop = config::install_stop_handler();
 
     monitor::RunMonitor mon(domain, log);
     log->info("monitoring domain {}", domain);

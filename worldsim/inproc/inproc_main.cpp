@@ -16,17 +16,18 @@ int main(int argc, char** argv) {
     CLI::App app{"Runs one coverage run with the world and every agent's controller in one process."};
     config::ScenarioOptions options;
     options.add_to(app, false);
-    std::string out_dir, log_level = "info";
+    std::string out_dir;
+    config::ProcessOptions process;
+    process.add_to(app, false);
     bool quiet = false;
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
-    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
     app.add_flag("--quiet", quiet, "no progress lines");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
-    auto log = config::setup_logging("inproc", "", log_level);
+    auto log = config::setup_logging("inproc", process.log_file, process.log_level);
     const auto scenario = options.load();
     const auto dir = out_dir.empty() ? report::default_run_dir(scenario.approach, scenario.seed) : std::filesystem::path(out_dir);
     const auto start = std::chrono::steady_clock::now();

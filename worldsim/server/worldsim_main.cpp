@@ -6,26 +6,19 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
 
-#include <csignal>
 #include <iostream>
 
 using namespace swarmsweep;
-
-namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop = true; }
-}  // namespace
 
 int main(int argc, char** argv) {
   return config::run_main("worldsim", [&] {
     CLI::App app{"The lockstep world simulator: steps the world with every agent process over DDS."};
     config::ScenarioOptions options;
     options.add_to(app, true);
-    std::string out_dir, log_file, log_level = "info", profile;
+    std::string out_dir;
     app.add_option("--out", out_dir, "also write the run folder here (the monitor normally does)");
-    app.add_option("--log-file", log_file, "log to this file as well as stderr");
-    app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
-    app.add_option("--dds-profile", profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+    config::ProcessOptions process;
+    process.add_to(app, true);
     std::string print_key;
     app.add_option("--print", print_key, "check the scenario, print one of its values and exit")
         ->check(CLI::IsMember({"agents", "approach", "seed", "domain"}));
@@ -45,10 +38,9 @@ int main(int argc, char** argv) {
       if (print_key == "domain") std::cout << scenario.lockstep.domain << '\n';
       return 0;
     }
-    auto log = config::setup_logging("worldsim", log_file, log_level);
-    swarmsweep::dds::load_profiles(profile);
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    auto log = config::setup_logging("worldsim", process.log_file, process.log_level);
+    swarmsweep::dds::load_profiles(process.dds_profile);
+    const auto& g_stop = config::install_stop_handler();
 
     log->info("world: {} agents, approach {}, seed {}, domain {}", scenario.agents, scenario.approach,
               scenario.seed, scenario.lockstep.domain);

@@ -4,6 +4,7 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -15,6 +16,25 @@ void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--seed", seed, "run seed");
   app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 1000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
+}
+
+void ProcessOptions::add_to(CLI::App& app, bool with_dds_profile) {
+  app.add_option("--log-file", log_file, "log to this file as well as stderr");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  if (with_dds_profile) {
+    app.add_option("--dds-profile", dds_profile, "Fast DDS XML profile file (or $SWARMSWEEP_DDS_PROFILE)");
+  }
+}
+
+namespace {
+std::atomic<bool> g_stop{false};
+void on_stop_signal(int) { g_stop = true; }
+}  // namespace
+
+const std::atomic<bool>& install_stop_handler() {
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+  return g_stop;
 }
 
 Scenario ScenarioOptions::load() const {

@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <spdlog/logger.h>
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -25,6 +26,18 @@ struct ScenarioOptions {
   // Loads the file and applies the overrides; throws ConfigError.
   Scenario load() const;
 };
+
+// Logging and middleware options every process takes.
+struct ProcessOptions {
+  std::string log_file;
+  std::string log_level = "info";
+  std::string dds_profile;
+
+  void add_to(CLI::App& app, bool with_dds_profile);
+};
+
+// SIGINT and SIGTERM set the returned flag, for a clean shutdown.
+const std::atomic<bool>& install_stop_handler();
 
 // Logs to stderr (and to `log_file` when given), flushing every line so nothing is lost when the
 // process is killed.
