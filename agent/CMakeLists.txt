@@ -9,6 +9,8 @@ swarmsweep_forbid_includes(TARGET swarmsweep_hal DIRS ${CMAKE_CURRENT_SOURCE_DIR
 # Controllers: the same code on every backend, so they see the HAL and nothing else.
 add_library(swarmsweep_controllers STATIC
   controllers/src/random_billiards.cpp
+  controllers/src/density_reduction.cpp
+  controllers/src/pheromone_mobility.cpp
   controllers/src/controller_factory.cpp)
 target_include_directories(swarmsweep_controllers PUBLIC controllers/include)
 target_link_libraries(swarmsweep_controllers PUBLIC swarmsweep_hal)

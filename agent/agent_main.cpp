@@ -34,8 +34,10 @@ int main(int argc, char** argv) {
       throw config::ConfigError("--id: " + std::to_string(id) + " is not below the number of agents (" +
                                 std::to_string(scenario.agents) + ")");
     }
-    if (!controllers::is_available(scenario.approach)) {
-      throw config::ConfigError("approach '" + scenario.approach + "' is not implemented yet");
+    try {
+      controllers::require_available(scenario.approach);
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError(e.what());
     }
     swarmsweep::dds::load_profiles(process.dds_profile);
     const auto& g_stop = config::install_stop_handler();

@@ -27,7 +27,7 @@ TEST(Scenario, DefaultsAreThePapersSetup) {
   EXPECT_DOUBLE_EQ(s.world.radio_max_range_m, 10);
   EXPECT_DOUBLE_EQ(s.controllers.rb.boundary_distance_m, 0.05);
   EXPECT_DOUBLE_EQ(s.controllers.rb.medium_turn_max_deg, 70);
-  EXPECT_DOUBLE_EQ(s.paper_step_s, 0.026);
+  EXPECT_DOUBLE_EQ(s.controllers.paper_step_s, 0.026);
 }
 
 TEST(Scenario, ReadsNestedKeys) {

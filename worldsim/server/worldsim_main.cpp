@@ -28,8 +28,10 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     const auto scenario = options.load();
-    if (!controllers::is_available(scenario.approach)) {
-      throw config::ConfigError("approach '" + scenario.approach + "' is not implemented yet (available: rb)");
+    try {
+      controllers::require_available(scenario.approach);
+    } catch (const std::invalid_argument& e) {
+      throw config::ConfigError(e.what());
     }
     if (!print_key.empty()) {
       if (print_key == "agents") std::cout << scenario.agents << '\n';

@@ -43,6 +43,16 @@ void read_polygon(YamlSection& s, WorldParams& w) {
   }
 }
 
+// `auto` (nullopt), true or false.
+void read_auto_bool(YamlSection& s, const std::string& key, std::optional<bool>& value) {
+  std::string text = value ? (*value ? "true" : "false") : "auto";
+  s.get(key, text);
+  if (text == "auto") value.reset();
+  else if (text == "true") value = true;
+  else if (text == "false") value = false;
+  else s.fail(key, "expected auto, true or false, got '" + text + "'");
+}
+
 void read_world(YamlSection w, WorldParams& p) {
   auto arena = w.section("arena");
   read_positive(arena, "size_m", p.arena_size_m);
@@ -87,8 +97,17 @@ void read_world(YamlSection w, WorldParams& p) {
   read_positive(radio, "max_range_m", p.radio_max_range_m);
   radio.get("loss_probability", p.radio_loss_probability);
   require_range(radio, "loss_probability", p.radio_loss_probability, 0, 1);
-  radio.get("sender_position", p.radio_sender_position);
+  read_auto_bool(radio, "sender_position", p.radio_sender_position);
   radio.finish();
+
+  auto pheromone = w.section("pheromone");
+  read_auto_bool(pheromone, "enabled", p.pheromone_enabled);
+  read_non_negative(pheromone, "deposit_units", p.pheromone_deposit);
+  read_non_negative(pheromone, "evaporation_units_per_paper_step", p.pheromone_evaporation_per_paper_step);
+  read_positive(pheromone, "probe_distance_m", p.pheromone_probe_distance_m);
+  pheromone.get("probe_angle_deg", p.pheromone_probe_angle_deg);
+  require_range(pheromone, "probe_angle_deg", p.pheromone_probe_angle_deg, 0, 180);
+  pheromone.finish();
 
   auto start = w.section("start");
   auto area = start.section("area");
@@ -146,6 +165,32 @@ void read_rb(YamlSection r, controllers::RbParams& p) {
   r.finish();
 }
 
+void read_ldr(YamlSection r, controllers::LdrParams& p) {
+  read_positive(r, "beacon_range_m", p.beacon_range_m);
+  r.get("density_threshold", p.density_threshold);
+  require_range(r, "density_threshold", p.density_threshold, 1, 1000);
+  read_positive(r, "notify_range_m", p.notify_range_m);
+  if (p.reaction == controllers::DensityReaction::Random) {
+    read_non_negative(r, "turn_min_deg", p.turn_min_deg);
+    read_non_negative(r, "turn_max_deg", p.turn_max_deg);
+    if (p.turn_max_deg < p.turn_min_deg) r.fail("turn_max_deg", "must not be less than turn_min_deg");
+  }
+  const char* after_reaction = p.reaction == controllers::DensityReaction::Random
+                                   ? "inhibit_after_notification_paper_steps"
+                                   : "inhibit_after_rotation_paper_steps";
+  read_non_negative(r, after_reaction, p.inhibit_after_notification_paper_steps);
+  read_non_negative(r, "inhibit_after_obstacle_paper_steps", p.inhibit_after_obstacle_paper_steps);
+  read_non_negative(r, "inhibit_after_boundary_paper_steps", p.inhibit_after_boundary_paper_steps);
+  r.finish();
+}
+
+void read_pm(YamlSection r, controllers::PmParams& p) {
+  read_positive(r, "turn_deg", p.turn_deg);
+  read_non_negative(r, "inhibit_after_pheromone_paper_steps", p.inhibit_after_pheromone_paper_steps);
+  read_non_negative(r, "inhibit_after_rb_reaction_paper_steps", p.inhibit_after_rb_reaction_paper_steps);
+  r.finish();
+}
+
 Scenario from_node(const YAML::Node& root) {
   Scenario s;
   YamlSection top(root, "");
@@ -154,12 +199,15 @@ Scenario from_node(const YAML::Node& root) {
   top.get("seed", s.seed);
   auto control = top.section("control");
   read_positive(control, "rate_hz", s.control_rate_hz);
-  read_positive(control, "paper_step_s", s.paper_step_s);
+  read_positive(control, "paper_step_s", s.controllers.paper_step_s);
   control.finish();
   read_world(top.section("world"), s.world);
   read_lockstep(top.section("lockstep"), s.lockstep);
   auto ctl = top.section("controllers");
   read_rb(ctl.section("rb"), s.controllers.rb);
+  read_ldr(ctl.section("ldr_random"), s.controllers.ldr_random);
+  read_ldr(ctl.section("ldr_repulsive"), s.controllers.ldr_repulsive);
+  read_pm(ctl.section("pm"), s.controllers.pm);
   ctl.finish();
   top.finish();
   validate(s);
@@ -180,6 +228,14 @@ void validate(const Scenario& s) {
   if (s.world.substep_s > s.period_s()) {
     throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
   }
+}
+
+WorldParams resolved_world(const Scenario& s) {
+  WorldParams w = s.world;
+  if (!w.radio_sender_position) w.radio_sender_position = s.approach == "ldr-repulsive";
+  if (!w.pheromone_enabled) w.pheromone_enabled = s.approach == "pm";
+  w.pheromone_evaporation_per_s = w.pheromone_evaporation_per_paper_step / s.controllers.paper_step_s;
+  return w;
 }
 
 Scenario parse_scenario(const std::string& yaml_text) {

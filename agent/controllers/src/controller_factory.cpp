@@ -6,7 +6,7 @@
 namespace swarmsweep::controllers {
 
 const std::vector<std::string>& available_approaches() {
-  static const std::vector<std::string> names{"rb"};
+  static const std::vector<std::string> names{"rb", "ldr-random", "ldr-repulsive", "pm"};
   return names;
 }
 
@@ -20,14 +20,33 @@ bool is_available(const std::string& approach) {
   return std::find(names.begin(), names.end(), approach) != names.end();
 }
 
-std::unique_ptr<Controller> make_controller(const std::string& approach, const ControllerParams& params) {
-  if (approach == "rb") return std::make_unique<RandomBilliards>(params.rb);
+namespace {
+std::string joined(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
+
+void require_available(const std::string& approach) {
+  if (is_available(approach)) return;
   const auto& paper = paper_approaches();
   if (std::find(paper.begin(), paper.end(), approach) != paper.end()) {
-    throw std::invalid_argument("approach '" + approach + "' is not implemented yet (available: rb)");
+    throw std::invalid_argument("approach '" + approach + "' is not implemented yet (available: " +
+                                joined(available_approaches()) + ")");
   }
-  throw std::invalid_argument("unknown approach '" + approach +
-                              "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm)");
+  throw std::invalid_argument("unknown approach '" + approach + "' (known: " + joined(paper) + ")");
+}
+
+std::unique_ptr<Controller> make_controller(const std::string& approach, const ControllerParams& params) {
+  if (approach == "rb") return std::make_unique<RandomBilliards>(params.rb);
+  if (approach == "ldr-random") return std::make_unique<DensityReduction>(params.rb, params.ldr_random, params.paper_step_s);
+  if (approach == "ldr-repulsive") {
+    return std::make_unique<DensityReduction>(params.rb, params.ldr_repulsive, params.paper_step_s);
+  }
+  if (approach == "pm") return std::make_unique<PheromoneMobility>(params.rb, params.pm, params.paper_step_s);
+  require_available(approach);
+  throw std::logic_error("approach '" + approach + "' is available but has no constructor");
 }
 
 }  // namespace swarmsweep::controllers

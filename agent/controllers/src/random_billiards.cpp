@@ -21,16 +21,26 @@ void BilliardsCore::init(hal::Robot& robot, const char* needed_by) {
 }
 
 Reaction BilliardsCore::step() {
+  if (continue_turn()) return Reaction::None;
+  const Reaction r = react();
+  if (r == Reaction::None) fly_straight();
+  return r;
+}
+
+bool BilliardsCore::continue_turn() {
   robot_->flight().set_target_altitude(p_.altitude_m);
   robot_->payload().set_active(true);
-  if (turning_) {
-    const double remaining = wrap_angle(target_yaw_ - robot_->flight().state().yaw);
-    if (std::abs(remaining) > deg2rad(p_.heading_tolerance_deg)) {
-      command_turn(remaining);
-      return Reaction::None;
-    }
-    turning_ = false;
+  if (!turning_) return false;
+  const double remaining = wrap_angle(target_yaw_ - robot_->flight().state().yaw);
+  if (std::abs(remaining) > deg2rad(p_.heading_tolerance_deg)) {
+    command_turn(remaining);
+    return true;
   }
+  turning_ = false;
+  return false;
+}
+
+Reaction BilliardsCore::react() {
   if (auto heading = boundary_reaction()) {
     turn_by(*heading);
     return Reaction::Boundary;
@@ -39,7 +49,6 @@ Reaction BilliardsCore::step() {
     turn_by(*turn);
     return Reaction::Obstacle;
   }
-  fly_straight();
   return Reaction::None;
 }
 

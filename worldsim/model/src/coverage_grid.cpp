@@ -74,9 +74,12 @@ bool CoverageGrid::visit(const CellIndex& c) {
   return true;
 }
 
-void CoverageGrid::visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+void CoverageGrid::visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                              const std::function<void(const CellIndex&)>& on_visit) {
   const auto cells = supercover(from, to, origin_, cell_m_);
-  for (std::size_t i = 1; i < cells.size(); ++i) visit(cells[i]);
+  for (std::size_t i = 1; i < cells.size(); ++i) {
+    if (visit(cells[i]) && on_visit) on_visit(cells[i]);
+  }
 }
 
 int CoverageGrid::visits(const CellIndex& c) const { return in_grid(c) ? visits_[index(c)] : 0; }

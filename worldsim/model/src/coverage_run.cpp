@@ -19,7 +19,7 @@ std::vector<UavState> start_poses(const config::Scenario& s) {
 
 CoverageRun::CoverageRun(const config::Scenario& scenario)
     : s_(scenario),
-      world_(scenario.world, scenario.period_s(), start_poses(scenario), scenario.seed),
+      world_(config::resolved_world(scenario), scenario.period_s(), start_poses(scenario), scenario.seed),
       max_steps_(static_cast<std::int64_t>(std::ceil(scenario.world.max_time_s / scenario.period_s() - 1e-9))) {
   coverage_.push_back({0, 0, world_.coverage().covered_fraction()});
 }
@@ -55,7 +55,7 @@ RunRecord CoverageRun::record() const {
   r.seed = s_.seed;
   r.agents = s_.agents;
   r.period_s = s_.period_s();
-  r.paper_step_s = s_.paper_step_s;
+  r.paper_step_s = s_.controllers.paper_step_s;
   r.completed = cct_steps_.has_value();
   const auto& grid = world_.coverage();
   if (cct_steps_) {

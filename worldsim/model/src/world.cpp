@@ -2,6 +2,8 @@
 
 #include "swarmsweep/world/sensors.hpp"
 
+#include "swarmsweep/hal/geometry.hpp"
+
 #include <cmath>
 
 namespace swarmsweep::world {
@@ -27,7 +29,9 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       period_s_(period_s),
       arena_(make_arena(params)),
       grid_(arena_, params.cell_m),
-      radio_{params.radio_max_range_m, params.radio_loss_probability, params.radio_sender_position},
+      pheromone_(grid_),
+      pheromone_on_(params.pheromone_enabled.value_or(false)),
+      radio_{params.radio_max_range_m, params.radio_loss_probability, params.radio_sender_position.value_or(false)},
       noise_(hal::Random::derive(seed, kWorldStream)),
       uavs_(std::move(start)),
       actuation_(uavs_.size()),
@@ -78,6 +82,7 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
   const double dt = period_s_ / substeps;
   for (int k = 0; k < substeps; ++k) substep(dt);
+  if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
   inboxes_ = deliver(outboxes_, uavs_, radio_, noise_);
   update_stats();
@@ -95,12 +100,16 @@ void World::substep(double dt) {
     if (!arena_.contains(after)) stats_.outside_uav_s += dt;
     const bool valid = sampling_valid(i);
     if (valid && was_valid_[i]) {
-      grid_.visit_path(before, after);
-    } else if (valid) {
-      grid_.visit(grid_.cell_of(after));
+      grid_.visit_path(before, after, [this](const CellIndex& c) { count_visit(c); });
+    } else if (valid && grid_.visit(grid_.cell_of(after))) {
+      count_visit(grid_.cell_of(after));
     }
     was_valid_[i] = valid;
   }
+}
+
+void World::count_visit(const CellIndex& c) {
+  if (pheromone_on_) pheromone_.deposit(c, p_.pheromone_deposit);
 }
 
 void World::update_stats() {
@@ -133,6 +142,14 @@ void World::sense() {
     b.obstacles = detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m);
     b.neighbours = observe_neighbours(uavs_, i, p_.relpos_range_m);
     b.inbox = inboxes_[i];
+    if (pheromone_on_) {
+      const auto probe = [&](double angle_deg) {
+        const double a = u.yaw + hal::deg2rad(angle_deg);
+        return pheromone_.level_at(u.position.head<2>() +
+                                   p_.pheromone_probe_distance_m * Eigen::Vector2d(std::cos(a), std::sin(a)));
+      };
+      b.pheromone = {true, probe(0), probe(p_.pheromone_probe_angle_deg), probe(-p_.pheromone_probe_angle_deg)};
+    }
     if (p_.camera_noise_m > 0) {
       for (auto& e : b.edges) e.distance += noise_.normal(0, p_.camera_noise_m);
     }

@@ -5,6 +5,7 @@
 #include "swarmsweep/controllers/controller_factory.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -49,7 +50,13 @@ struct WorldParams {
   double relpos_noise_m = 0;
   double radio_max_range_m = 10;
   double radio_loss_probability = 0;
-  bool radio_sender_position = false;
+  std::optional<bool> radio_sender_position;  // nullopt = auto: on for LDR-Repulsive
+  std::optional<bool> pheromone_enabled;      // nullopt = auto: on for PM
+  double pheromone_deposit = 5000;            // units per cell visit
+  double pheromone_evaporation_per_paper_step = 1;
+  double pheromone_evaporation_per_s = 0;  // derived by resolved_world from the line above
+  double pheromone_probe_distance_m = 1.0;  // cells read ahead, left and right
+  double pheromone_probe_angle_deg = 45;
   StartArea start;
 };
 
@@ -68,13 +75,15 @@ struct Scenario {
   int agents = 25;
   std::uint64_t seed = 1;
   double control_rate_hz = 10;
-  double paper_step_s = 0.026;  // length of one of the paper's ARGoS steps (SPEC section 7)
   WorldParams world;
   LockstepParams lockstep;
   controllers::ControllerParams controllers;
 
   double period_s() const { return 1.0 / control_rate_hz; }
 };
+
+// The world parameters with every `auto` resolved for the scenario's approach.
+WorldParams resolved_world(const Scenario& s);
 
 // Loads a scenario file; an empty path gives the defaults. Throws ConfigError (one line, naming
 // the key) for unreadable files, unknown keys, wrong types and out-of-range values.

@@ -34,7 +34,13 @@ class BilliardsCore {
 
   // Finishes a turn in progress; otherwise reacts to a boundary, then to an obstacle; otherwise
   // flies straight at the sampling speed. Returns the reaction started in this step.
+  // The methods built on RB call its three parts themselves, with their own rules in between.
   Reaction step();
+  // Keeps turning towards the target heading; false once it is reached (or if not turning).
+  bool continue_turn();
+  // Starts a boundary or obstacle reaction if one is due.
+  Reaction react();
+  void fly_straight();
   // Starts a turn on the spot by `rad` relative to the current heading (ccw positive).
   void turn_by(double rad);
   bool turning() const { return turning_; }
@@ -47,7 +53,6 @@ class BilliardsCore {
 
  private:
   void command_turn(double remaining);
-  void fly_straight();
 
   RbParams p_;
   hal::Robot* robot_ = nullptr;

@@ -28,8 +28,10 @@ class CoverageGrid {
   bool in_arena(const CellIndex& c) const;
   // Counts a visit to c if it is an arena cell; returns whether it counted.
   bool visit(const CellIndex& c);
-  // Counts every cell entered on the way from `from` to `to` (not the cell of `from`).
-  void visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to);
+  // Counts every cell entered on the way from `from` to `to` (not the cell of `from`), calling
+  // on_visit for each counted cell.
+  void visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
+                  const std::function<void(const CellIndex&)>& on_visit = {});
 
   int visits(const CellIndex& c) const;
   int nx() const { return nx_; }

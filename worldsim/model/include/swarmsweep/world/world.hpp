@@ -7,6 +7,7 @@
 #include "swarmsweep/protocol/step_data.hpp"
 #include "swarmsweep/world/arena.hpp"
 #include "swarmsweep/world/coverage_grid.hpp"
+#include "swarmsweep/world/pheromone_field.hpp"
 #include "swarmsweep/world/radio_medium.hpp"
 #include "swarmsweep/world/uav_model.hpp"
 
@@ -25,6 +26,7 @@ struct FlightStats {
 
 class World {
  public:
+  // `params` as resolved by config::resolved_world (no `auto` left).
   World(const config::WorldParams& params, double period_s, std::vector<UavState> start, std::uint64_t seed);
 
   std::size_t size() const { return uavs_.size(); }
@@ -43,6 +45,7 @@ class World {
   const std::vector<UavState>& uavs() const { return uavs_; }
   const Arena& arena() const { return arena_; }
   const CoverageGrid& coverage() const { return grid_; }
+  const PheromoneField& pheromone() const { return pheromone_; }
   const FlightStats& stats() const { return stats_; }
   std::size_t live_count() const;
 
@@ -52,6 +55,7 @@ class World {
     bool sampling = false;
   };
   void substep(double dt);
+  void count_visit(const CellIndex& c);
   void sense();
   void update_stats();
   bool sampling_valid(std::size_t i) const;
@@ -60,6 +64,8 @@ class World {
   double period_s_;
   Arena arena_;
   CoverageGrid grid_;
+  PheromoneField pheromone_;
+  bool pheromone_on_;
   RadioSettings radio_;
   hal::Random noise_;
   std::vector<UavState> uavs_;
