@@ -38,7 +38,14 @@ world:
   radio:
     max_range_m: 10
     loss_probability: 0
-    sender_position: false  # does a received message carry the sender's relative position?
+    sender_position: auto   # does a received message carry the sender's relative position?
+                            # auto = only for ldr-repulsive (the paper grants it to that method)
+  pheromone:            # virtual pheromone (PM; simulation only)
+    enabled: auto       # auto = only for pm
+    deposit_units: 5000 # added to a cell on every counted visit
+    evaporation_units_per_paper_step: 1   # linear; per second: this / control.paper_step_s
+    probe_distance_m: 1.0   # the sensor reads the cells this far ahead, left and right
+    probe_angle_deg: 45     # left = +45 deg, right = -45 deg from the heading
   start:                # decentralised start: uniform in this area, at least min_spacing_m apart
     area: {x_min: -10, x_max: 10, y_min: -20, y_max: -17}
     altitude_m: 1.5
@@ -71,3 +78,25 @@ controllers:
     medium_cone_deg: 60
     medium_turn_min_deg: 5
     medium_turn_max_deg: 70
+  # The LDR and PM windows are in the paper's steps (converted with control.paper_step_s and
+  # rounded up to control steps); each starts when the reaction's rotation is over.
+  ldr_random:           # RB + local density reduction with random reactions
+    beacon_range_m: 10  # every UAV broadcasts its id this far, every step
+    density_threshold: 5   # distinct ids heard in one step = high density: notify neighbours
+    notify_range_m: 10
+    turn_min_deg: 70    # a notified UAV turns clockwise by a random angle in this range
+    turn_max_deg: 90
+    inhibit_after_notification_paper_steps: 50
+    inhibit_after_obstacle_paper_steps: 350
+    inhibit_after_boundary_paper_steps: 350
+  ldr_repulsive:        # RB + local density reduction with repulsive reactions
+    beacon_range_m: 5
+    density_threshold: 3
+    notify_range_m: 5
+    inhibit_after_rotation_paper_steps: 350   # after turning away from the neighbours' mean
+    inhibit_after_obstacle_paper_steps: 350
+    inhibit_after_boundary_paper_steps: 0     # the paper names rotations and obstacles only
+  pm:                   # RB + pheromone-based mobility
+    turn_deg: 45
+    inhibit_after_pheromone_paper_steps: 25
+    inhibit_after_rb_reaction_paper_steps: 50  # after a boundary or obstacle reaction

@@ -83,6 +83,48 @@ TEST(Scenario, ShippedPaperConfigLoadsAndEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(file.world.start.y_max, defaults.world.start.y_max);
   EXPECT_DOUBLE_EQ(file.controllers.rb.short_turn_min_deg, defaults.controllers.rb.short_turn_min_deg);
   EXPECT_DOUBLE_EQ(file.lockstep.deadline_s, defaults.lockstep.deadline_s);
+  EXPECT_EQ(file.world.radio_sender_position.has_value(), defaults.world.radio_sender_position.has_value());
+  EXPECT_DOUBLE_EQ(file.world.pheromone_deposit, defaults.world.pheromone_deposit);
+  EXPECT_EQ(file.controllers.ldr_random.density_threshold, defaults.controllers.ldr_random.density_threshold);
+  EXPECT_DOUBLE_EQ(file.controllers.ldr_repulsive.inhibit_after_boundary_paper_steps,
+                   defaults.controllers.ldr_repulsive.inhibit_after_boundary_paper_steps);
+  EXPECT_DOUBLE_EQ(file.controllers.pm.inhibit_after_pheromone_paper_steps,
+                   defaults.controllers.pm.inhibit_after_pheromone_paper_steps);
+}
+
+TEST(Scenario, SenderPositionsAreAutomaticForLdrRepulsiveOnly) {
+  Scenario s = parse_scenario("approach: ldr-repulsive\n");
+  EXPECT_TRUE(resolved_world(s).radio_sender_position.value());
+  s.approach = "rb";
+  EXPECT_FALSE(resolved_world(s).radio_sender_position.value());
+  EXPECT_TRUE(resolved_world(parse_scenario("world:\n  radio:\n    sender_position: true\n")).radio_sender_position.value());
+}
+
+TEST(Scenario, PheromonesAreAutomaticForPmOnlyAndEvaporatePerPaperStep) {
+  const WorldParams pm = resolved_world(parse_scenario("approach: pm\n"));
+  EXPECT_TRUE(pm.pheromone_enabled.value());
+  EXPECT_DOUBLE_EQ(pm.pheromone_evaporation_per_s, 1 / 0.026);
+  EXPECT_FALSE(resolved_world(parse_scenario("approach: ldr-random\n")).pheromone_enabled.value());
+}
+
+TEST(Scenario, AutoFlagRefusesOtherWords) {
+  EXPECT_EQ(error_of("world:\n  pheromone:\n    enabled: maybe\n"),
+            "config: world.pheromone.enabled: expected auto, true or false, got 'maybe'");
+}
+
+TEST(Scenario, EachMethodHasItsOwnSection) {
+  const Scenario s = parse_scenario(
+      "controllers:\n  ldr_random:\n    density_threshold: 6\n  ldr_repulsive:\n    inhibit_after_rotation_paper_steps: 100\n"
+      "  pm:\n    turn_deg: 30\n");
+  EXPECT_EQ(s.controllers.ldr_random.density_threshold, 6);
+  EXPECT_EQ(s.controllers.ldr_repulsive.density_threshold, 3);
+  EXPECT_DOUBLE_EQ(s.controllers.ldr_repulsive.inhibit_after_notification_paper_steps, 100);
+  EXPECT_DOUBLE_EQ(s.controllers.pm.turn_deg, 30);
+}
+
+TEST(Scenario, RepulsiveSectionHasNoRandomTurnKeys) {
+  EXPECT_EQ(error_of("controllers:\n  ldr_repulsive:\n    turn_min_deg: 10\n"),
+            "config: unknown key 'controllers.ldr_repulsive.turn_min_deg'");
 }
 
 }  // namespace

@@ -4,7 +4,7 @@ BUILD_DIR="$(cd "$1" && pwd)"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 source "${here}/../../deploy/lib/launch.sh"
 PYTHON=/usr/bin/python3
-test_name="$(basename "$0" .sh)"
+test_name="${TEST_NAME:-$(basename "$0" .sh)}"
 OUT="${BUILD_DIR}/test-output/${test_name}"
 rm -rf "${OUT}"
 mkdir -p "${OUT}"

@@ -1,16 +1,20 @@
 #!/usr/bin/env bash
-# 25 agent processes run RB to full coverage in lockstep with the world over DDS, and the
+# dds_matches_inprocess.sh BUILD_DIR APPROACH SEED DOMAIN
+# 25 agent processes run APPROACH to full coverage in lockstep with the world over DDS, and the
 # in-process runner with the same seed gives the same per-cell visits, coverage curve and metrics.
+TEST_NAME="dds_matches_inprocess.$2"
 source "$(dirname "$0")/common.sh"
-DOMAIN=151
+approach="$2" seed="$3"
+DOMAIN="$4"
 RUN_DIR="${OUT}/dds"
-scenario=(--seed 11 --approach rb)
+scenario=(--seed "${seed}" --approach "${approach}")
 
 start_world "${scenario[@]}"
 start_agents 25 "${scenario[@]}"
 run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
 wait "${WORLD_PID}" || fail "worldsim exited non-zero"
 
+[ "$(json_field "${RUN_DIR}/metrics.json" 'm["approach"]')" = "${approach}" ] || fail "wrong approach"
 [ "$(json_field "${RUN_DIR}/metrics.json" 'm["completed"]')" = "True" ] || fail "run did not complete"
 [ "$(json_field "${RUN_DIR}/metrics.json" 'len(m["failed_agents"])')" = "0" ] || fail "agents failed"
 [ "$(json_field "${RUN_DIR}/metrics.json" 'm["agents"]')" = "25" ] || fail "wrong agent count"
