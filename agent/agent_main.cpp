@@ -39,6 +39,13 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw config::ConfigError(e.what());
     }
+    const auto world = config::resolved_world(scenario);
+    try {
+      sim::check_devices(scenario.approach, scenario.controllers,
+                         {world.radio_sender_position.value_or(false), world.pheromone_enabled.value_or(false)});
+    } catch (const hal::MissingDevice& e) {
+      throw config::ConfigError(std::string(e.what()) + " (see the scenario's world section)");
+    }
     swarmsweep::dds::load_profiles(process.dds_profile);
     const auto& g_stop = config::install_stop_handler();
 

@@ -61,6 +61,8 @@ lockstep:
   resend_s: 0.05        # re-send a step to an agent that has not answered after this
   linger_s: 10          # keep the result available for a late monitor this long
   progress_every_steps: 50
+  free_running: false   # true: the world steps on the wall clock (demos, hardware in the loop);
+                        # late agents keep their last setpoint, so runs are not reproducible
 
 controllers:
   rb:

@@ -11,6 +11,9 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
                                const std::function<void(const Progress&)>& on_progress, int progress_every,
                                std::shared_ptr<spdlog::logger> agent_logger) {
   if (!agent_logger) agent_logger = std::make_shared<spdlog::logger>("agents", std::make_shared<spdlog::sinks::null_sink_mt>());
+  const auto params = config::resolved_world(scenario);
+  sim::check_devices(scenario.approach, scenario.controllers,
+                     {params.radio_sender_position.value_or(false), params.pheromone_enabled.value_or(false)});
   world::CoverageRun run(scenario);
   // Controllers keep references to their robots, so agents stay where they are built.
   std::vector<std::unique_ptr<sim::SimAgent>> agents;

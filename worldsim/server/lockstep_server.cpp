@@ -72,9 +72,10 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       if (!stepping || wire.step() != current_step || answered[i] || !expected.count(id)) continue;
       commands[i] = dds::from_wire(wire);
       answered[i] = 1;
+      last_answer[i] = Clock::now();
       ++answered_count;
     }
-    if (stepping && answered_count >= expected.size()) complete_step_locked();
+    if (stepping && !scenario.lockstep.free_running && answered_count >= expected.size()) complete_step_locked();
   }
 
   // Publishes the world's current step to every live agent, or ends the run.
@@ -123,8 +124,23 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (on_progress) on_progress(p);
   }
 
-  // Called by the supervising thread: liveliness losses, re-sends and deadlines.
-  void supervise_locked() {
+  // Free-running mode (demos, HIL): the world steps on the wall clock; an agent that has not
+  // answered in time keeps its previous setpoint; one silent for deadline_s is declared failed.
+  void supervise_free_running_locked() {
+    fail_lost_locked();
+    if (seconds_since(step_start) < run->world().period_s()) return;
+    for (int id : std::set<int>(expected)) {
+      if (seconds_since(last_answer[static_cast<std::size_t>(id)]) > scenario.lockstep.deadline_s) {
+        log->warn("agent {} silent for {} s at step {}: its UAV is removed", id, scenario.lockstep.deadline_s,
+                  current_step);
+        expected.erase(id);
+        run->fail_agent(id, "missed the deadline");
+      }
+    }
+    complete_step_locked();
+  }
+
+  void fail_lost_locked() {
     std::vector<int> failed;
     for (int id : lost) {
       if (expected.count(id) && !answered[static_cast<std::size_t>(id)]) failed.push_back(id);
@@ -135,6 +151,15 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       expected.erase(id);
       run->fail_agent(id, "liveliness lost");
     }
+  }
+
+  // Called by the supervising thread: liveliness losses, re-sends and deadlines.
+  void supervise_locked() {
+    if (scenario.lockstep.free_running) {
+      supervise_free_running_locked();
+      return;
+    }
+    fail_lost_locked();
     const bool late = seconds_since(step_start) > scenario.lockstep.deadline_s;
     std::vector<int> silent;
     for (int id : expected) {
@@ -252,6 +277,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::int64_t current_step = -1;
   std::set<int> expected;  // live agents that must answer current_step
   std::vector<std::uint8_t> answered;
+  std::vector<Clock::time_point> last_answer;
   std::size_t answered_count = 0;
   std::vector<protocol::Command> commands;
   std::set<int> ready;
@@ -303,9 +329,11 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   }
   m.log->info("lockstep starts with {} agents", m.run->world().live_count());
   m.lockstep_start = Clock::now();
+  m.last_answer.assign(n, m.lockstep_start);
   m.stepping = true;
   m.begin_step_locked();
-  const auto resend = std::chrono::duration<double>(s.lockstep.resend_s);
+  const auto resend = std::chrono::duration<double>(
+      s.lockstep.free_running ? std::min(s.lockstep.resend_s, s.period_s() / 10) : s.lockstep.resend_s);
   while (!m.done) {
     m.cv.wait_for(lock, resend);
     if (stop) m.stop_requested = true;

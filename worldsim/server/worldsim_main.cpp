@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
     app.add_option("--out", out_dir, "also write the run folder here (the monitor normally does)");
     config::ProcessOptions process;
     process.add_to(app, true);
+    bool free_run = false;
+    app.add_flag("--free-run", free_run, "step on the wall clock at the control rate (not reproducible)");
     std::string print_key;
     app.add_option("--print", print_key, "check the scenario, print one of its values and exit")
         ->check(CLI::IsMember({"agents", "approach", "seed", "domain"}));
@@ -27,7 +29,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
       return app.exit(e);
     }
-    const auto scenario = options.load();
+    auto scenario = options.load();
+    if (free_run) scenario.lockstep.free_running = true;
     try {
       controllers::require_available(scenario.approach);
     } catch (const std::invalid_argument& e) {

@@ -139,6 +139,7 @@ void read_lockstep(YamlSection l, LockstepParams& p) {
   read_non_negative(l, "linger_s", p.linger_s);
   l.get("progress_every_steps", p.progress_every_steps);
   require_range(l, "progress_every_steps", p.progress_every_steps, 1, 1e9);
+  l.get("free_running", p.free_running);
   l.finish();
 }
 

@@ -1,6 +1,19 @@
 #include "swarmsweep/sim/sim_agent.hpp"
 
+#include <spdlog/sinks/null_sink.h>
+
 namespace swarmsweep::sim {
+
+void check_devices(const std::string& approach, const controllers::ControllerParams& params,
+                   const SimCapabilities& capabilities) {
+  SimRobot robot(0, 0, std::make_shared<spdlog::logger>("check", std::make_shared<spdlog::sinks::null_sink_mt>()));
+  protocol::SensorBundle bundle;
+  bundle.period_s = 0.1;
+  bundle.sender_positions = capabilities.sender_positions;
+  bundle.pheromone.available = capabilities.pheromones;
+  robot.load(bundle);
+  controllers::make_controller(approach, params)->init(robot);
+}
 
 SimAgent::SimAgent(int id, const std::string& approach, const controllers::ControllerParams& params,
                    std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger)

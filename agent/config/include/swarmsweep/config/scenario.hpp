@@ -68,6 +68,7 @@ struct LockstepParams {
   double resend_s = 0.05;    // re-send a step to an agent that has not answered after this
   double linger_s = 10;      // keep the result available for a late monitor this long
   int progress_every_steps = 50;
+  bool free_running = false;  // step on the wall clock instead of waiting for every agent
 };
 
 struct Scenario {

@@ -10,6 +10,17 @@
 
 namespace swarmsweep::sim {
 
+// What the simulator grants this scenario's controllers, beyond the devices every UAV has.
+struct SimCapabilities {
+  bool sender_positions = false;
+  bool pheromones = false;
+};
+
+// Initialises a throwaway controller against a sim robot with these capabilities, so that a
+// missing device is reported at start-up (throws hal::MissingDevice) rather than at the first step.
+void check_devices(const std::string& approach, const controllers::ControllerParams& params,
+                   const SimCapabilities& capabilities);
+
 class SimAgent {
  public:
   // Throws std::invalid_argument for an unknown approach, hal::MissingDevice for a missing device.
