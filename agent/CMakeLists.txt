@@ -11,6 +11,10 @@ add_library(swarmsweep_controllers STATIC
   controllers/src/random_billiards.cpp
   controllers/src/density_reduction.cpp
   controllers/src/pheromone_mobility.cpp
+  controllers/src/formation.cpp
+  controllers/src/sons_message.cpp
+  controllers/src/sons_node.cpp
+  controllers/src/sons_sweep.cpp
   controllers/src/controller_factory.cpp)
 target_include_directories(swarmsweep_controllers PUBLIC controllers/include)
 target_link_libraries(swarmsweep_controllers PUBLIC swarmsweep_hal)

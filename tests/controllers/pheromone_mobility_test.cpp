@@ -186,6 +186,7 @@ TEST(Pm, RightTurnsMinusFortyFiveLeftPlusFortyFiveForwardGoesOn) {
         ASSERT_FALSE(turned) << "seed " << seed;
         ASSERT_DOUBLE_EQ(total_deg, 0.0) << "seed " << seed;
         ASSERT_DOUBLE_EQ(robot.velocity_cmd.x(), 1.0) << "seed " << seed;
+        ASSERT_FALSE(d.tick()) << "seed " << seed;  // and no turn left pending
         break;
     }
   }

@@ -126,6 +126,20 @@ void read_world(YamlSection w, WorldParams& p) {
     start.fail("heading_max_deg", "must not be less than heading_min_deg");
   }
   start.finish();
+
+  auto sons = w.section("sons_start");
+  std::string kind = p.sons_start.formed ? "formed" : "scattered";
+  sons.get("kind", kind);
+  if (kind != "formed" && kind != "scattered") sons.fail("kind", "expected formed or scattered, got '" + kind + "'");
+  p.sons_start.formed = kind == "formed";
+  sons.get("bs_brain_x", p.sons_start.bs_brain_x);
+  sons.get("bs_brain_y", p.sons_start.bs_brain_y);
+  sons.get("bs_heading_deg", p.sons_start.bs_heading_deg);
+  sons.get("rw_brain_x", p.sons_start.rw_brain_x);
+  sons.get("rw_brain_y", p.sons_start.rw_brain_y);
+  sons.get("rw_heading_min_deg", p.sons_start.rw_heading_min_deg);
+  sons.get("rw_heading_max_deg", p.sons_start.rw_heading_max_deg);
+  sons.finish();
   w.finish();
 }
 
@@ -192,6 +206,32 @@ void read_pm(YamlSection r, controllers::PmParams& p) {
   r.finish();
 }
 
+void read_sons(YamlSection r, controllers::SonsParams& p) {
+  r.get("brain_id", p.brain_id);
+  require_range(r, "brain_id", p.brain_id, -1, 999);
+  r.get("supervisors", p.formation.supervisors);
+  if (p.formation.supervisors < 1 || p.formation.supervisors % 2 == 0) r.fail("supervisors", "must be odd and positive");
+  r.get("sampling_per_supervisor", p.formation.sampling_per_supervisor);
+  require_range(r, "sampling_per_supervisor", p.formation.sampling_per_supervisor, 0, 20);
+  read_positive(r, "spacing_m", p.formation.spacing_m);
+  read_positive(r, "supervisor_altitude_m", p.formation.supervisor_altitude_m);
+  read_positive(r, "sampling_altitude_m", p.formation.sampling_altitude_m);
+  read_positive(r, "speed_m_s", p.speed_m_s);
+  read_non_negative(r, "sampling_speed_margin", p.sampling_speed_margin);
+  read_positive(r, "max_speed_m_s", p.max_speed_m_s);
+  read_positive(r, "position_gain", p.position_gain);
+  read_positive(r, "yaw_gain", p.yaw_gain);
+  read_positive(r, "max_yaw_rate_deg_s", p.max_yaw_rate_deg_s);
+  r.get("parent_timeout_steps", p.parent_timeout_steps);
+  require_range(r, "parent_timeout_steps", p.parent_timeout_steps, 1, 1e6);
+  r.get("child_timeout_steps", p.child_timeout_steps);
+  require_range(r, "child_timeout_steps", p.child_timeout_steps, 1, 1e6);
+  read_non_negative(r, "start_timeout_s", p.start_timeout_s);
+  const int nodes = p.formation.supervisors * (1 + p.formation.sampling_per_supervisor);
+  if (nodes > 127) r.fail("supervisors", "the formation may have at most 127 nodes");
+  r.finish();
+}
+
 Scenario from_node(const YAML::Node& root) {
   Scenario s;
   YamlSection top(root, "");
@@ -209,6 +249,18 @@ Scenario from_node(const YAML::Node& root) {
   read_ldr(ctl.section("ldr_random"), s.controllers.ldr_random);
   read_ldr(ctl.section("ldr_repulsive"), s.controllers.ldr_repulsive);
   read_pm(ctl.section("pm"), s.controllers.pm);
+  read_sons(ctl.section("sons"), s.controllers.sons);
+  auto bs = ctl.section("sons_bs");
+  bs.get("exit_margin_m", s.controllers.sons_bs.exit_margin_m);
+  require_non_negative(bs, "exit_margin_m", s.controllers.sons_bs.exit_margin_m);
+  bs.get("shift_left", s.controllers.sons_bs.shift_left);
+  bs.finish();
+  auto rw = ctl.section("sons_rw");
+  read_non_negative(rw, "overshoot_m", s.controllers.sons_rw.overshoot_m);
+  rw.get("reverse_exclusion_deg", s.controllers.sons_rw.reverse_exclusion_deg);
+  require_range(rw, "reverse_exclusion_deg", s.controllers.sons_rw.reverse_exclusion_deg, 0, 89);
+  read_positive(rw, "preparation_speed_m_s", s.controllers.sons_rw.preparation_speed_m_s);
+  rw.finish();
   ctl.finish();
   top.finish();
   validate(s);

@@ -6,7 +6,7 @@
 namespace swarmsweep::controllers {
 
 const std::vector<std::string>& available_approaches() {
-  static const std::vector<std::string> names{"rb", "ldr-random", "ldr-repulsive", "pm"};
+  static const std::vector<std::string> names{"sons-bs", "sons-rw", "rb", "ldr-random", "ldr-repulsive", "pm"};
   return names;
 }
 
@@ -45,6 +45,16 @@ std::unique_ptr<Controller> make_controller(const std::string& approach, const C
     return std::make_unique<DensityReduction>(params.rb, params.ldr_repulsive, params.paper_step_s);
   }
   if (approach == "pm") return std::make_unique<PheromoneMobility>(params.rb, params.pm, params.paper_step_s);
+  if (approach == "sons-bs" || approach == "sons-rw") {
+    const auto formation = Formation::caterpillar(params.sons.formation);
+    std::unique_ptr<SweepBehaviour> brain;
+    if (approach == "sons-bs") {
+      brain = std::make_unique<BoustrophedonSweep>(params.sons_bs, params.sons.speed_m_s, formation.sampling_width());
+    } else {
+      brain = std::make_unique<RandomWalkSweep>(params.sons_rw, params.sons.speed_m_s, formation.max_radius());
+    }
+    return std::make_unique<SonsController>(params.sons, std::move(brain));
+  }
   require_available(approach);
   throw std::logic_error("approach '" + approach + "' is available but has no constructor");
 }

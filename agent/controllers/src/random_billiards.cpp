@@ -70,16 +70,15 @@ std::optional<double> BilliardsCore::boundary_reaction() {
   }
   if (!heading_out) return std::nullopt;
 
-  const auto inward = [&](double a) {
-    const Eigen::Vector2d u = hal::heading_vector(a);
-    return std::all_of(near.begin(), near.end(), [&](const auto& n) { return u.dot(n) > 0; });
-  };
-  const double exclusion = deg2rad(p_.reverse_exclusion_deg);
+  return sample_inward_heading(near, deg2rad(p_.reverse_exclusion_deg), robot_->random());
+}
+
+double sample_inward_heading(const std::vector<Eigen::Vector2d>& near, double exclusion, hal::Random& rng) {
   const auto allowed = [&](double a) {
-    return inward(a) && std::abs(wrap_angle(a - M_PI)) >= exclusion;
+    const Eigen::Vector2d u = hal::heading_vector(a);
+    return std::all_of(near.begin(), near.end(), [&](const auto& n) { return u.dot(n) > 0; }) &&
+           std::abs(wrap_angle(a - M_PI)) >= exclusion;
   };
-  auto& rng = robot_->random();
-  // Every near edge constrains the choice; sample the half-plane of the first, reject the rest.
   const double base = std::atan2(near.front().y(), near.front().x());
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const double a = wrap_angle(base + rng.uniform(-M_PI / 2, M_PI / 2));

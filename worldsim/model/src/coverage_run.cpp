@@ -1,5 +1,7 @@
 #include "swarmsweep/world/coverage_run.hpp"
 
+#include "swarmsweep/controllers/formation.hpp"
+#include "swarmsweep/hal/geometry.hpp"
 #include "swarmsweep/world/metrics.hpp"
 #include "swarmsweep/world/start_placement.hpp"
 
@@ -14,14 +16,19 @@ constexpr std::uint64_t kPlacementStream = 0xFFFF'FFFF'0000'0002ULL;
 
 std::vector<UavState> start_poses(const config::Scenario& s) {
   auto rng = hal::Random::derive(s.seed, kPlacementStream);
-  return decentralised_start(s.world.start, s.agents, rng);
+  const bool sons = s.approach == "sons-bs" || s.approach == "sons-rw";
+  if (!sons || !s.world.sons_start.formed) return decentralised_start(s.world.start, s.agents, rng);
+  const auto& st = s.world.sons_start;
+  const bool bs = s.approach == "sons-bs";
+  const double yaw = hal::deg2rad(bs ? st.bs_heading_deg : rng.uniform(st.rw_heading_min_deg, st.rw_heading_max_deg));
+  const Eigen::Vector2d brain = bs ? Eigen::Vector2d(st.bs_brain_x, st.bs_brain_y) : Eigen::Vector2d(st.rw_brain_x, st.rw_brain_y);
+  return formed_start(controllers::Formation::caterpillar(s.controllers.sons.formation), brain, yaw, s.agents);
 }
 
 CoverageRun::CoverageRun(const config::Scenario& scenario)
     : s_(scenario),
       world_(config::resolved_world(scenario), scenario.period_s(), start_poses(scenario), scenario.seed),
       max_steps_(static_cast<std::int64_t>(std::ceil(scenario.world.max_time_s / scenario.period_s() - 1e-9))) {
-  coverage_.push_back({0, 0, world_.coverage().covered_fraction()});
 }
 
 bool CoverageRun::finished() const {
@@ -29,11 +36,22 @@ bool CoverageRun::finished() const {
 }
 
 void CoverageRun::advance(const std::vector<const protocol::Command*>& commands) {
+  // The run's clock starts with the first sampling: set-up steps (e.g. SoNS forming its
+  // hierarchy) are not recorded, as in the paper.
+  if (!record_start_) {
+    const bool sampling = std::any_of(commands.begin(), commands.end(), [](const auto* c) { return c && c->sampling; });
+    if (sampling) {
+      record_start_ = world_.step();
+      coverage_.push_back({0, 0, world_.coverage().covered_fraction()});
+    }
+  }
   world_.advance(commands);
   const auto& grid = world_.coverage();
-  coverage_.push_back({world_.time_s(), world_.step(), grid.covered_fraction()});
+  if (!record_start_) return;
+  const std::int64_t recorded = world_.step() - *record_start_;
+  coverage_.push_back({static_cast<double>(recorded) * s_.period_s(), recorded, grid.covered_fraction()});
   if (!cct_steps_ && grid.complete()) {
-    cct_steps_ = world_.step();
+    cct_steps_ = recorded;
     tcu_ = total_uniformity(grid);
     lcu_ = local_uniformity(grid, world_.arena(), s_.world.region_m);
   }
@@ -68,8 +86,9 @@ RunRecord CoverageRun::record() const {
     r.lcu = local_uniformity(grid, world_.arena(), s_.world.region_m);
   }
   r.covered_fraction = grid.covered_fraction();
-  r.steps = world_.step();
-  r.time_s = world_.time_s();
+  r.setup_steps = record_start_.value_or(world_.step());
+  r.steps = world_.step() - r.setup_steps;
+  r.time_s = static_cast<double>(r.steps) * s_.period_s();
   r.stats = world_.stats();
   r.failed = failed_;
   r.coverage = coverage_;

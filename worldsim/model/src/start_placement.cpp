@@ -46,4 +46,21 @@ std::vector<UavState> decentralised_start(const config::StartArea& area, int n, 
                            std::to_string(area.min_spacing_m) + " m apart in the start area");
 }
 
+std::vector<UavState> formed_start(const controllers::Formation& formation, const Eigen::Vector2d& brain, double yaw,
+                                   int n) {
+  if (n > formation.size()) {
+    throw std::runtime_error("a formed SoNS start has " + std::to_string(formation.size()) + " places, not " +
+                             std::to_string(n));
+  }
+  std::vector<UavState> uavs;
+  for (int i = 0; i < n; ++i) {
+    UavState s;
+    const Eigen::Vector2d p = brain + hal::rotate(formation.offset_from(0, i), yaw);
+    s.position = {p.x(), p.y(), formation.node(i).altitude};
+    s.yaw = hal::wrap_angle(yaw);
+    uavs.push_back(s);
+  }
+  return uavs;
+}
+
 }  // namespace swarmsweep::world

@@ -26,6 +26,7 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
   j["lcu"] = r.lcu;
   j["covered_fraction"] = r.covered_fraction;
   j["steps"] = r.steps;
+  j["setup_steps"] = r.setup_steps;
   j["time_s"] = r.time_s;
   j["control_period_s"] = r.period_s;
   j["paper_step_s"] = r.paper_step_s;

@@ -33,6 +33,14 @@ struct StartArea {
   double heading_min_deg = 0, heading_max_deg = 180;  // world frame, 0 = +x, ccw
 };
 
+// Where the SoNS methods start (SPEC section 6): `formed` = spawned in formation at the brain's
+// pose below (the paper's start); `scattered` = the decentralised start area, to self-organise.
+struct SonsStart {
+  bool formed = true;
+  double bs_brain_x = 10, bs_brain_y = -19.5, bs_heading_deg = 90;
+  double rw_brain_x = 20, rw_brain_y = -20, rw_heading_min_deg = 90, rw_heading_max_deg = 180;
+};
+
 struct WorldParams {
   double arena_size_m = 40;
   std::vector<std::pair<double, double>> arena_polygon;  // convex, ccw; empty = square of arena_size_m
@@ -58,6 +66,7 @@ struct WorldParams {
   double pheromone_probe_distance_m = 1.0;  // cells read ahead, left and right
   double pheromone_probe_angle_deg = 45;
   StartArea start;
+  SonsStart sons_start;
 };
 
 struct LockstepParams {

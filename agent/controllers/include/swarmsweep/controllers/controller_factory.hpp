@@ -4,6 +4,7 @@
 #include "swarmsweep/controllers/density_reduction.hpp"
 #include "swarmsweep/controllers/pheromone_mobility.hpp"
 #include "swarmsweep/controllers/random_billiards.hpp"
+#include "swarmsweep/controllers/sons_sweep.hpp"
 
 #include <memory>
 #include <string>
@@ -17,6 +18,9 @@ struct ControllerParams {
   LdrParams ldr_random = LdrParams::random_defaults();
   LdrParams ldr_repulsive = LdrParams::repulsive_defaults();
   PmParams pm;
+  SonsParams sons;
+  SonsBsParams sons_bs;
+  SonsRwParams sons_rw;
 };
 
 // The approaches this build can run, by their command-line names.

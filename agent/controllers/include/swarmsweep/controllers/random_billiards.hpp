@@ -27,6 +27,12 @@ struct RbParams {
 
 enum class Reaction { None, Boundary, Obstacle };
 
+// A random heading (relative to the current one) pointing into the arena past every given inward
+// normal, and at least `reverse_exclusion` rad away from the reverse heading: uniform over the
+// allowed directions, by rejection from the first normal's half-plane.
+double sample_inward_heading(const std::vector<Eigen::Vector2d>& inward_normals, double reverse_exclusion,
+                             hal::Random& rng);
+
 class BilliardsCore {
  public:
   explicit BilliardsCore(const RbParams& params);

@@ -40,7 +40,8 @@ struct RunRecord {
   std::optional<std::int64_t> cct_steps;
   double tcu = 0, lcu = 0;  // at CCT, or at the end of an incomplete run
   double covered_fraction = 0;
-  std::int64_t steps = 0;
+  std::int64_t setup_steps = 0;  // control steps before the first sampling (not recorded)
+  std::int64_t steps = 0;        // recorded control steps
   double time_s = 0;
   FlightStats stats;
   std::vector<FailedAgent> failed;
@@ -70,6 +71,7 @@ class CoverageRun {
   std::vector<CoverageSample> coverage_;
   std::vector<FailedAgent> failed_;
   std::optional<std::int64_t> cct_steps_;
+  std::optional<std::int64_t> record_start_;
   double tcu_ = 0, lcu_ = 0;
 };
 

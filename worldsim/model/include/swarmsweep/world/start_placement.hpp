@@ -1,6 +1,7 @@
 #pragma once
 
 #include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/hal/random.hpp"
 #include "swarmsweep/world/uav_model.hpp"
 
@@ -12,5 +13,10 @@ namespace swarmsweep::world {
 // min_spacing_m apart, headings uniform in [heading_min_deg, heading_max_deg].
 // Throws std::runtime_error when the area cannot hold them.
 std::vector<UavState> decentralised_start(const config::StartArea& area, int n, hal::Random& rng);
+
+// SoNS's formed start: agent i on formation node i, the brain (node 0) at `brain` with heading
+// `yaw`. Throws std::runtime_error when there are more agents than nodes.
+std::vector<UavState> formed_start(const controllers::Formation& formation, const Eigen::Vector2d& brain, double yaw,
+                                   int n);
 
 }  // namespace swarmsweep::world

@@ -1,0 +1,31 @@
+// The one radio message every SoNS node broadcasts each step (at most 48 bytes).
+#pragma once
+
+#include "swarmsweep/hal/radio.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace swarmsweep::controllers {
+
+struct SonsMessage {
+  static constexpr std::uint8_t kKind = 0x53;  // 'S'
+  static constexpr std::size_t kMaxAssignments = 7;  // 25 + 3 per assignment <= 48 bytes
+  enum Flags : std::uint8_t { Go = 1, Paused = 2, Recruiting = 4, Settled = 8 };  // Settled: the whole sub-tree
+
+  std::int8_t node = -1;     // formation node held, -1 none
+  std::int16_t parent = -1;  // parent's agent id, -1 none (a brain)
+  std::uint32_t sons_rank = 0;  // rank of this node's brain
+  std::int16_t brain = -1;      // agent id of this node's brain (rank ties)
+  float vx = 0, vy = 0, yaw_rate = 0;  // this step's command, own body frame
+  std::uint8_t flags = 0;
+  std::uint8_t subtree_count = 1;  // nodes in this node's current sub-tree, itself included
+  std::vector<std::pair<std::int16_t, std::int8_t>> assignments;  // child id -> formation node (-1 = released)
+
+  hal::Payload encode() const;
+  static std::optional<SonsMessage> decode(const hal::Payload& payload);
+};
+
+}  // namespace swarmsweep::controllers

@@ -1,0 +1,102 @@
+// The part of SoNS that every node runs, whatever its role (after Zhu et al.): self-organisation
+// into one hierarchy over the radio and relative positioning, allocation of the target formation
+// down the tree, formation keeping relative to the parent, and self-healing when a parent is lost.
+#pragma once
+
+#include "swarmsweep/controllers/formation.hpp"
+#include "swarmsweep/hal/robot.hpp"
+
+#include <map>
+#include <optional>
+
+namespace swarmsweep::controllers {
+
+struct SonsParams {
+  int brain_id = 0;  // forced brain (highest rank); -1 = none, the highest random rank wins
+  CaterpillarParams formation;
+  double speed_m_s = 1.0;          // target sampling velocity
+  double sampling_speed_margin = 0.005;  // sampling UAVs never exceed speed * (1 + margin)
+  double max_speed_m_s = 3.0;
+  double position_gain = 1.0;      // 1/s
+  double yaw_gain = 1.0;           // 1/s
+  double max_yaw_rate_deg_s = 90;
+  int parent_timeout_steps = 5;    // parent unheard or unseen this long: dropped
+  int child_timeout_steps = 5;
+  double start_timeout_s = 60;     // the brain sets off then even if the formation is not complete
+  double settle_tolerance_m = 0.1;  // a node is settled within this of its target pose
+};
+
+// What the brain's behaviour asks of the whole SoNS for this step.
+struct BrainMotion {
+  Eigen::Vector2d velocity{0, 0};  // brain's body frame
+  double yaw_rate = 0;
+  bool sampling_paused = false;
+};
+
+class SonsNode {
+ public:
+  SonsNode(const SonsParams& params, const Formation& formation);
+  void init(hal::Robot& robot);
+
+  // Phase 1 of a step: read the radio, keep or drop the parent, recruit, allocate children.
+  void update_hierarchy();
+  bool is_brain() const { return parent_ < 0; }
+  bool go() const { return go_; }  // the formation is complete (or the start timeout passed)
+  // Phase 2: fly (the brain follows `brain_motion`, others keep formation), sample, broadcast.
+  void act(const BrainMotion& brain_motion);
+
+  int node() const { return node_; }
+  int parent() const { return parent_; }
+  int subtree_count() const { return subtree_count_; }
+  std::map<int, int> child_nodes() const;  // child id -> assigned node
+
+ private:
+  struct Heard {
+    int node = -1, parent = -1, brain = -1;
+    std::uint32_t sons_rank = 0;
+    std::uint8_t flags = 0, subtree_count = 1;
+    Eigen::Vector2d velocity{0, 0};
+    double yaw_rate = 0;
+    std::int64_t step = -1;
+  };
+  struct Child {
+    int node = -1;
+    int subtree_count = 1;
+    bool settled = false;
+    std::int64_t last_heard = 0;
+  };
+
+  void become_brain(const char* why);
+  bool outranks(std::uint32_t rank, int brain) const;
+  std::optional<hal::NeighbourPose> seen(int id) const;
+  void listen();
+  void check_parent();
+  void join_or_hand_over();
+  void allocate();
+  void keep_formation(const BrainMotion& brain_motion);
+
+  SonsParams p_;
+  Formation formation_;
+  hal::Robot* robot_ = nullptr;
+  hal::Radio* radio_ = nullptr;
+  const hal::RelativePositioning* positioning_ = nullptr;
+
+  std::uint32_t own_rank_ = 0;
+  std::uint32_t sons_rank_ = 0;
+  int brain_ = -1;
+  int node_ = 0;
+  int parent_ = -1;
+  std::int64_t parent_heard_ = 0, parent_seen_ = 0;
+  std::map<int, Heard> heard_;
+  std::map<int, Child> children_;
+  int subtree_count_ = 1;
+  bool go_ = false;
+  bool paused_ = false;
+  bool recruiting_ = false;
+  bool own_settled_ = false;
+  bool subtree_settled_ = false;
+  Eigen::Vector2d commanded_velocity_{0, 0};
+  double commanded_yaw_rate_ = 0;
+};
+
+}  // namespace swarmsweep::controllers

@@ -1,0 +1,300 @@
+#include "swarmsweep/controllers/sons_node.hpp"
+
+#include "swarmsweep/controllers/sons_message.hpp"
+#include "swarmsweep/hal/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace swarmsweep::controllers {
+
+namespace {
+constexpr std::int64_t kForgetHeardSteps = 10;
+
+Eigen::Vector2d clamp_norm(const Eigen::Vector2d& v, double limit) {
+  const double n = v.norm();
+  return n > limit ? Eigen::Vector2d(v * (limit / n)) : v;
+}
+}  // namespace
+
+SonsNode::SonsNode(const SonsParams& params, const Formation& formation) : p_(params), formation_(formation) {}
+
+void SonsNode::init(hal::Robot& robot) {
+  robot_ = &robot;
+  radio_ = &robot.require(robot.radio(), "radio", "SoNS");
+  positioning_ = &robot.require(robot.relative_positioning(), "relative-positioning sensor", "SoNS");
+  if (radio_->max_payload_bytes() < 48) throw hal::MissingDevice("SoNS needs radio payloads of 48 bytes");
+  own_rank_ = robot.id() == p_.brain_id ? std::numeric_limits<std::uint32_t>::max()
+                                         : static_cast<std::uint32_t>(robot.random().next() >> 33);
+  brain_ = robot.id();
+  sons_rank_ = own_rank_;
+}
+
+bool SonsNode::outranks(std::uint32_t rank, int brain) const {
+  return rank > sons_rank_ || (rank == sons_rank_ && brain < brain_);
+}
+
+std::optional<hal::NeighbourPose> SonsNode::seen(int id) const {
+  for (const auto& n : positioning_->neighbours()) {
+    if (n.id == id) return n;
+  }
+  return std::nullopt;
+}
+
+std::map<int, int> SonsNode::child_nodes() const {
+  std::map<int, int> out;
+  for (const auto& [id, c] : children_) out[id] = c.node;
+  return out;
+}
+
+void SonsNode::become_brain(const char* why) {
+  robot_->log().info("SoNS: {} at step {}: now the brain of a sub-SoNS", why, robot_->clock().step());
+  parent_ = -1;
+  node_ = 0;
+  sons_rank_ = own_rank_;
+  brain_ = robot_->id();
+  go_ = false;
+  paused_ = false;
+}
+
+void SonsNode::update_hierarchy() {
+  listen();
+  check_parent();
+  join_or_hand_over();
+  allocate();
+}
+
+void SonsNode::listen() {
+  const auto now = robot_->clock().step();
+  const int me = robot_->id();
+  for (const auto& m : radio_->received()) {
+    const auto msg = SonsMessage::decode(m.payload);
+    if (!msg) continue;
+    Heard& h = heard_[m.sender];
+    h = {msg->node, msg->parent, msg->brain, msg->sons_rank, msg->flags, msg->subtree_count,
+         {msg->vx, msg->vy}, msg->yaw_rate, now};
+    if (m.sender == parent_) {
+      parent_heard_ = now;
+      sons_rank_ = msg->sons_rank;
+      brain_ = msg->brain;
+      go_ = msg->flags & SonsMessage::Go;
+      paused_ = msg->flags & SonsMessage::Paused;
+      for (const auto& [child, node] : msg->assignments) {
+        if (child != me) continue;
+        if (node < 0) {
+          become_brain("released by its parent");
+        } else {
+          node_ = node;
+        }
+      }
+    }
+    if (msg->parent == me) {
+      auto [it, fresh] = children_.try_emplace(m.sender);
+      if (fresh) it->second.node = msg->node;  // a child arriving by hand-over keeps its node
+      it->second.last_heard = now;
+      it->second.subtree_count = msg->subtree_count;
+      it->second.settled = msg->flags & SonsMessage::Settled;
+    } else {
+      children_.erase(m.sender);
+    }
+  }
+  for (auto it = heard_.begin(); it != heard_.end();) {
+    it = now - it->second.step > kForgetHeardSteps ? heard_.erase(it) : std::next(it);
+  }
+  for (auto it = children_.begin(); it != children_.end();) {
+    it = now - it->second.last_heard > p_.child_timeout_steps ? children_.erase(it) : std::next(it);
+  }
+}
+
+void SonsNode::check_parent() {
+  if (parent_ < 0) return;
+  const auto now = robot_->clock().step();
+  if (seen(parent_)) parent_seen_ = now;
+  if (now - parent_heard_ > p_.parent_timeout_steps || now - parent_seen_ > p_.parent_timeout_steps) {
+    become_brain("lost its parent");
+  }
+}
+
+void SonsNode::join_or_hand_over() {
+  const auto now = robot_->clock().step();
+  const int me = robot_->id();
+  if (is_brain()) {
+    // Accept the nearest recruiter of a higher-ranked SoNS.
+    int best = -1;
+    double best_distance = std::numeric_limits<double>::infinity();
+    for (const auto& [id, h] : heard_) {
+      if (h.step != now || h.node < 0 || !(h.flags & SonsMessage::Recruiting)) continue;
+      if (h.brain == me || !outranks(h.sons_rank, h.brain)) continue;
+      const auto pose = seen(id);
+      if (!pose || pose->position.norm() >= best_distance) continue;
+      best = id;
+      best_distance = pose->position.norm();
+    }
+    if (best >= 0) {
+      const Heard& h = heard_[best];
+      parent_ = best;
+      node_ = -1;
+      parent_heard_ = parent_seen_ = now;
+      sons_rank_ = h.sons_rank;
+      brain_ = h.brain;
+    }
+    return;
+  }
+  // Hand-over: a node allocated deeper than our parent's node moves to the holder of its parent node.
+  if (node_ < 0) return;
+  const int wanted = formation_.node(node_).parent;
+  const auto parent_it = heard_.find(parent_);
+  if (parent_it != heard_.end() && parent_it->second.node == wanted) return;
+  for (const auto& [id, h] : heard_) {
+    if (h.step == now && h.node == wanted && h.brain == brain_ && seen(id)) {
+      parent_ = id;
+      parent_heard_ = parent_seen_ = now;
+      return;
+    }
+  }
+}
+
+void SonsNode::allocate() {
+  recruiting_ = false;
+  subtree_count_ = 1;
+  if (node_ < 0) return;
+  const auto now = robot_->clock().step();
+  // Who holds which node of our SoNS, as far as we hear.
+  std::map<int, int> holder{{node_, robot_->id()}};
+  for (const auto& [id, h] : heard_) {
+    if (h.brain == brain_ && h.node >= 0 && now - h.step <= 1 && !children_.count(id)) holder.emplace(h.node, id);
+  }
+  const auto subtree = formation_.subtree(node_);
+  const std::set<int> mine(subtree.begin(), subtree.end());
+  // Children keep their node while it is below us, reachable, and not claimed twice.
+  std::set<int> taken;
+  for (auto& [id, c] : children_) {
+    if (c.node < 0) continue;
+    const int parent_node = formation_.node(c.node).parent;
+    const bool reachable = parent_node == node_ || holder.count(parent_node);
+    const bool conflict = taken.count(c.node) || (holder.count(c.node) && holder[c.node] != id);
+    if (!mine.count(c.node) || !reachable || conflict) c.node = -1;
+    else taken.insert(c.node);
+  }
+  std::vector<int> free_nodes;
+  std::size_t unreachable_free = 0;
+  for (int n : subtree) {
+    if (taken.count(n) || holder.count(n)) continue;
+    const int parent_node = formation_.node(n).parent;
+    if (parent_node == node_ || holder.count(parent_node) || taken.count(parent_node)) free_nodes.push_back(n);
+    else ++unreachable_free;
+  }
+  // Greedy minimum distance, shallowest nodes first, so that parents are filled before children.
+  for (;;) {
+    double best = std::numeric_limits<double>::infinity();
+    int best_child = -1, best_node = -1, best_depth = std::numeric_limits<int>::max();
+    for (int n : free_nodes) {
+      const int d = formation_.depth(n);
+      if (d > best_depth) continue;
+      const Eigen::Vector2d target = formation_.offset_from(node_, n);
+      const double dz = formation_.node(n).altitude - formation_.node(node_).altitude;
+      for (auto& [id, c] : children_) {
+        if (c.node >= 0) continue;
+        const auto pose = seen(id);
+        if (!pose) continue;
+        const double cost = std::hypot((pose->position.head<2>() - target).norm(), pose->position.z() - dz);
+        if (d < best_depth || cost < best) {
+          best_depth = d;
+          best = cost;
+          best_child = id;
+          best_node = n;
+        }
+      }
+    }
+    if (best_child < 0) break;
+    children_[best_child].node = best_node;
+    free_nodes.erase(std::find(free_nodes.begin(), free_nodes.end(), best_node));
+  }
+  std::size_t unassigned = 0;
+  subtree_settled_ = own_settled_ || is_brain();
+  for (const auto& [id, c] : children_) {
+    if (c.node >= 0) subtree_count_ += c.subtree_count;
+    else ++unassigned;
+    subtree_settled_ = subtree_settled_ && c.node >= 0 && c.settled;
+  }
+  recruiting_ = free_nodes.size() + unreachable_free > unassigned;
+  if (is_brain()) {
+    const bool complete = subtree_count_ >= formation_.size() && subtree_settled_;
+    bool higher_heard = false;
+    for (const auto& [id, h] : heard_) higher_heard = higher_heard || (h.brain != brain_ && outranks(h.sons_rank, h.brain));
+    if (complete || (robot_->clock().time_s() >= p_.start_timeout_s && !higher_heard)) go_ = true;
+  }
+}
+
+void SonsNode::act(const BrainMotion& brain_motion) {
+  auto& flight = robot_->flight();
+  if (is_brain()) {
+    if (go_) {
+      commanded_velocity_ = brain_motion.velocity;
+      commanded_yaw_rate_ = brain_motion.yaw_rate;
+      paused_ = brain_motion.sampling_paused;
+    } else {
+      commanded_velocity_.setZero();
+      commanded_yaw_rate_ = 0;
+      paused_ = false;
+    }
+    flight.set_target_altitude(formation_.node(0).altitude);
+  } else {
+    keep_formation(brain_motion);
+  }
+  flight.set_body_velocity(commanded_velocity_, commanded_yaw_rate_);
+  const bool sampler = node_ >= 0 && formation_.node(node_).role == NodeRole::Sampling;
+  robot_->payload().set_active(sampler && go_ && !paused_);
+
+  SonsMessage msg;
+  msg.node = static_cast<std::int8_t>(node_);
+  msg.parent = static_cast<std::int16_t>(parent_);
+  msg.sons_rank = sons_rank_;
+  msg.brain = static_cast<std::int16_t>(brain_);
+  msg.vx = static_cast<float>(commanded_velocity_.x());
+  msg.vy = static_cast<float>(commanded_velocity_.y());
+  msg.yaw_rate = static_cast<float>(commanded_yaw_rate_);
+  msg.flags = (go_ ? SonsMessage::Go : 0) | (paused_ ? SonsMessage::Paused : 0) |
+              (recruiting_ ? SonsMessage::Recruiting : 0) | (subtree_settled_ ? SonsMessage::Settled : 0);
+  msg.subtree_count = static_cast<std::uint8_t>(std::min(subtree_count_, 255));
+  // Release children we cannot place only when no node below us is left for them.
+  const bool full = !recruiting_;
+  for (const auto& [id, c] : children_) {
+    if (msg.assignments.size() >= SonsMessage::kMaxAssignments) break;
+    if (c.node >= 0 || full) msg.assignments.emplace_back(static_cast<std::int16_t>(id), static_cast<std::int8_t>(c.node));
+  }
+  radio_->broadcast(msg.encode(), 10.0);
+}
+
+void SonsNode::keep_formation(const BrainMotion&) {
+  auto& flight = robot_->flight();
+  const auto parent_heard = heard_.find(parent_);
+  const auto pose = seen(parent_);
+  const int parent_node = parent_heard != heard_.end() ? parent_heard->second.node : -1;
+  own_settled_ = false;
+  if (node_ < 0 || !pose || parent_node < 0 || !(parent_node == node_ || formation_.is_ancestor(parent_node, node_))) {
+    commanded_velocity_.setZero();
+    commanded_yaw_rate_ = 0;
+    if (node_ >= 0) flight.set_target_altitude(formation_.node(node_).altitude);
+    else flight.set_target_altitude(flight.state().altitude);
+    return;
+  }
+  const Heard& ph = parent_heard->second;
+  const double psi = pose->yaw;  // parent's heading relative to ours
+  const Eigen::Vector2d offset = hal::rotate(formation_.offset_from(parent_node, node_), psi);
+  const Eigen::Vector2d target = pose->position.head<2>() + offset;
+  own_settled_ = parent_node == formation_.node(node_).parent && target.norm() < p_.settle_tolerance_m &&
+                 std::abs(flight.state().altitude - formation_.node(node_).altitude) < p_.settle_tolerance_m &&
+                 std::abs(psi) < hal::deg2rad(2);
+  const Eigen::Vector2d feedforward = hal::rotate(ph.velocity, psi) + ph.yaw_rate * Eigen::Vector2d(-offset.y(), offset.x());
+  const bool sampling = formation_.node(node_).role == NodeRole::Sampling && go_ && !paused_;
+  const double limit = sampling ? p_.speed_m_s * (1 + p_.sampling_speed_margin) : p_.max_speed_m_s;
+  commanded_velocity_ = clamp_norm(feedforward + p_.position_gain * target, limit);
+  const double max_rate = hal::deg2rad(p_.max_yaw_rate_deg_s);
+  commanded_yaw_rate_ = std::clamp(ph.yaw_rate + p_.yaw_gain * psi, -max_rate, max_rate);
+  flight.set_target_altitude(formation_.node(node_).altitude);
+}
+
+}  // namespace swarmsweep::controllers
