@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
     config::ProcessOptions process;
     process.add_to(app, false);
     bool quiet = false;
+    std::string agent_log;
+    app.add_option("--agent-log", agent_log, "log every agent's controller to this file");
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
     app.add_flag("--quiet", quiet, "no progress lines");
     try {
@@ -36,7 +38,12 @@ int main(int argc, char** argv) {
       if (!quiet) log->info("step {:6d}  t {:7.1f} s  covered {:5.1f} %  {:.0f} steps/s", p.step, p.time_s,
                             100 * p.covered_fraction, p.step / std::max(1e-9, elapsed()));
     };
-    const auto record = inproc::run_inprocess(scenario, progress, 500);
+    std::shared_ptr<spdlog::logger> agents;
+    if (!agent_log.empty()) {
+      agents = config::setup_logging("agents", agent_log, process.log_level);
+      spdlog::set_default_logger(log);
+    }
+    const auto record = inproc::run_inprocess(scenario, progress, 500, agents);
     const double wall = elapsed();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};

@@ -69,9 +69,19 @@ void SonsNode::update_hierarchy() {
 void SonsNode::listen() {
   const auto now = robot_->clock().step();
   const int me = robot_->id();
+  double nearest_higher = std::numeric_limits<double>::infinity();
+  higher_member_ = -1;
   for (const auto& m : radio_->received()) {
     const auto msg = SonsMessage::decode(m.payload);
     if (!msg) continue;
+    if (msg->brain != brain_ && msg->brain != me && outranks(msg->sons_rank, msg->brain)) {
+      higher_heard_step_ = now;
+      const auto pose = seen(m.sender);
+      if (pose && pose->position.norm() < nearest_higher) {
+        nearest_higher = pose->position.norm();
+        higher_member_ = m.sender;
+      }
+    }
     Heard& h = heard_[m.sender];
     h = {msg->node, msg->parent, msg->brain, msg->sons_rank, msg->flags, msg->subtree_count,
          {msg->vx, msg->vy}, msg->yaw_rate, now};
@@ -83,11 +93,8 @@ void SonsNode::listen() {
       paused_ = msg->flags & SonsMessage::Paused;
       for (const auto& [child, node] : msg->assignments) {
         if (child != me) continue;
-        if (node < 0) {
-          become_brain("released by its parent");
-        } else {
-          node_ = node;
-        }
+        if (node == SonsMessage::kReleased) become_brain("released by its parent");
+        else node_ = node;
       }
     }
     if (msg->parent == me) {
@@ -222,25 +229,36 @@ void SonsNode::allocate() {
   recruiting_ = free_nodes.size() + unreachable_free > unassigned;
   if (is_brain()) {
     const bool complete = subtree_count_ >= formation_.size() && subtree_settled_;
-    bool higher_heard = false;
-    for (const auto& [id, h] : heard_) higher_heard = higher_heard || (h.brain != brain_ && outranks(h.sons_rank, h.brain));
-    if (complete || (robot_->clock().time_s() >= p_.start_timeout_s && !higher_heard)) go_ = true;
+    const bool independent = now - higher_heard_step_ > p_.independence_steps;
+    if (independent && (complete || robot_->clock().time_s() >= p_.start_timeout_s)) go_ = true;
   }
 }
 
 void SonsNode::act(const BrainMotion& brain_motion) {
+  if (robot_->clock().step() % 50 == 0) {
+    robot_->log().debug("SoNS agent {}: node {} parent {} brain {} subtree {} settled {} go {} children {}", robot_->id(),
+                        node_, parent_, brain_, subtree_count_, subtree_settled_, go_, children_.size());
+  }
   auto& flight = robot_->flight();
   if (is_brain()) {
     if (go_) {
       commanded_velocity_ = brain_motion.velocity;
       commanded_yaw_rate_ = brain_motion.yaw_rate;
       paused_ = brain_motion.sampling_paused;
+      flight.set_target_altitude(formation_.node(0).altitude);
     } else {
+      // Not yet under way: move towards the nearest member of a higher-ranked SoNS, if one is in
+      // sight, until one of its recruiters takes us (and our sub-SoNS) in.
       commanded_velocity_.setZero();
       commanded_yaw_rate_ = 0;
       paused_ = false;
+      if (const auto pose = higher_member_ >= 0 ? seen(higher_member_) : std::nullopt) {
+        const Eigen::Vector2d to = pose->position.head<2>();
+        if (to.norm() > 2.0) commanded_velocity_ = clamp_norm(p_.position_gain * (to - 2.0 * to.normalized()), p_.speed_m_s);
+      }
+      flight.set_target_altitude(children_.empty() && node_ == 0 && parent_ < 0 ? flight.state().altitude
+                                                                                : formation_.node(0).altitude);
     }
-    flight.set_target_altitude(formation_.node(0).altitude);
   } else {
     keep_formation(brain_motion);
   }
@@ -259,12 +277,18 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   msg.flags = (go_ ? SonsMessage::Go : 0) | (paused_ ? SonsMessage::Paused : 0) |
               (recruiting_ ? SonsMessage::Recruiting : 0) | (subtree_settled_ ? SonsMessage::Settled : 0);
   msg.subtree_count = static_cast<std::uint8_t>(std::min(subtree_count_, 255));
-  // Release children we cannot place only when no node below us is left for them.
+  // Children are told their nodes a few per message, in turns; those we cannot place are released
+  // only when no node below us is left for them.
   const bool full = !recruiting_;
+  std::vector<std::pair<std::int16_t, std::int8_t>> all;
   for (const auto& [id, c] : children_) {
-    if (msg.assignments.size() >= SonsMessage::kMaxAssignments) break;
-    if (c.node >= 0 || full) msg.assignments.emplace_back(static_cast<std::int16_t>(id), static_cast<std::int8_t>(c.node));
+    const std::int8_t node = c.node >= 0 ? static_cast<std::int8_t>(c.node) : (full ? SonsMessage::kReleased : SonsMessage::kUnassigned);
+    all.emplace_back(static_cast<std::int16_t>(id), node);
   }
+  for (std::size_t k = 0; k < std::min(all.size(), SonsMessage::kMaxAssignments); ++k) {
+    msg.assignments.push_back(all[(assignment_cursor_ + k) % all.size()]);
+  }
+  assignment_cursor_ = all.empty() ? 0 : (assignment_cursor_ + SonsMessage::kMaxAssignments) % all.size();
   radio_->broadcast(msg.encode(), 10.0);
 }
 

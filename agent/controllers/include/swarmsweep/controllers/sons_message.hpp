@@ -22,7 +22,9 @@ struct SonsMessage {
   float vx = 0, vy = 0, yaw_rate = 0;  // this step's command, own body frame
   std::uint8_t flags = 0;
   std::uint8_t subtree_count = 1;  // nodes in this node's current sub-tree, itself included
-  std::vector<std::pair<std::int16_t, std::int8_t>> assignments;  // child id -> formation node (-1 = released)
+  static constexpr std::int8_t kUnassigned = -1;  // wait for a node
+  static constexpr std::int8_t kReleased = -2;    // no room below this parent: leave it
+  std::vector<std::pair<std::int16_t, std::int8_t>> assignments;  // child id -> formation node
 
   hal::Payload encode() const;
   static std::optional<SonsMessage> decode(const hal::Payload& payload);

@@ -24,6 +24,7 @@ struct SonsParams {
   int child_timeout_steps = 5;
   double start_timeout_s = 60;     // the brain sets off then even if the formation is not complete
   double settle_tolerance_m = 0.1;  // a node is settled within this of its target pose
+  int independence_steps = 50;      // a brain that has not heard a higher-ranked SoNS this long may set off
 };
 
 // What the brain's behaviour asks of the whole SoNS for this step.
@@ -94,6 +95,9 @@ class SonsNode {
   bool paused_ = false;
   bool recruiting_ = false;
   bool own_settled_ = false;
+  std::int64_t higher_heard_step_ = -1000000;  // last step a member of a higher-ranked SoNS was heard
+  int higher_member_ = -1;                      // the nearest such member seen in that step
+  std::size_t assignment_cursor_ = 0;           // children are told their nodes in turns
   bool subtree_settled_ = false;
   Eigen::Vector2d commanded_velocity_{0, 0};
   double commanded_yaw_rate_ = 0;
