@@ -52,6 +52,16 @@ world:
     min_spacing_m: 1.5
     heading_min_deg: 0  # world frame: 0 = +x (east), counter-clockwise
     heading_max_deg: 180
+  sons_start:           # where SoNS-BS and SoNS-RW start
+    kind: formed        # formed = spawned in formation at the brain's pose below (the paper's);
+                        # scattered = the decentralised start area above, to self-organise
+    bs_brain_x: 10      # SoNS-BS: brain above the southern strip, facing north
+    bs_brain_y: -19.5
+    bs_heading_deg: 90
+    rw_brain_x: 20      # SoNS-RW: brain above the south-east corner, random inward heading
+    rw_brain_y: -20
+    rw_heading_min_deg: 90
+    rw_heading_max_deg: 180
 
 lockstep:
   domain: 0             # DDS domain of the run (one per run)
@@ -102,3 +112,28 @@ controllers:
     turn_deg: 45
     inhibit_after_pheromone_paper_steps: 25
     inhibit_after_rb_reaction_paper_steps: 50  # after a boundary or obstacle reaction
+  sons:                 # every SoNS node (both SoNS methods)
+    brain_id: 0         # this agent gets the highest rank and becomes the brain; -1 = random ranks decide
+    supervisors: 5      # the caterpillar's spine S1-S2-brain-S3-S4 (odd, brain in the middle)
+    sampling_per_supervisor: 4
+    spacing_m: 1.0      # between sampling UAVs, across the direction of travel (2 for 2 m cells)
+    supervisor_altitude_m: 4.0
+    sampling_altitude_m: 1.5
+    speed_m_s: 1.0      # the brain's speed: the target sampling velocity
+    sampling_speed_margin: 0.005  # sampling UAVs never fly faster than speed * (1 + margin)
+    max_speed_m_s: 3.0
+    position_gain: 1.0  # formation keeping: 1/s on the position error relative to the parent
+    yaw_gain: 1.0
+    max_yaw_rate_deg_s: 90
+    parent_timeout_steps: 5   # a parent unheard or unseen this many control steps is dropped
+    child_timeout_steps: 5
+    start_timeout_s: 60       # the brain sets off then even if the formation is incomplete
+    settle_tolerance_m: 0.1   # the brain sets off once every node is this close to its target
+    independence_steps: 50    # a brain hearing no higher-ranked SoNS this long may set off alone
+  sons_bs:
+    exit_margin_m: 0.5  # leave the boundary by this much, then shift by the formation's length
+    shift_left: true    # shift towards the brain's left (west, from the paper's start)
+  sons_rw:
+    overshoot_m: 0.95   # cross the boundary by more than this before turning
+    reverse_exclusion_deg: 30
+    preparation_speed_m_s: 3.0  # farthest node's speed while rotating with sampling paused

@@ -90,6 +90,13 @@ TEST(Scenario, ShippedPaperConfigLoadsAndEqualsTheDefaults) {
                    defaults.controllers.ldr_repulsive.inhibit_after_boundary_paper_steps);
   EXPECT_DOUBLE_EQ(file.controllers.pm.inhibit_after_pheromone_paper_steps,
                    defaults.controllers.pm.inhibit_after_pheromone_paper_steps);
+  EXPECT_EQ(file.controllers.sons.brain_id, defaults.controllers.sons.brain_id);
+  EXPECT_EQ(file.controllers.sons.formation.supervisors, defaults.controllers.sons.formation.supervisors);
+  EXPECT_DOUBLE_EQ(file.controllers.sons.settle_tolerance_m, defaults.controllers.sons.settle_tolerance_m);
+  EXPECT_DOUBLE_EQ(file.controllers.sons_rw.overshoot_m, defaults.controllers.sons_rw.overshoot_m);
+  EXPECT_DOUBLE_EQ(file.controllers.sons_bs.exit_margin_m, defaults.controllers.sons_bs.exit_margin_m);
+  EXPECT_EQ(file.world.sons_start.formed, defaults.world.sons_start.formed);
+  EXPECT_DOUBLE_EQ(file.world.sons_start.bs_brain_y, defaults.world.sons_start.bs_brain_y);
 }
 
 TEST(Scenario, SenderPositionsAreAutomaticForLdrRepulsiveOnly) {
@@ -120,6 +127,16 @@ TEST(Scenario, EachMethodHasItsOwnSection) {
   EXPECT_EQ(s.controllers.ldr_repulsive.density_threshold, 3);
   EXPECT_DOUBLE_EQ(s.controllers.ldr_repulsive.inhibit_after_notification_paper_steps, 100);
   EXPECT_DOUBLE_EQ(s.controllers.pm.turn_deg, 30);
+}
+
+TEST(Scenario, SonsStartKindIsFormedOrScattered) {
+  EXPECT_FALSE(parse_scenario("world:\n  sons_start:\n    kind: scattered\n").world.sons_start.formed);
+  EXPECT_EQ(error_of("world:\n  sons_start:\n    kind: circle\n"),
+            "config: world.sons_start.kind: expected formed or scattered, got 'circle'");
+}
+
+TEST(Scenario, SonsSpineNeedsAnOddNumberOfSupervisors) {
+  EXPECT_NE(error_of("controllers:\n  sons:\n    supervisors: 4\n").find("controllers.sons.supervisors"), std::string::npos);
 }
 
 TEST(Scenario, RepulsiveSectionHasNoRandomTurnKeys) {

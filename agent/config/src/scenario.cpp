@@ -227,6 +227,9 @@ void read_sons(YamlSection r, controllers::SonsParams& p) {
   r.get("child_timeout_steps", p.child_timeout_steps);
   require_range(r, "child_timeout_steps", p.child_timeout_steps, 1, 1e6);
   read_non_negative(r, "start_timeout_s", p.start_timeout_s);
+  read_positive(r, "settle_tolerance_m", p.settle_tolerance_m);
+  r.get("independence_steps", p.independence_steps);
+  require_range(r, "independence_steps", p.independence_steps, 0, 1e6);
   const int nodes = p.formation.supervisors * (1 + p.formation.sampling_per_supervisor);
   if (nodes > 127) r.fail("supervisors", "the formation may have at most 127 nodes");
   r.finish();
