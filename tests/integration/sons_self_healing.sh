@@ -13,9 +13,11 @@ scenario=(--seed 4 --approach sons-rw)
 start_world "${scenario[@]}"
 start_agents 25 "${scenario[@]}"
 wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 25 agents" 60 || fail "lockstep never started"
+run_monitor --timeout-s 280 > "${OUT}/monitor.out" &
+MONITOR_PID=$!
 sleep 3
 kill -KILL "${AGENT_PIDS[victim]}"
-run_monitor --timeout-s 280 > "${OUT}/monitor.out" || fail "monitor failed"
+wait "${MONITOR_PID}" || fail "monitor failed"
 wait "${WORLD_PID}" || fail "worldsim exited non-zero"
 
 m="${RUN_DIR}/metrics.json"

@@ -10,9 +10,13 @@ start_agents 25 "${scenario[@]}"
 sleep 1
 start_world "${scenario[@]}"
 wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 25 agents" 60 || fail "lockstep never started"
+# The monitor joins before the crash: a participant started after a kill -9 was once seen never to
+# discover the others (Fast DDS 2.9), so that case is left to test_monitor_started_after_run.
+run_monitor --timeout-s 240 > "${OUT}/monitor.out" &
+MONITOR_PID=$!
 sleep 1
 kill -KILL "${AGENT_PIDS[7]}"
-run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
+wait "${MONITOR_PID}" || fail "monitor failed"
 wait "${WORLD_PID}" || fail "worldsim exited non-zero"
 
 m="${RUN_DIR}/metrics.json"

@@ -99,7 +99,10 @@ void SonsNode::listen() {
     }
     if (msg->parent == me) {
       auto [it, fresh] = children_.try_emplace(m.sender);
-      if (fresh) it->second.node = msg->node;  // a child arriving by hand-over keeps its node
+      if (fresh) {
+        it->second.node = msg->node;  // a child arriving by hand-over keeps its node
+        it->second.joined = now;
+      }
       it->second.last_heard = now;
       it->second.subtree_count = msg->subtree_count;
       it->second.settled = msg->flags & SonsMessage::Settled;
@@ -207,6 +210,8 @@ void SonsNode::allocate() {
         const auto pose = seen(id);
         if (!pose) continue;
         const double cost = std::hypot((pose->position.head<2>() - target).norm(), pose->position.z() - dz);
+        // A child already at a node takes it at once; others wait a little for the right child.
+        if (cost > p_.allocation_radius_m && now - c.joined < p_.allocation_patience_steps) continue;
         if (d < best_depth || cost < best) {
           best_depth = d;
           best = cost;
@@ -263,8 +268,14 @@ void SonsNode::act(const BrainMotion& brain_motion) {
     keep_formation(brain_motion);
   }
   flight.set_body_velocity(commanded_velocity_, commanded_yaw_rate_);
+  // The camera samples only while the sampling rule holds: sampling altitude, sampling speed.
   const bool sampler = node_ >= 0 && formation_.node(node_).role == NodeRole::Sampling;
-  robot_->payload().set_active(sampler && go_ && !paused_);
+  const auto state = flight.state();
+  // Commands are capped at speed * (1 + margin); the check allows twice that, so that a UAV flying
+  // at its cap does not flicker on and off (each switch-on counts the current cell again).
+  const bool valid = sampler && state.body_velocity.head<2>().norm() <= p_.speed_m_s * (1 + 2 * p_.sampling_speed_margin) &&
+                     std::abs(state.altitude - formation_.node(node_).altitude) <= p_.settle_tolerance_m;
+  robot_->payload().set_active(valid && go_ && !paused_);
 
   SonsMessage msg;
   msg.node = static_cast<std::int8_t>(node_);

@@ -58,8 +58,13 @@ RandomWalkSweep::RandomWalkSweep(const SonsRwParams& p, double speed_m_s, double
     : p_(p), speed_(speed_m_s), radius_(std::max(radius_m, 1e-3)) {}
 
 RandomWalkSweep::Decision RandomWalkSweep::decide(const Eigen::Vector2d& n, hal::Random& rng) const {
+  return decide(std::vector<Eigen::Vector2d>{n}, rng);
+}
+
+RandomWalkSweep::Decision RandomWalkSweep::decide(const std::vector<Eigen::Vector2d>& normals, hal::Random& rng) const {
   Decision d;
-  d.theta_rand = sample_inward_heading({n}, deg2rad(p_.reverse_exclusion_deg), rng);
+  const Eigen::Vector2d& n = normals.front();
+  d.theta_rand = sample_inward_heading(normals, deg2rad(p_.reverse_exclusion_deg), rng);
   d.d_rand = d.theta_rand >= 0 ? +1 : -1;
   // The line (perpendicular to travel) lies along the boundary when we head along its normal.
   const double a1 = std::atan2(n.y(), n.x());
@@ -82,10 +87,15 @@ BrainMotion RandomWalkSweep::step(hal::Robot& robot) {
   const auto reached = [&](double target) { return std::abs(wrap_angle(target - yaw)) < kHeadingTolerance; };
   if (phase_ == Phase::Straight) {
     if (const auto* edge = crossed_edge(robot, {1, 0}, p_.overshoot_m)) {
-      const Decision d = decide(edge->inward_normal, robot.random());
+      std::vector<Eigen::Vector2d> normals{edge->inward_normal};
+      for (const auto& e : robot.boundary_camera()->detections()) {
+        if (&e != edge && e.distance < 0) normals.push_back(e.inward_normal);  // a corner: stay clear of both
+      }
+      const Decision d = decide(normals, robot.random());
       target_yaw_ = wrap_angle(yaw + d.theta_rand);
       align_yaw_ = wrap_angle(yaw + d.align);
-      phase_ = d.d_rand == d.d_adjust ? Phase::Align : Phase::Prepare;
+      phase_ = d.d_rand == d.d_adjust ? Phase::Align : Phase::Pause;
+      pause_steps_ = 0;
       robot.log().debug("SoNS-RW: boundary, theta_rand {:.1f} deg, D_rand {}, D_adjust {}", hal::rad2deg(d.theta_rand),
                         d.d_rand, d.d_adjust);
     } else {
@@ -96,6 +106,14 @@ BrainMotion RandomWalkSweep::step(hal::Robot& robot) {
   }
   if (phase_ == Phase::Align) {
     if (!reached(align_yaw_)) return rotate_towards(robot, align_yaw_, align_rate(), false);
+    phase_ = Phase::Pause;
+  }
+  if (phase_ == Phase::Pause) {
+    if (pause_steps_++ < p_.pause_lead_steps) {
+      BrainMotion hold;
+      hold.sampling_paused = true;
+      return hold;
+    }
     phase_ = Phase::Prepare;
   }
   if (!reached(target_yaw_)) return rotate_towards(robot, target_yaw_, prepare_rate(), true);

@@ -25,6 +25,8 @@ struct SonsParams {
   double start_timeout_s = 60;     // the brain sets off then even if the formation is not complete
   double settle_tolerance_m = 0.1;  // a node is settled within this of its target pose
   int independence_steps = 50;      // a brain that has not heard a higher-ranked SoNS this long may set off
+  double allocation_radius_m = 0.5;  // a child this close to a free node gets it at once
+  int allocation_patience_steps = 10;  // otherwise it waits this long for a better-placed child
 };
 
 // What the brain's behaviour asks of the whole SoNS for this step.
@@ -65,6 +67,7 @@ class SonsNode {
     int subtree_count = 1;
     bool settled = false;
     std::int64_t last_heard = 0;
+    std::int64_t joined = 0;
   };
 
   void become_brain(const char* why);

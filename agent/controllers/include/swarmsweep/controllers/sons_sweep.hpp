@@ -18,6 +18,8 @@ struct SonsRwParams {
   double overshoot_m = 0.95;          // cross the boundary by more than this before turning
   double reverse_exclusion_deg = 30;  // theta_rand never this close to the reciprocal heading
   double preparation_speed_m_s = 3.0;  // tip speed of the farthest node while sampling is paused
+  int pause_lead_steps = 4;  // hold still with sampling paused this long before rotating, so that
+                             // the pause reaches every level of the tree first
 };
 
 // The brain's behaviour: one motion per step for the whole formation.
@@ -45,7 +47,7 @@ class BoustrophedonSweep : public SweepBehaviour {
 
 class RandomWalkSweep : public SweepBehaviour {
  public:
-  enum class Phase { Straight, Align, Prepare };
+  enum class Phase { Straight, Align, Pause, Prepare };
   // radius_m: distance of the farthest sampling node from the brain (sets the rotation speeds).
   RandomWalkSweep(const SonsRwParams& p, double speed_m_s, double radius_m);
   BrainMotion step(hal::Robot& robot) override;
@@ -60,6 +62,8 @@ class RandomWalkSweep : public SweepBehaviour {
     double align = 0;
   };
   Decision decide(const Eigen::Vector2d& inward_normal, hal::Random& rng) const;
+  // At a corner: theta_rand inward past every edge crossed; alignment with the deepest one.
+  Decision decide(const std::vector<Eigen::Vector2d>& crossed_normals, hal::Random& rng) const;
   double align_rate() const { return speed_ / radius_; }
   double prepare_rate() const { return p_.preparation_speed_m_s / radius_; }
 
@@ -70,6 +74,7 @@ class RandomWalkSweep : public SweepBehaviour {
   double speed_, radius_;
   Phase phase_ = Phase::Straight;
   double align_yaw_ = 0, target_yaw_ = 0;
+  int pause_steps_ = 0;
 };
 
 class SonsController : public Controller {

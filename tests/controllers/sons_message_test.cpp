@@ -1,0 +1,96 @@
+// The one SoNS radio message (SPEC section 6 "SoNS": heartbeats every step over the radio, whose
+// payloads are at most 48 bytes).
+#include "swarmsweep/controllers/density_reduction.hpp"
+#include "swarmsweep/controllers/sons_message.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarmsweep {
+namespace {
+
+using controllers::SonsMessage;
+
+SonsMessage full_message() {
+  SonsMessage m;
+  m.node = 17;
+  m.parent = 3;
+  m.sons_rank = 0xFFFFFFFFu;
+  m.brain = 0;
+  m.vx = 1.0f;
+  m.vy = -0.25f;
+  m.yaw_rate = 0.1052631f;
+  m.flags = SonsMessage::Go | SonsMessage::Settled;
+  m.subtree_count = 25;
+  for (int i = 0; i < 7; ++i) m.assignments.emplace_back(static_cast<std::int16_t>(100 + i), static_cast<std::int8_t>(i - 1));
+  return m;
+}
+
+void expect_equal(const SonsMessage& a, const SonsMessage& b) {
+  EXPECT_EQ(a.node, b.node);
+  EXPECT_EQ(a.parent, b.parent);
+  EXPECT_EQ(a.sons_rank, b.sons_rank);
+  EXPECT_EQ(a.brain, b.brain);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.yaw_rate, b.yaw_rate);
+  EXPECT_EQ(a.flags, b.flags);
+  EXPECT_EQ(a.subtree_count, b.subtree_count);
+  EXPECT_EQ(a.assignments, b.assignments);
+}
+
+TEST(SonsMessage, RoundTripsWithSevenAssignments) {
+  const auto m = full_message();
+  const auto decoded = SonsMessage::decode(m.encode());
+  ASSERT_TRUE(decoded.has_value());
+  expect_equal(*decoded, m);
+}
+
+TEST(SonsMessage, RoundTripsABrainsHeartbeatWithoutAssignments) {
+  SonsMessage m;
+  m.node = 0;
+  m.parent = -1;
+  m.brain = 0;
+  m.sons_rank = 12345;
+  m.flags = SonsMessage::Recruiting | SonsMessage::Paused;
+  const auto decoded = SonsMessage::decode(m.encode());
+  ASSERT_TRUE(decoded.has_value());
+  expect_equal(*decoded, m);
+}
+
+TEST(SonsMessage, AtMostFortyEightBytesWithSevenAssignments) {
+  EXPECT_LE(full_message().encode().size(), 48u);
+}
+
+TEST(SonsMessage, MoreThanSevenAssignmentsAreCutToSevenAndStillFit) {
+  auto m = full_message();
+  for (int i = 0; i < 5; ++i) m.assignments.emplace_back(static_cast<std::int16_t>(200 + i), 3);
+  const auto bytes = m.encode();
+  EXPECT_LE(bytes.size(), 48u);
+  const auto decoded = SonsMessage::decode(bytes);
+  ASSERT_TRUE(decoded.has_value());
+  ASSERT_EQ(decoded->assignments.size(), SonsMessage::kMaxAssignments);
+  const std::vector<std::pair<std::int16_t, std::int8_t>> first_seven(m.assignments.begin(), m.assignments.begin() + 7);
+  EXPECT_EQ(decoded->assignments, first_seven);
+}
+
+TEST(SonsMessage, DecodeRejectsAForeignPayload) {
+  // What an LDR UAV broadcasts: one byte naming its message kind.
+  EXPECT_FALSE(SonsMessage::decode({static_cast<std::uint8_t>(controllers::LdrMessage::Beacon)}).has_value());
+  EXPECT_FALSE(SonsMessage::decode({static_cast<std::uint8_t>(controllers::LdrMessage::HighDensity)}).has_value());
+  // A SoNS-sized payload of another kind.
+  auto bytes = full_message().encode();
+  bytes[0] = 0x54;
+  EXPECT_FALSE(SonsMessage::decode(bytes).has_value());
+  EXPECT_FALSE(SonsMessage::decode({}).has_value());
+}
+
+TEST(SonsMessage, DecodeRejectsATruncatedPayload) {
+  const auto bytes = full_message().encode();
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    EXPECT_FALSE(SonsMessage::decode(hal::Payload(bytes.begin(), bytes.begin() + static_cast<long>(n))).has_value())
+        << "first " << n << " of " << bytes.size() << " bytes";
+  }
+}
+
+}  // namespace
+}  // namespace swarmsweep
