@@ -232,7 +232,6 @@ void SonsNode::allocate() {
     subtree_settled_ = subtree_settled_ && c.node >= 0 && c.settled;
   }
   recruiting_ = free_nodes.size() + unreachable_free > unassigned;
-  full_ = free_nodes.size() + unreachable_free == 0;
   if (is_brain()) {
     const bool complete = subtree_count_ >= formation_.size() && subtree_settled_;
     const bool independent = now - higher_heard_step_ > p_.independence_steps;
@@ -291,7 +290,7 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   msg.subtree_count = static_cast<std::uint8_t>(std::min(subtree_count_, 255));
   // Children are told their nodes a few per message, in turns; those we cannot place are released
   // only when no node below us is left for them.
-  const bool full = full_;
+  const bool full = !recruiting_;
   std::vector<std::pair<std::int16_t, std::int8_t>> all;
   for (const auto& [id, c] : children_) {
     const std::int8_t node = c.node >= 0 ? static_cast<std::int8_t>(c.node) : (full ? SonsMessage::kReleased : SonsMessage::kUnassigned);
