@@ -232,6 +232,7 @@ void SonsNode::allocate() {
     subtree_settled_ = subtree_settled_ && c.node >= 0 && c.settled;
   }
   recruiting_ = free_nodes.size() + unreachable_free > unassigned;
+  full_ = free_nodes.size() + unreachable_free == 0;
   if (is_brain()) {
     const bool complete = subtree_count_ >= formation_.size() && subtree_settled_;
     const bool independent = now - higher_heard_step_ > p_.independence_steps;
@@ -258,8 +259,13 @@ void SonsNode::act(const BrainMotion& brain_motion) {
       commanded_yaw_rate_ = 0;
       paused_ = false;
       if (const auto pose = higher_member_ >= 0 ? seen(higher_member_) : std::nullopt) {
-        const Eigen::Vector2d to = pose->position.head<2>();
-        if (to.norm() > 2.0) commanded_velocity_ = clamp_norm(p_.position_gain * (to - 2.0 * to.normalized()), p_.speed_m_s);
+        // Head for that SoNS's brain, where the member's node says it is: the brain recruits
+        // until its formation is full, while a member at the end of the line may not.
+        const auto it = heard_.find(higher_member_);
+        const int member_node = it != heard_.end() ? it->second.node : -1;
+        Eigen::Vector2d to = pose->position.head<2>();
+        if (member_node >= 0) to -= hal::rotate(formation_.offset_from(0, member_node), pose->yaw);
+        if (to.norm() > 3.0) commanded_velocity_ = clamp_norm(p_.position_gain * (to - 3.0 * to.normalized()), p_.speed_m_s);
       }
       flight.set_target_altitude(children_.empty() && node_ == 0 && parent_ < 0 ? flight.state().altitude
                                                                                 : formation_.node(0).altitude);
@@ -290,7 +296,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   msg.subtree_count = static_cast<std::uint8_t>(std::min(subtree_count_, 255));
   // Children are told their nodes a few per message, in turns; those we cannot place are released
   // only when no node below us is left for them.
-  const bool full = !recruiting_;
+  // A node still waiting for its own place cannot place anyone: its children go and find recruiters.
+  const bool full = full_ || node_ < 0;
   std::vector<std::pair<std::int16_t, std::int8_t>> all;
   for (const auto& [id, c] : children_) {
     const std::int8_t node = c.node >= 0 ? static_cast<std::int8_t>(c.node) : (full ? SonsMessage::kReleased : SonsMessage::kUnassigned);

@@ -97,6 +97,7 @@ class SonsNode {
   bool go_ = false;
   bool paused_ = false;
   bool recruiting_ = false;
+  bool full_ = false;  // no free node left below us: unplaced children are released
   bool own_settled_ = false;
   std::int64_t higher_heard_step_ = -1000000;  // last step a member of a higher-ranked SoNS was heard
   int higher_member_ = -1;                      // the nearest such member seen in that step
