@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
     const auto& g_stop = config::install_stop_handler();
 
     sim::SimAgent controller(id, scenario.approach, scenario.controllers, scenario.seed, log);
-    agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach, scenario.agents,
+    agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach,
                                        wait_world_s, std::max(30.0, 4 * scenario.lockstep.deadline_s),
                                        scenario.lockstep.liveliness_lease_s};
     agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) { return controller.step(b); }, log);

@@ -18,7 +18,6 @@ struct SimLinkOptions {
   int id = 0;
   int domain = 0;
   std::string approach;
-  int max_agents = 25;
   double wait_world_s = 120;   // give up when no world appears for this long
   double world_silent_s = 30;  // give up when the world stops sending mid-run
   double liveliness_lease_s = 4;
