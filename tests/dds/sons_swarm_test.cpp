@@ -1,108 +1,18 @@
-// Whole-swarm SoNS checks in one process (SPEC section 6 "SoNS", "SoNS-BS", "SoNS-RW"): the world
-// model stepped with 25 SonsControllers on sim::SimRobots, as the in-process runner steps its
-// SimAgents, but with the controllers in reach so that the hierarchy and the brain's phase can be
-// read. Lives with the DDS tests only because this executable links the sim backend.
+// Whole-swarm SoNS checks in one process (SPEC section 6 "SoNS", "SoNS-BS", "SoNS-RW"), on the
+// Swarm of sons_swarm.hpp. Lives with the DDS tests only because this executable links the sim backend.
 #include "inprocess_runner.hpp"
-#include "swarmsweep/controllers/formation.hpp"
-#include "swarmsweep/controllers/sons_sweep.hpp"
-#include "swarmsweep/hal/geometry.hpp"
-#include "swarmsweep/sim/sim_robot.hpp"
-#include "swarmsweep/world/coverage_run.hpp"
+#include "sons_swarm.hpp"
 
 #include <gtest/gtest.h>
-#include <spdlog/sinks/null_sink.h>
 
 #include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
-#include <memory>
-#include <numeric>
 #include <set>
 
 namespace swarmsweep {
 namespace {
-
-using controllers::Formation;
-using controllers::NodeRole;
-using controllers::RandomWalkSweep;
-using controllers::SonsController;
-
-config::Scenario sons_scenario(const std::string& approach, std::uint64_t seed = 1) {
-  config::Scenario s;  // the defaults: 25 agents, 40 m arena, formed start, brain_id 0
-  s.approach = approach;
-  s.seed = seed;
-  return s;
-}
-
-// The swarm: one SonsController per agent on its own SimRobot, built as the controller factory
-// builds them, stepped as SimAgent steps them.
-class Swarm {
- public:
-  explicit Swarm(const config::Scenario& s)
-      : s_(s),
-        formation_(Formation::caterpillar(s.controllers.sons.formation)),
-        run_(s),
-        commands_(static_cast<std::size_t>(s.agents)),
-        pointers_(static_cast<std::size_t>(s.agents), nullptr) {
-    auto logger = std::make_shared<spdlog::logger>("swarm", std::make_shared<spdlog::sinks::null_sink_mt>());
-    for (int id = 0; id < s.agents; ++id) {
-      robots_.push_back(std::make_unique<sim::SimRobot>(id, s.seed, logger));
-      std::unique_ptr<controllers::SweepBehaviour> brain;
-      if (s.approach == "sons-bs") {
-        brain = std::make_unique<controllers::BoustrophedonSweep>(s.controllers.sons_bs, s.controllers.sons.speed_m_s,
-                                                                  formation_.sampling_width());
-      } else {
-        auto rw = std::make_unique<RandomWalkSweep>(s.controllers.sons_rw, s.controllers.sons.speed_m_s,
-                                                    formation_.max_radius());
-        rw_.push_back(rw.get());
-        brain = std::move(rw);
-      }
-      controllers_.push_back(std::make_unique<SonsController>(s.controllers.sons, std::move(brain)));
-    }
-  }
-
-  // Every live agent senses the current world and decides (the world is not advanced yet).
-  void think() {
-    for (std::size_t i = 0; i < robots_.size(); ++i) {
-      if (!run_.world().uavs()[i].alive) {
-        pointers_[i] = nullptr;
-        continue;
-      }
-      robots_[i]->load(run_.world().bundle(i));
-      if (!initialised_) controllers_[i]->init(*robots_[i]);
-      controllers_[i]->step();
-      commands_[i] = robots_[i]->command();
-      pointers_[i] = &commands_[i];
-    }
-    initialised_ = true;
-  }
-  void advance() { run_.advance(pointers_); }
-
-  const controllers::SonsNode& node(std::size_t i) const { return controllers_[i]->node(); }
-  const protocol::Command& command(std::size_t i) const { return commands_[i]; }
-  const RandomWalkSweep& rw(std::size_t i) const { return *rw_.at(i); }
-  const Formation& formation() const { return formation_; }
-  world::CoverageRun& run() { return run_; }
-  const world::World& world() const { return run_.world(); }
-  std::size_t size() const { return robots_.size(); }
-
- private:
-  config::Scenario s_;
-  Formation formation_;
-  world::CoverageRun run_;
-  std::vector<std::unique_ptr<sim::SimRobot>> robots_;
-  std::vector<std::unique_ptr<SonsController>> controllers_;
-  std::vector<RandomWalkSweep*> rw_;
-  std::vector<protocol::Command> commands_;
-  std::vector<const protocol::Command*> pointers_;
-  bool initialised_ = false;
-};
-
-long total_visits(const world::World& w) {
-  const auto v = w.coverage().arena_visits();
-  return std::accumulate(v.begin(), v.end(), 0L);
-}
 
 // ---------------------------------------------------------------- the formed start's hierarchy
 
@@ -110,14 +20,7 @@ class FormedStart : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     swarm_ = new Swarm(sons_scenario("sons-bs"));
-    for (int k = 0; k < 600; ++k) {
-      swarm_->think();
-      if (swarm_->node(0).go()) {
-        settle_steps_ = swarm_->world().step();
-        break;
-      }
-      swarm_->advance();
-    }
+    settle_steps_ = run_until_go(*swarm_, 600);
     std::cout << "[ SoNS     ] formed start settled, brain go() at control step " << settle_steps_ << "\n";
   }
   static void TearDownTestSuite() {
@@ -152,26 +55,9 @@ TEST_F(FormedStart, ExactlyOneBrainAndItIsAgentZero) {
 }
 
 TEST_F(FormedStart, EveryNodeHeldOnceAndItsParentNodeHeldByItsParent) {
-  const auto& f = swarm_->formation();
-  std::set<int> held;
-  for (std::size_t i = 0; i < swarm_->size(); ++i) {
-    const auto& n = swarm_->node(i);
-    SCOPED_TRACE(::testing::Message() << "agent " << i << " node " << n.node() << " parent " << n.parent());
-    ASSERT_GE(n.node(), 0);
-    ASSERT_LT(n.node(), f.size());
-    EXPECT_TRUE(held.insert(n.node()).second) << "node held twice";
-    if (i == 0) continue;
-    ASSERT_GE(n.parent(), 0);
-    ASSERT_LT(n.parent(), static_cast<int>(swarm_->size()));
-    const auto& parent = swarm_->node(static_cast<std::size_t>(n.parent()));
-    EXPECT_EQ(parent.node(), f.node(n.node()).parent);
-    // The parent agrees: it lists this agent as its child on this node.
-    const auto children = parent.child_nodes();
-    const auto it = children.find(static_cast<int>(i));
-    ASSERT_NE(it, children.end());
-    EXPECT_EQ(it->second, n.node());
-  }
-  EXPECT_EQ(held.size(), 25u);
+  std::string list;
+  for (const auto& p : hierarchy_problems(*swarm_)) list += "\n  " + p;
+  EXPECT_TRUE(list.empty()) << list;
 }
 
 TEST_F(FormedStart, TheTreeIsTheCaterpillarByRole) {

@@ -50,7 +50,7 @@ std::map<int, int> SonsNode::child_nodes() const {
 }
 
 void SonsNode::become_brain(const char* why) {
-  robot_->log().info("SoNS: {} at step {}: now the brain of a sub-SoNS", why, robot_->clock().step());
+  robot_->log().info("SoNS agent {}: {} at step {}: now the brain of a sub-SoNS", robot_->id(), why, robot_->clock().step());
   parent_ = -1;
   node_ = 0;
   sons_rank_ = own_rank_;
@@ -60,6 +60,8 @@ void SonsNode::become_brain(const char* why) {
 }
 
 void SonsNode::update_hierarchy() {
+  const auto state = robot_->flight().state();
+  odometry_ += hal::rotate(state.body_velocity.head<2>(), state.yaw) * robot_->clock().period_s();
   listen();
   check_parent();
   join_or_hand_over();
@@ -71,15 +73,18 @@ void SonsNode::listen() {
   const int me = robot_->id();
   double nearest_higher = std::numeric_limits<double>::infinity();
   higher_member_ = -1;
+  contested_ = false;
   for (const auto& m : radio_->received()) {
     const auto msg = SonsMessage::decode(m.payload);
     if (!msg) continue;
     if (msg->brain != brain_ && msg->brain != me && outranks(msg->sons_rank, msg->brain)) {
       higher_heard_step_ = now;
+      contested_ = true;
       const auto pose = seen(m.sender);
       if (pose && pose->position.norm() < nearest_higher) {
         nearest_higher = pose->position.norm();
         higher_member_ = m.sender;
+        higher_seen_at_ = odometry_ + hal::rotate(pose->position.head<2>(), robot_->flight().state().yaw);
       }
     }
     Heard& h = heard_[m.sender];
@@ -106,6 +111,7 @@ void SonsNode::listen() {
       it->second.last_heard = now;
       it->second.subtree_count = msg->subtree_count;
       it->second.settled = msg->flags & SonsMessage::Settled;
+      it->second.contested = msg->flags & SonsMessage::Contested;
     } else {
       children_.erase(m.sender);
     }
@@ -116,6 +122,15 @@ void SonsNode::listen() {
   for (auto it = children_.begin(); it != children_.end();) {
     it = now - it->second.last_heard > p_.child_timeout_steps ? children_.erase(it) : std::next(it);
   }
+  // A higher-ranked SoNS heard anywhere below us is news for the brain: it is not independent, and
+  // it heads that way before the two SoNSs gather out of each other's range.
+  contested_child_ = -1;
+  for (const auto& [id, c] : children_) {
+    if (!c.contested || c.last_heard != now) continue;
+    contested_ = true;
+    if (contested_child_ < 0) contested_child_ = id;
+  }
+  if (contested_) higher_heard_step_ = now;
 }
 
 void SonsNode::check_parent() {
@@ -146,7 +161,7 @@ void SonsNode::join_or_hand_over() {
       const Heard& h = heard_[best];
       parent_ = best;
       node_ = -1;
-      parent_heard_ = parent_seen_ = now;
+      parent_heard_ = parent_seen_ = joined_ = now;
       sons_rank_ = h.sons_rank;
       brain_ = h.brain;
     }
@@ -240,10 +255,16 @@ void SonsNode::allocate() {
   }
 }
 
+Eigen::Vector2d SonsNode::approach(const Eigen::Vector2d& to) const {
+  constexpr double kStandOff = 3.0;  // m: close enough to be recruited, clear of the others
+  if (to.norm() <= kStandOff) return Eigen::Vector2d::Zero();
+  return clamp_norm(p_.position_gain * (to - kStandOff * to.normalized()), p_.max_speed_m_s);
+}
+
 void SonsNode::act(const BrainMotion& brain_motion) {
   if (robot_->clock().step() % 50 == 0) {
-    robot_->log().debug("SoNS agent {}: node {} parent {} brain {} subtree {} settled {} go {} children {}", robot_->id(),
-                        node_, parent_, brain_, subtree_count_, subtree_settled_, go_, children_.size());
+    robot_->log().debug("SoNS agent {}: node {} parent {} brain {} subtree {} settled {} go {} children {} contested {} seen {}", robot_->id(),
+                        node_, parent_, brain_, subtree_count_, subtree_settled_, go_, children_.size(), contested_, positioning_->neighbours().size());
   }
   auto& flight = robot_->flight();
   if (is_brain()) {
@@ -262,10 +283,20 @@ void SonsNode::act(const BrainMotion& brain_motion) {
         // Head for that SoNS's brain, where the member's node says it is: the brain recruits
         // until its formation is full, while a member at the end of the line may not.
         const auto it = heard_.find(higher_member_);
-        const int member_node = it != heard_.end() ? it->second.node : -1;
+        // Only a settled member's pose says where its brain is; an unsettled one may face anywhere.
+        const bool placed = it != heard_.end() && it->second.node >= 0 && (it->second.flags & SonsMessage::Settled);
         Eigen::Vector2d to = pose->position.head<2>();
-        if (member_node >= 0) to -= hal::rotate(formation_.offset_from(0, member_node), pose->yaw);
-        if (to.norm() > 3.0) commanded_velocity_ = clamp_norm(p_.position_gain * (to - 3.0 * to.normalized()), p_.speed_m_s);
+        if (placed) to -= hal::rotate(formation_.offset_from(0, it->second.node), pose->yaw);
+        commanded_velocity_ = approach(to);
+      } else if (const auto child = contested_child_ >= 0 ? seen(contested_child_) : std::nullopt) {
+        // Only a node below us hears the higher SoNS: move the whole formation its way.
+        const Eigen::Vector2d to = child->position.head<2>();
+        if (to.norm() > 1e-6) commanded_velocity_ = p_.speed_m_s * to.normalized();
+      } else if (higher_seen_at_) {
+        // Out of everyone's range: go back to where a higher SoNS was last seen (by odometry).
+        const Eigen::Vector2d to = hal::rotate(*higher_seen_at_ - odometry_, -flight.state().yaw);
+        commanded_velocity_ = approach(to);
+        if (commanded_velocity_.isZero()) higher_seen_at_.reset();
       }
       flight.set_target_altitude(children_.empty() && node_ == 0 && parent_ < 0 ? flight.state().altitude
                                                                                 : formation_.node(0).altitude);
@@ -292,7 +323,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   msg.vy = static_cast<float>(commanded_velocity_.y());
   msg.yaw_rate = static_cast<float>(commanded_yaw_rate_);
   msg.flags = (go_ ? SonsMessage::Go : 0) | (paused_ ? SonsMessage::Paused : 0) |
-              (recruiting_ ? SonsMessage::Recruiting : 0) | (subtree_settled_ ? SonsMessage::Settled : 0);
+              (recruiting_ ? SonsMessage::Recruiting : 0) | (subtree_settled_ ? SonsMessage::Settled : 0) |
+              (contested_ ? SonsMessage::Contested : 0);
   msg.subtree_count = static_cast<std::uint8_t>(std::min(subtree_count_, 255));
   // Children are told their nodes a few per message, in turns; those we cannot place are released
   // only when no node below us is left for them.
@@ -317,7 +349,10 @@ void SonsNode::keep_formation(const BrainMotion&) {
   const int parent_node = parent_heard != heard_.end() ? parent_heard->second.node : -1;
   own_settled_ = false;
   if (node_ < 0 || !pose || parent_node < 0 || !(parent_node == node_ || formation_.is_ancestor(parent_node, node_))) {
-    commanded_velocity_.setZero();
+    // Not placed yet: wait where we are while the parent picks the best-placed child for each node,
+    // then stay near the parent, which may be on its way to its own place.
+    const bool waited = robot_->clock().step() - joined_ > p_.allocation_patience_steps;
+    commanded_velocity_ = pose && waited ? approach(pose->position.head<2>()) : Eigen::Vector2d::Zero();
     commanded_yaw_rate_ = 0;
     if (node_ >= 0) flight.set_target_altitude(formation_.node(node_).altitude);
     else flight.set_target_altitude(flight.state().altitude);

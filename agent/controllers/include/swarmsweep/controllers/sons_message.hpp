@@ -13,7 +13,8 @@ namespace swarmsweep::controllers {
 struct SonsMessage {
   static constexpr std::uint8_t kKind = 0x53;  // 'S'
   static constexpr std::size_t kMaxAssignments = 7;  // 25 + 3 per assignment <= 48 bytes
-  enum Flags : std::uint8_t { Go = 1, Paused = 2, Recruiting = 4, Settled = 8 };  // Settled: the whole sub-tree
+  // Settled: the whole sub-tree. Contested: this node or one below it hears a higher-ranked SoNS.
+  enum Flags : std::uint8_t { Go = 1, Paused = 2, Recruiting = 4, Settled = 8, Contested = 16 };
 
   std::int8_t node = -1;     // formation node held, -1 none
   std::int16_t parent = -1;  // parent's agent id, -1 none (a brain)

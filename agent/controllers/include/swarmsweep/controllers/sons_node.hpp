@@ -66,6 +66,7 @@ class SonsNode {
     int node = -1;
     int subtree_count = 1;
     bool settled = false;
+    bool contested = false;
     std::int64_t last_heard = 0;
     std::int64_t joined = 0;
   };
@@ -78,6 +79,7 @@ class SonsNode {
   void join_or_hand_over();
   void allocate();
   void keep_formation(const BrainMotion& brain_motion);
+  Eigen::Vector2d approach(const Eigen::Vector2d& to) const;  // body-frame velocity to stand off `to`
 
   SonsParams p_;
   Formation formation_;
@@ -90,7 +92,7 @@ class SonsNode {
   int brain_ = -1;
   int node_ = 0;
   int parent_ = -1;
-  std::int64_t parent_heard_ = 0, parent_seen_ = 0;
+  std::int64_t parent_heard_ = 0, parent_seen_ = 0, joined_ = 0;  // joined_: step we accepted our parent
   std::map<int, Heard> heard_;
   std::map<int, Child> children_;
   int subtree_count_ = 1;
@@ -101,6 +103,10 @@ class SonsNode {
   bool own_settled_ = false;
   std::int64_t higher_heard_step_ = -1000000;  // last step a member of a higher-ranked SoNS was heard
   int higher_member_ = -1;                      // the nearest such member seen in that step
+  bool contested_ = false;  // we or a node below us hear a higher-ranked SoNS (relayed up to the brain)
+  int contested_child_ = -1;  // a child that relays it this step
+  Eigen::Vector2d odometry_{0, 0};                // own displacement since start, odometry frame
+  std::optional<Eigen::Vector2d> higher_seen_at_;  // where a higher SoNS member was last seen, same frame
   std::size_t assignment_cursor_ = 0;           // children are told their nodes in turns
   bool subtree_settled_ = false;
   Eigen::Vector2d commanded_velocity_{0, 0};
