@@ -21,6 +21,8 @@ int main(int argc, char** argv) {
     app.add_option("--timeout-s", timeout_s, "give up after this long without a result (0 = never)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--every-s", every_s, "seconds between progress lines")->check(CLI::PositiveNumber);
+    bool no_plots = false;
+    app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     config::ProcessOptions process;
     process.add_to(app, true);
     try {
@@ -49,7 +51,7 @@ int main(int argc, char** argv) {
     const auto dir = out_dir.empty() ? report::default_run_dir(metrics["approach"].get<std::string>(),
                                                                metrics["seed"].get<std::uint64_t>())
                                      : std::filesystem::path(out_dir);
-    report::write_run_folder(dir, metrics, result->cells, result->coverage);
+    report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots);
     mon.acknowledge(metrics["steps"].get<std::int64_t>());
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     return 0;

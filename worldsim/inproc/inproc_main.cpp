@@ -24,6 +24,8 @@ int main(int argc, char** argv) {
     app.add_option("--agent-log", agent_log, "log every agent's controller to this file");
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
     app.add_flag("--quiet", quiet, "no progress lines");
+    bool no_plots = false;
+    app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -47,7 +49,7 @@ int main(int argc, char** argv) {
     const double wall = elapsed();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};
-    report::write_run_folder(dir, metrics, record.cells, record.coverage);
+    report::write_run_folder(dir, metrics, record.cells, record.coverage, !no_plots);
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     return 0;
   });

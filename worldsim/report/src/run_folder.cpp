@@ -41,7 +41,7 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
 
 void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& metrics,
                       const std::vector<world::CellVisit>& cells,
-                      const std::vector<world::CoverageSample>& coverage) {
+                      const std::vector<world::CoverageSample>& coverage, bool plots) {
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir / "metrics.json");
@@ -60,6 +60,7 @@ void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& me
     for (const auto& c : coverage) out << fmt::format("{},{},{}\n", c.time_s, c.step, c.covered_fraction);
     if (!out) throw std::runtime_error("cannot write " + (dir / "coverage.csv").string());
   }
+  if (!plots) return;
   const char* script_env = std::getenv("SWARMSWEEP_PLOT_SCRIPT");
   const std::string script = script_env ? script_env : SWARMSWEEP_PLOT_SCRIPT;
   // Debian's python3 has Debian's matplotlib; a python3 earlier on PATH (pyenv, venv) may not.

@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# The paper's evaluation: N seeded runs per approach, then Table I and the figures (see --help).
+# Sets up (packages, build) first if needed. Interrupt with Ctrl-C; the same command resumes.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+case " $* " in
+  *" -h "* | *" --help "*) ;;
+  *) "${root}/deploy/setup.sh" ;;
+esac
+# Debian's python3, which has Debian's matplotlib and yaml (a python3 earlier on PATH may not).
+exec /usr/bin/python3 "${root}/deploy/experiment/experiment.py" "$@"

@@ -1,0 +1,240 @@
+"""Runs N seeded coverage runs per approach and summarises them as the paper's Table I and figures.
+
+Interrupt it at any time; the same command resumes and redoes no finished run.
+"""
+import argparse
+import concurrent.futures
+import hashlib
+import json
+import os
+import queue
+import shutil
+import sys
+import threading
+import time
+from pathlib import Path
+
+import yaml
+
+import figures
+import summary
+from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics
+
+APPROACHES = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw"]
+DEFAULT_PLAN = ROOT / "deploy" / "configs" / "experiment.yaml"
+PLAN_KEYS = {"scenario", "approaches", "runs", "first_seed", "backend", "jobs", "run_timeout_s",
+             "dds_first_domain", "out"}
+
+
+class UsageError(Exception):
+    pass
+
+
+def parse_args(argv):
+    p = argparse.ArgumentParser(prog="deploy/experiment.sh", description=__doc__,
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--plan", type=Path, default=DEFAULT_PLAN, help=f"experiment YAML (default {DEFAULT_PLAN.relative_to(ROOT)})")
+    p.add_argument("--scenario", type=Path, help="scenario YAML for every run (default: the plan's)")
+    p.add_argument("--approaches", help="comma-separated, from " + ", ".join(APPROACHES))
+    p.add_argument("--runs", type=int, help="seeded runs per approach")
+    p.add_argument("--first-seed", type=int, help="first seed")
+    p.add_argument("--backend", choices=["inprocess", "dds"])
+    p.add_argument("--jobs", type=int, help="runs in parallel (0 = automatic)")
+    p.add_argument("--run-timeout-s", type=float, help="stop a run still going after this")
+    p.add_argument("--dds-first-domain", type=int, help="first DDS domain of the parallel runs")
+    p.add_argument("--out", type=Path, help="results folder (rerun with the same folder to resume)")
+    p.add_argument("--build-dir", type=Path, default=ROOT / "build", help="where the executables are")
+    p.add_argument("--summary-only", action="store_true", help="only summarise the runs already in --out")
+    return p.parse_args(argv)
+
+
+def load_plan(args):
+    try:
+        with open(args.plan) as f:
+            plan = yaml.safe_load(f) or {}
+    except OSError as e:
+        raise UsageError(f"cannot read the plan {args.plan}: {e.strerror}")
+    except yaml.YAMLError as e:
+        raise UsageError(f"plan {args.plan}: not valid YAML ({str(e).splitlines()[0]})")
+    if not isinstance(plan, dict):
+        raise UsageError(f"plan {args.plan}: expected a mapping of keys")
+    unknown = sorted(set(plan) - PLAN_KEYS)
+    if unknown:
+        raise UsageError(f"plan {args.plan}: unknown key '{unknown[0]}' (known: {', '.join(sorted(PLAN_KEYS))})")
+    base = args.plan.resolve().parent
+    if plan.get("scenario") is not None:
+        plan["scenario"] = base / plan["scenario"]
+    if plan.get("out") is not None:
+        plan["out"] = ROOT / plan["out"]
+    overrides = {"scenario": args.scenario, "runs": args.runs, "first_seed": args.first_seed, "backend": args.backend,
+                 "jobs": args.jobs, "run_timeout_s": args.run_timeout_s, "dds_first_domain": args.dds_first_domain,
+                 "out": args.out}
+    plan.update({k: v for k, v in overrides.items() if v is not None})
+    if args.approaches is not None:
+        plan["approaches"] = [a.strip() for a in args.approaches.split(",") if a.strip()]
+    return validate(plan)
+
+
+def validate(plan):
+    defaults = {"scenario": ROOT / "deploy" / "configs" / "paper.yaml", "approaches": APPROACHES, "runs": 30,
+                "first_seed": 1, "backend": "inprocess", "jobs": 0, "run_timeout_s": 1800.0,
+                "dds_first_domain": 120, "out": ROOT / "runs" / "experiment"}
+    plan = {**defaults, **plan}
+    approaches = plan["approaches"]
+    if not isinstance(approaches, list) or not approaches:
+        raise UsageError("approaches: expected a non-empty list")
+    for a in approaches:
+        if a not in APPROACHES:
+            raise UsageError(f"approaches: unknown approach '{a}' (known: {', '.join(APPROACHES)})")
+    for key, low in (("runs", 1), ("first_seed", 0), ("jobs", 0), ("dds_first_domain", 0)):
+        if not isinstance(plan[key], int) or isinstance(plan[key], bool) or plan[key] < low:
+            raise UsageError(f"{key}: expected an integer >= {low}, got {plan[key]!r}")
+    if plan["backend"] not in ("inprocess", "dds"):
+        raise UsageError(f"backend: expected inprocess or dds, got {plan['backend']!r}")
+    if not isinstance(plan["run_timeout_s"], (int, float)) or plan["run_timeout_s"] <= 0:
+        raise UsageError(f"run_timeout_s: expected a positive number, got {plan['run_timeout_s']!r}")
+    plan["scenario"] = Path(plan["scenario"]).resolve()
+    plan["out"] = Path(plan["out"]).resolve()
+    if not plan["scenario"].is_file():
+        raise UsageError(f"scenario: cannot read {plan['scenario']}")
+    if plan["jobs"] == 0:
+        plan["jobs"] = (os.cpu_count() or 1) if plan["backend"] == "inprocess" else 2
+    if plan["backend"] == "dds" and plan["dds_first_domain"] + plan["jobs"] > 232:
+        raise UsageError("dds_first_domain + jobs must stay within the DDS domains 0-232")
+    return plan
+
+
+def sha256(path):
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+
+def prepare_results(plan, revision):
+    """Creates the results folder, or checks that it holds the same experiment, to resume it."""
+    out = plan["out"]
+    out.mkdir(parents=True, exist_ok=True)
+    record_path = out / "experiment.json"
+    digest = sha256(plan["scenario"])
+    if record_path.is_file():
+        with open(record_path) as f:
+            old = json.load(f)
+        if old.get("scenario_sha256") != digest or old.get("backend") != plan["backend"]:
+            raise UsageError(f"{out} holds an experiment with another scenario or backend; choose another --out")
+    record = {"scenario": str(plan["scenario"]), "scenario_sha256": digest, "backend": plan["backend"],
+              "approaches": plan["approaches"], "runs": plan["runs"], "first_seed": plan["first_seed"],
+              "git_revision": revision}
+    with open(record_path, "w") as f:
+        json.dump(record, f, indent=2)
+    shutil.copyfile(plan["scenario"], out / "scenario.yaml")
+
+
+def specs_of(plan):
+    seeds = range(plan["first_seed"], plan["first_seed"] + plan["runs"])
+    return [RunSpec(a, s) for a in plan["approaches"] for s in seeds]
+
+
+def clock(seconds):
+    seconds = int(round(seconds))
+    return f"{seconds // 3600}h{seconds // 60 % 60:02d}m{seconds % 60:02d}s" if seconds >= 3600 else \
+        f"{seconds // 60}m{seconds % 60:02d}s"
+
+
+def run_all(plan, revision, specs):
+    """Runs every spec not yet done; returns the failures (messages). Ctrl-C stops cleanly."""
+    todo = [s for s in specs if not is_done(s, plan["out"])]
+    total, already = len(specs), len(specs) - len(todo)
+    print(f"experiment: {total} runs ({len(plan['approaches'])} approaches x {plan['runs']}), {already} already done, "
+          f"{len(todo)} to run, backend {plan['backend']}, {plan['jobs']} in parallel", flush=True)
+    print(f"experiment: results in {plan['out']}", flush=True)
+    runner = Runner(plan["out"], plan["scenario"], plan["backend"], plan["build_dir"], plan["run_timeout_s"], revision)
+    domains = queue.Queue()
+    for k in range(plan["jobs"]):
+        domains.put(plan["dds_first_domain"] + k)
+    lock = threading.Lock()
+    done, failures, start = 0, [], time.monotonic()
+
+    def one(spec):
+        domain = domains.get()
+        try:
+            return runner.run(spec, domain)
+        finally:
+            domains.put(domain)
+
+    pool = concurrent.futures.ThreadPoolExecutor(max_workers=plan["jobs"])
+    futures = {pool.submit(one, s): s for s in todo}
+    try:
+        for future in concurrent.futures.as_completed(futures):
+            spec = futures[future]
+            with lock:
+                done += 1
+                elapsed = time.monotonic() - start
+                eta = elapsed / done * (len(todo) - done)
+                try:
+                    m = future.result()
+                    cct = f"CCT {m['cct_s']:.1f} s" if m.get("completed") else "INCOMPLETE"
+                    what = f"{cct}, TCU {m['tcu']:.3f}, LCU {m['lcu']:.3f}"
+                except RunFailed as e:
+                    failures.append(str(e))
+                    what = f"FAILED: {e}"
+                print(f"[{already + done:4d}/{total}] {spec.approach} seed {spec.seed}: {what}  "
+                      f"(elapsed {clock(elapsed)}, ETA {clock(eta)})", flush=True)
+    except KeyboardInterrupt:
+        runner.stop()
+        for f in futures:
+            f.cancel()
+        pool.shutdown(wait=True)
+        finished = sum(is_done(s, plan["out"]) for s in specs)
+        print(f"\nexperiment: interrupted with {finished}/{total} runs done; run the same command to resume",
+              file=sys.stderr)
+        sys.exit(130)
+    pool.shutdown(wait=True)
+    return failures
+
+
+def summarise(plan, specs):
+    done = [s for s in specs if is_done(s, plan["out"])]
+    records, folders = {}, {}
+    for s in done:
+        records.setdefault(s.approach, []).append(load_metrics(s, plan["out"]))
+        folders.setdefault(s.approach, []).append(s.folder(plan["out"]))
+    if not done:
+        raise UsageError(f"no finished runs in {plan['out']} to summarise")
+    rows = summary.summarise(records)
+    out = plan["out"]
+    summary.write_csv(rows, out / "summary.csv")
+    table = summary.markdown_table(rows)
+    (out / "summary.md").write_text(table)
+    figures.coverage_over_time(folders, out / "coverage_over_time.png")
+    figures.violins(records, out / "violins.png")
+    figures.heatmaps(folders, out / "heatmaps.png")
+    print("\n" + table)
+    print(f"experiment: wrote summary.csv, summary.md, coverage_over_time.png, violins.png and heatmaps.png in {out}")
+
+
+def main(argv):
+    args = parse_args(argv)
+    try:
+        plan = load_plan(args)
+        plan["build_dir"] = args.build_dir.resolve()
+        specs = specs_of(plan)
+        failures = []
+        if not args.summary_only:
+            exe = plan["build_dir"] / "worldsim" / "inproc_run"
+            if not exe.is_file():
+                raise UsageError(f"no {exe}: build first (deploy/setup.sh)")
+            revision = git_revision()
+            prepare_results(plan, revision)
+            failures = run_all(plan, revision, specs)
+        summarise(plan, specs)
+    except UsageError as e:
+        print(f"experiment: {e}", file=sys.stderr)
+        return 2
+    if failures:
+        print(f"experiment: {len(failures)} runs failed (rerun to retry them):", file=sys.stderr)
+        for f in failures:
+            print(f"  {f}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,118 @@
+"""Runs one seeded coverage run into its folder, in-process or over DDS, and knows which are done.
+
+A run's folder is <results>/runs/<approach>/seed-<NNN>/. It is written as <folder>.partial and
+renamed once the run has finished and its run.json (seed, approach, backend, config, git revision,
+wall time) is written, so a folder without .partial is a finished run and is never redone.
+"""
+import dataclasses
+import json
+import os
+import shutil
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@dataclasses.dataclass(frozen=True)
+class RunSpec:
+    approach: str
+    seed: int
+
+    def folder(self, results: Path) -> Path:
+        return results / "runs" / self.approach / f"seed-{self.seed:03d}"
+
+
+class RunFailed(Exception):
+    pass
+
+
+def is_done(spec: RunSpec, results: Path) -> bool:
+    return (spec.folder(results) / "run.json").is_file()
+
+
+def load_metrics(spec: RunSpec, results: Path) -> dict:
+    with open(spec.folder(results) / "metrics.json") as f:
+        return json.load(f)
+
+
+def git_revision() -> str:
+    try:
+        rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "HEAD"], capture_output=True, text=True,
+                             check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(ROOT), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return rev + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def command(spec: RunSpec, config: Path, backend: str, build: Path, out: Path, domain: int) -> list:
+    scenario = ["--config", str(config), "--approach", spec.approach, "--seed", str(spec.seed)]
+    if backend == "inprocess":
+        return [str(build / "worldsim" / "inproc_run"), *scenario, "--out", str(out), "--quiet", "--no-plots"]
+    return [str(ROOT / "deploy" / "lib" / "dds_run.sh"), *scenario, "--out", str(out), "--domain", str(domain),
+            "--no-plots", "--quiet"]
+
+
+class Runner:
+    """Starts runs as child processes (each in its own process group, so that an interrupt stops
+    a DDS run's world, monitor and agents too)."""
+
+    def __init__(self, results: Path, config: Path, backend: str, build: Path, timeout_s: float, revision: str):
+        self.results, self.config, self.backend, self.build = results, config, backend, build
+        self.timeout_s, self.revision = timeout_s, revision
+        self.children = set()
+        self.stopping = False
+
+    def run(self, spec: RunSpec, domain: int) -> dict:
+        final = spec.folder(self.results)
+        partial = final.with_name(final.name + ".partial")
+        shutil.rmtree(partial, ignore_errors=True)
+        partial.mkdir(parents=True)
+        env = dict(os.environ, BUILD_DIR=str(self.build))
+        start = time.monotonic()
+        with open(partial / "run.log", "w") as log:
+            child = subprocess.Popen(command(spec, self.config, self.backend, self.build, partial, domain),
+                                     stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+            self.children.add(child)
+            try:
+                code = child.wait(timeout=self.timeout_s)
+            except subprocess.TimeoutExpired:
+                self._kill(child)
+                code = None
+            finally:
+                self.children.discard(child)
+        wall = time.monotonic() - start
+        if self.stopping:
+            raise RunFailed(f"{spec.approach} seed {spec.seed}: interrupted")
+        if code != 0 or not (partial / "metrics.json").is_file():
+            why = f"timed out after {self.timeout_s:g} s" if code is None else f"exit code {code}"
+            raise RunFailed(f"{spec.approach} seed {spec.seed}: {why} (see {partial / 'run.log'})")
+        record = {"approach": spec.approach, "seed": spec.seed, "backend": self.backend,
+                  "config": str(self.config), "git_revision": self.revision, "wall_s": wall}
+        with open(partial / "run.json", "w") as f:
+            json.dump(record, f, indent=2)
+        shutil.rmtree(final, ignore_errors=True)
+        partial.rename(final)
+        return load_metrics(spec, self.results)
+
+    def stop(self):
+        self.stopping = True
+        for child in list(self.children):
+            self._kill(child)
+
+    @staticmethod
+    def _kill(child):
+        for sig in (signal.SIGINT, signal.SIGKILL):
+            try:
+                os.killpg(child.pid, sig)
+            except ProcessLookupError:
+                return
+            try:
+                child.wait(timeout=3)
+                return
+            except subprocess.TimeoutExpired:
+                continue
