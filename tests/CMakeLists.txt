@@ -47,3 +47,15 @@ foreach(victim 1 0)
   set_tests_properties(integration.sons_self_healing.${victim} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
   math(EXPR domain "${domain} + 1")
 endforeach()
+
+# The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
+foreach(module test_summary test_experiment_run)
+  add_test(NAME experiment.${module} COMMAND /usr/bin/python3 -m unittest -v ${module}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
+  set_tests_properties(experiment.${module} PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
+                       TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+add_test(NAME integration.experiment_backends_match COMMAND /usr/bin/python3 -m unittest -v test_backends_match
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
+set_tests_properties(integration.experiment_backends_match PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
+                     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)

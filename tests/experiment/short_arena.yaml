@@ -1,0 +1,8 @@
+# A short scenario for the experiment tests: a 16 m arena, 8 UAVs in its southern strip.
+agents: 8
+world:
+  arena:
+    size_m: 16
+  region_m: 8.0
+  start:
+    area: {x_min: -6, x_max: 6, y_min: -8, y_max: -6}
