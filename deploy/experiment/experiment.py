@@ -45,6 +45,7 @@ def parse_args(argv):
     p.add_argument("--out", type=Path, help="results folder (rerun with the same folder to resume)")
     p.add_argument("--build-dir", type=Path, default=ROOT / "build", help="where the executables are")
     p.add_argument("--summary-only", action="store_true", help="only summarise the runs already in --out")
+    p.add_argument("--publish", type=Path, help="also copy the summary and figures into this folder (e.g. docs/results)")
     return p.parse_args(argv)
 
 
@@ -190,6 +191,9 @@ def run_all(plan, revision, specs):
     return failures
 
 
+SUMMARY_FILES = ["summary.csv", "summary.md", "coverage_over_time.png", "violins.png", "heatmaps.png"]
+
+
 def summarise(plan, specs):
     done = [s for s in specs if is_done(s, plan["out"])]
     records, folders = {}, {}
@@ -207,7 +211,14 @@ def summarise(plan, specs):
     figures.violins(records, out / "violins.png")
     figures.heatmaps(folders, out / "heatmaps.png")
     print("\n" + table)
-    print(f"experiment: wrote summary.csv, summary.md, coverage_over_time.png, violins.png and heatmaps.png in {out}")
+    print(f"experiment: wrote {', '.join(SUMMARY_FILES)} in {out}")
+
+
+def publish(plan, folder):
+    folder.mkdir(parents=True, exist_ok=True)
+    for name in SUMMARY_FILES + ["experiment.json"]:
+        shutil.copyfile(plan["out"] / name, folder / name)
+    print(f"experiment: copied the summary and figures to {folder}")
 
 
 def main(argv):
@@ -225,6 +236,8 @@ def main(argv):
             prepare_results(plan, revision)
             failures = run_all(plan, revision, specs)
         summarise(plan, specs)
+        if args.publish:
+            publish(plan, args.publish.resolve())
     except UsageError as e:
         print(f"experiment: {e}", file=sys.stderr)
         return 2

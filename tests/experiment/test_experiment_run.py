@@ -72,6 +72,15 @@ class SmallExperiment(unittest.TestCase):
                          ["pm seed 2"])
         self.assertFalse(self.folder("pm", 2).with_name("seed-002.partial").exists())
 
+    def test_summary_only_publishes_the_summary_and_figures(self):
+        published = self.tmp / "published"
+        r = run_experiment(self.out, "--scenario", str(SHORT), "--approaches", "rb,pm", "--runs", "3",
+                           "--summary-only", "--publish", str(published))
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertEqual(progress_lines(r.stdout), [])
+        for name in ["summary.csv", "summary.md", "coverage_over_time.png", "violins.png", "heatmaps.png"]:
+            self.assertEqual((published / name).read_bytes(), (self.out / name).read_bytes(), name)
+
     def test_another_scenario_in_the_same_folder_is_refused(self):
         other = self.tmp / "other.yaml"
         other.write_text(SHORT.read_text() + "seed: 99\n")
