@@ -120,7 +120,9 @@ def prepare_results(plan, revision):
             old = json.load(f)
         if old.get("scenario_sha256") != digest or old.get("backend") != plan["backend"]:
             raise UsageError(f"{out} holds an experiment with another scenario or backend; choose another --out")
-    record = {"scenario": str(plan["scenario"]), "scenario_sha256": digest, "backend": plan["backend"],
+    scenario = plan["scenario"]
+    shown = scenario.relative_to(ROOT) if scenario.is_relative_to(ROOT) else scenario
+    record = {"scenario": str(shown), "scenario_sha256": digest, "backend": plan["backend"],
               "approaches": plan["approaches"], "runs": plan["runs"], "first_seed": plan["first_seed"],
               "git_revision": revision}
     with open(record_path, "w") as f:
