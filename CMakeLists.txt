@@ -18,6 +18,7 @@ find_package(CLI11 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(GTest REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 include(cmake/ForbidIncludes.cmake)
 

@@ -32,6 +32,16 @@ add_library(swarmsweep_sim_backend STATIC backends/sim/src/sim_robot.cpp backend
 target_include_directories(swarmsweep_sim_backend PUBLIC backends/sim/include)
 target_link_libraries(swarmsweep_sim_backend PUBLIC swarmsweep_hal swarmsweep_protocol swarmsweep_controllers)
 
+# MAVLink v2 codec and links (UDP, serial): plain C++ and OpenSSL's SHA-256, no HAL.
+set(SWARMSWEEP_MAVLINK_CODEC_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/messages.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/frame.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/signing.cpp
+  CACHE INTERNAL "the parser's sources, also built into the fuzz target")
+add_library(swarmsweep_mavlink STATIC ${SWARMSWEEP_MAVLINK_CODEC_SOURCES} backends/mavlink/src/link.cpp)
+target_include_directories(swarmsweep_mavlink PUBLIC backends/mavlink/include)
+target_link_libraries(swarmsweep_mavlink PUBLIC OpenSSL::Crypto)
+
 # The agent process: one UAV, one controller, one backend chosen at run time.
 add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

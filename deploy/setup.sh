@@ -10,7 +10,8 @@ mkdir -p "${root}/build"
 packages=(
   build-essential cmake ninja-build pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
-  libeigen3-dev libspdlog-dev libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libeigen3-dev libspdlog-dev libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev
+  clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy python3-yaml procps iproute2
 )
 

@@ -59,3 +59,30 @@ add_test(NAME integration.experiment_backends_match COMMAND /usr/bin/python3 -m 
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
 set_tests_properties(integration.experiment_backends_match PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
                      LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+
+file(GLOB mavlink_sources CONFIGURE_DEPENDS mavlink/*.cpp)
+swarmsweep_test(mavlink_tests SOURCES ${mavlink_sources} LIBS swarmsweep_mavlink)
+
+# A libFuzzer target for the MAVLink parser, built with clang (installed by deploy/setup.sh) and run
+# for a bounded time from the seed corpus.
+find_program(SWARMSWEEP_CLANGXX NAMES clang++-14 clang++)
+if(SWARMSWEEP_CLANGXX)
+  set(fuzz_bin ${CMAKE_CURRENT_BINARY_DIR}/mavlink_parser_fuzzer)
+  set(fuzz_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus)  # new inputs go here, not into the sources
+  file(MAKE_DIRECTORY ${fuzz_corpus})
+  add_custom_command(OUTPUT ${fuzz_bin}
+    COMMAND ${SWARMSWEEP_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
+            -I${PROJECT_SOURCE_DIR}/agent/backends/mavlink/include
+            ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mavlink_parser_fuzz.cpp ${SWARMSWEEP_MAVLINK_CODEC_SOURCES}
+            -lcrypto -o ${fuzz_bin}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/mavlink_parser_fuzz.cpp ${SWARMSWEEP_MAVLINK_CODEC_SOURCES}
+    COMMENT "Building the MAVLink parser fuzz target with clang")
+  add_custom_target(mavlink_parser_fuzz_target ALL DEPENDS ${fuzz_bin})
+  add_test(NAME fuzz.mavlink_parser
+           COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                   ${fuzz_bin} -max_total_time=30 -seed=1 -max_len=600 -print_final_stats=1
+                   ${fuzz_corpus} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
+  set_tests_properties(fuzz.mavlink_parser PROPERTIES TIMEOUT 120)
+else()
+  message(WARNING "clang++ not found: the MAVLink fuzz target is not built (deploy/setup.sh installs clang)")
+endif()

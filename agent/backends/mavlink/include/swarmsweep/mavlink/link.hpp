@@ -1,0 +1,42 @@
+// The byte link to an autopilot, named by a URL as MAVSDK users write it:
+//   udp://[HOST]:PORT      listen on PORT (HOST default: all interfaces); answer the last sender
+//   udpout://HOST:PORT     send to HOST:PORT, from an ephemeral port; receive the replies
+//   serial:///dev/ttyX[:BAUD]  a serial device, raw, 8N1 (BAUD default 57600)
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+
+namespace swarmsweep::mavlink {
+
+struct LinkUrl {
+  enum class Kind { UdpListen, UdpOut, Serial } kind = Kind::UdpListen;
+  std::string host;  // udp: address to bind (empty = any); udpout: destination
+  std::uint16_t port = 0;
+  std::string device;  // serial
+  int baud = 57600;
+};
+
+struct LinkError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Throws LinkError with a one-line explanation for a URL it cannot use.
+LinkUrl parse_link_url(const std::string& url);
+
+class Link {
+ public:
+  virtual ~Link() = default;
+  virtual void send(std::span<const std::uint8_t> bytes) = 0;
+  // Reads what has arrived, waiting up to `timeout`; 0 bytes when nothing came.
+  virtual std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) = 0;
+  virtual std::string describe() const = 0;
+};
+
+std::unique_ptr<Link> open_link(const LinkUrl& url);
+
+}  // namespace swarmsweep::mavlink

@@ -1,0 +1,188 @@
+#include "swarmsweep/mavlink/link.hpp"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
+#include <cstring>
+#include <map>
+#include <optional>
+
+namespace swarmsweep::mavlink {
+
+namespace {
+
+std::optional<long> number(const std::string& s) {
+  long v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc{} || end != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+std::uint16_t port_of(const std::string& url, const std::string& text) {
+  const auto p = number(text);
+  if (!p || *p < 1 || *p > 65535) throw LinkError("MAVLink URL '" + url + "': port '" + text + "' is not 1-65535");
+  return static_cast<std::uint16_t>(*p);
+}
+
+std::string system_error(const std::string& what) { return what + ": " + std::strerror(errno); }
+
+sockaddr_in resolve(const std::string& host, std::uint16_t port) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  if (getaddrinfo(host.c_str(), nullptr, &hints, &found) != 0 || !found) {
+    throw LinkError("MAVLink link: cannot resolve host '" + host + "'");
+  }
+  sockaddr_in addr = *reinterpret_cast<const sockaddr_in*>(found->ai_addr);
+  freeaddrinfo(found);
+  addr.sin_port = htons(port);
+  return addr;
+}
+
+std::size_t wait_and_read(int fd, std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout, sockaddr_in* from) {
+  pollfd p{fd, POLLIN, 0};
+  const int ready = ::poll(&p, 1, static_cast<int>(timeout.count()));
+  if (ready <= 0) return 0;
+  ssize_t n;
+  if (from) {
+    socklen_t len = sizeof(*from);
+    n = ::recvfrom(fd, buffer.data(), buffer.size(), 0, reinterpret_cast<sockaddr*>(from), &len);
+  } else {
+    n = ::read(fd, buffer.data(), buffer.size());
+  }
+  return n > 0 ? static_cast<std::size_t>(n) : 0;
+}
+
+class UdpLink final : public Link {
+ public:
+  explicit UdpLink(const LinkUrl& url) : url_(url) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    if (fd_ < 0) throw LinkError(system_error("MAVLink link: socket"));
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    if (url.kind == LinkUrl::Kind::UdpListen) {
+      local = url.host.empty() ? local : resolve(url.host, url.port);
+      local.sin_port = htons(url.port);
+    } else {
+      peer_ = resolve(url.host, url.port);
+    }
+    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof(local)) != 0) {
+      const std::string why = system_error("MAVLink link: cannot bind UDP port " + std::to_string(url.port));
+      ::close(fd_);
+      throw LinkError(why);
+    }
+  }
+  ~UdpLink() override { ::close(fd_); }
+
+  void send(std::span<const std::uint8_t> bytes) override {
+    if (!peer_) return;  // listening and nobody has spoken yet
+    ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&*peer_), sizeof(*peer_));
+  }
+  std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
+    sockaddr_in from{};
+    const std::size_t n = wait_and_read(fd_, buffer, timeout, &from);
+    if (n > 0 && url_.kind == LinkUrl::Kind::UdpListen) peer_ = from;  // answer the last sender
+    return n;
+  }
+  std::string describe() const override {
+    return (url_.kind == LinkUrl::Kind::UdpListen ? "udp://" : "udpout://") + url_.host + ":" + std::to_string(url_.port);
+  }
+
+ private:
+  LinkUrl url_;
+  int fd_ = -1;
+  std::optional<sockaddr_in> peer_;
+};
+
+speed_t baud_constant(int baud) {
+  static const std::map<int, speed_t> kBauds{{9600, B9600},     {19200, B19200},   {38400, B38400},
+                                             {57600, B57600},   {115200, B115200}, {230400, B230400},
+                                             {460800, B460800}, {921600, B921600}, {1500000, B1500000}};
+  const auto it = kBauds.find(baud);
+  if (it == kBauds.end()) throw LinkError("MAVLink link: unsupported baud rate " + std::to_string(baud));
+  return it->second;
+}
+
+class SerialLink final : public Link {
+ public:
+  explicit SerialLink(const LinkUrl& url) : url_(url) {
+    const speed_t speed = baud_constant(url.baud);
+    fd_ = ::open(url.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd_ < 0) throw LinkError(system_error("MAVLink link: cannot open " + url.device));
+    termios tio{};
+    if (::tcgetattr(fd_, &tio) == 0) {
+      ::cfmakeraw(&tio);
+      ::cfsetispeed(&tio, speed);
+      ::cfsetospeed(&tio, speed);
+      tio.c_cflag |= CLOCAL | CREAD;
+      ::tcsetattr(fd_, TCSANOW, &tio);
+    }  // not a terminal (a pipe or a pty in tests): use it as it is
+  }
+  ~SerialLink() override { ::close(fd_); }
+  void send(std::span<const std::uint8_t> bytes) override {
+    std::size_t done = 0;
+    while (done < bytes.size()) {
+      const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+  }
+  std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
+    return wait_and_read(fd_, buffer, timeout, nullptr);
+  }
+  std::string describe() const override { return "serial://" + url_.device + ":" + std::to_string(url_.baud); }
+
+ private:
+  LinkUrl url_;
+  int fd_ = -1;
+};
+
+}  // namespace
+
+LinkUrl parse_link_url(const std::string& url) {
+  LinkUrl out;
+  const auto scheme_end = url.find("://");
+  if (scheme_end == std::string::npos) {
+    throw LinkError("MAVLink URL '" + url + "': expected udp://[HOST]:PORT, udpout://HOST:PORT or serial:///dev/X[:BAUD]");
+  }
+  const std::string scheme = url.substr(0, scheme_end), rest = url.substr(scheme_end + 3);
+  if (scheme == "udp" || scheme == "udpout") {
+    const auto colon = rest.rfind(':');
+    if (colon == std::string::npos) throw LinkError("MAVLink URL '" + url + "': no port");
+    out.kind = scheme == "udp" ? LinkUrl::Kind::UdpListen : LinkUrl::Kind::UdpOut;
+    out.host = rest.substr(0, colon);
+    out.port = port_of(url, rest.substr(colon + 1));
+    if (out.kind == LinkUrl::Kind::UdpOut && out.host.empty()) throw LinkError("MAVLink URL '" + url + "': udpout needs a host");
+    return out;
+  }
+  if (scheme == "serial") {
+    out.kind = LinkUrl::Kind::Serial;
+    out.device = rest;
+    const auto colon = rest.rfind(':');
+    if (colon != std::string::npos) {
+      const auto baud = number(rest.substr(colon + 1));
+      if (!baud || *baud <= 0) throw LinkError("MAVLink URL '" + url + "': baud '" + rest.substr(colon + 1) + "' is not a number");
+      out.device = rest.substr(0, colon);
+      out.baud = static_cast<int>(*baud);
+    }
+    if (out.device.empty() || out.device[0] != '/') throw LinkError("MAVLink URL '" + url + "': expected serial:///dev/NAME[:BAUD]");
+    return out;
+  }
+  throw LinkError("MAVLink URL '" + url + "': unknown scheme '" + scheme + "' (udp, udpout or serial)");
+}
+
+std::unique_ptr<Link> open_link(const LinkUrl& url) {
+  if (url.kind == LinkUrl::Kind::Serial) return std::make_unique<SerialLink>(url);
+  return std::make_unique<UdpLink>(url);
+}
+
+}  // namespace swarmsweep::mavlink

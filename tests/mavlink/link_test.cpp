@@ -1,0 +1,77 @@
+// MAVLink link URLs and the UDP link on loopback.
+#include "swarmsweep/mavlink/frame.hpp"
+#include "swarmsweep/mavlink/link.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+
+namespace swarmsweep::mavlink {
+namespace {
+
+TEST(LinkUrl, TheThreeForms) {
+  const auto listen = parse_link_url("udp://:14540");
+  EXPECT_EQ(listen.kind, LinkUrl::Kind::UdpListen);
+  EXPECT_EQ(listen.host, "");
+  EXPECT_EQ(listen.port, 14540);
+  const auto out = parse_link_url("udpout://192.168.1.5:14550");
+  EXPECT_EQ(out.kind, LinkUrl::Kind::UdpOut);
+  EXPECT_EQ(out.host, "192.168.1.5");
+  EXPECT_EQ(out.port, 14550);
+  const auto serial = parse_link_url("serial:///dev/ttyUSB0:921600");
+  EXPECT_EQ(serial.kind, LinkUrl::Kind::Serial);
+  EXPECT_EQ(serial.device, "/dev/ttyUSB0");
+  EXPECT_EQ(serial.baud, 921600);
+  EXPECT_EQ(parse_link_url("serial:///dev/ttyACM0").baud, 57600);
+}
+
+TEST(LinkUrl, BadUrlsSayWhatIsWrong) {
+  const auto message = [](const std::string& url) {
+    try {
+      parse_link_url(url);
+    } catch (const LinkError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("tcp://:5760").find("unknown scheme 'tcp'"), std::string::npos);
+  EXPECT_NE(message("udp://:0").find("not 1-65535"), std::string::npos);
+  EXPECT_NE(message("udp://:abc").find("not 1-65535"), std::string::npos);
+  EXPECT_NE(message("udpout://:14550").find("needs a host"), std::string::npos);
+  EXPECT_NE(message("serial://ttyUSB0").find("expected serial:///dev/NAME"), std::string::npos);
+  EXPECT_NE(message("serial:///dev/ttyUSB0:fast").find("not a number"), std::string::npos);
+  EXPECT_NE(message("14540").find("expected udp://"), std::string::npos);
+}
+
+TEST(UdpLink, ListenerAnswersTheLastSender) {
+  auto listener = open_link(parse_link_url("udp://127.0.0.1:14987"));
+  auto sender = open_link(parse_link_url("udpout://127.0.0.1:14987"));
+  Encoder encoder(1, 1);
+  const auto hello = encoder.encode(Heartbeat{});
+  sender->send(hello);
+  std::array<std::uint8_t, 512> buffer{};
+  const auto n = listener->receive(buffer, std::chrono::milliseconds(2000));
+  ASSERT_EQ(n, hello.size());
+  const auto reply = encoder.encode(Attitude{});
+  listener->send(reply);
+  const auto m = sender->receive(buffer, std::chrono::milliseconds(2000));
+  ASSERT_EQ(m, reply.size());
+  Parser parser;
+  int attitudes = 0;
+  parser.feed({buffer.data(), m}, [&](const Frame& f) { attitudes += as<Attitude>(f).has_value(); });
+  EXPECT_EQ(attitudes, 1);
+  EXPECT_EQ(listener->receive(buffer, std::chrono::milliseconds(10)), 0u);
+}
+
+TEST(UdpLink, APortInUseIsAClearError) {
+  auto first = open_link(parse_link_url("udp://127.0.0.1:14988"));
+  try {
+    open_link(parse_link_url("udp://127.0.0.1:14988"));
+    FAIL() << "a second bind succeeded";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot bind UDP port 14988"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace swarmsweep::mavlink
