@@ -42,6 +42,14 @@ add_library(swarmsweep_mavlink STATIC ${SWARMSWEEP_MAVLINK_CODEC_SOURCES} backen
 target_include_directories(swarmsweep_mavlink PUBLIC backends/mavlink/include)
 target_link_libraries(swarmsweep_mavlink PUBLIC OpenSSL::Crypto)
 
+# The autopilot backend: a MAVLink session that takes control of a PX4 or ArduPilot vehicle and
+# turns controller commands into setpoints (no controller code here, and no DDS).
+add_library(swarmsweep_autopilot STATIC
+  backends/autopilot/src/telemetry.cpp backends/autopilot/src/setpoint.cpp
+  backends/autopilot/src/profile.cpp backends/autopilot/src/session.cpp)
+target_include_directories(swarmsweep_autopilot PUBLIC backends/autopilot/include)
+target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_hal swarmsweep_protocol spdlog::spdlog)
+
 # The agent process: one UAV, one controller, one backend chosen at run time.
 add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

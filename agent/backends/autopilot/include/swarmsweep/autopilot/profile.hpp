@@ -1,0 +1,27 @@
+// How one autopilot family is driven from a companion computer (REFERENCE.md, MAVLink).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace swarmsweep::autopilot {
+
+struct AutopilotProfile {
+  std::string name;
+  float mode_param2 = 0;           // DO_SET_MODE param2: the custom mode to ask for
+  bool stream_before_mode = false;  // PX4: offboard is accepted only after a setpoint stream
+  bool takeoff_by_command = false;  // ArduPilot: NAV_TAKEOFF; PX4: climb through the setpoints
+  std::uint32_t (*control_mode_of)(std::uint32_t custom_mode) = nullptr;
+  std::uint32_t control_mode = 0;   // the value control_mode_of() gives in offboard / guided
+
+  bool in_control_mode(std::uint32_t custom_mode) const { return control_mode_of(custom_mode) == control_mode; }
+};
+
+// PX4: OFFBOARD is main mode 6, in bits 16-23 of the heartbeat's custom_mode.
+AutopilotProfile px4_profile();
+// ArduPilot Copter: GUIDED is mode 4, the heartbeat's custom_mode itself.
+AutopilotProfile ardupilot_profile();
+// "px4" or "ardupilot"; throws std::invalid_argument otherwise.
+AutopilotProfile profile_named(const std::string& name);
+
+}  // namespace swarmsweep::autopilot

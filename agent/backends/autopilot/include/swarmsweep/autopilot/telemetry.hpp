@@ -1,0 +1,45 @@
+// What the autopilot last told us, with when it arrived, and its conversion into the HAL's
+// flight state (body frame x forward, y left, z up; yaw counter-clockwise).
+#pragma once
+
+#include "swarmsweep/hal/flight_controller.hpp"
+#include "swarmsweep/mavlink/frame.hpp"
+
+#include <chrono>
+#include <optional>
+
+namespace swarmsweep::autopilot {
+
+using SteadyClock = std::chrono::steady_clock;
+
+template <typename M>
+struct Stamped {
+  M message{};
+  std::optional<SteadyClock::time_point> at;
+  bool fresh(SteadyClock::time_point now, double max_age_s) const {
+    return at && std::chrono::duration<double>(now - *at).count() <= max_age_s;
+  }
+};
+
+struct Telemetry {
+  std::uint8_t sysid = 0, compid = 0;  // the autopilot, once its first heartbeat arrived
+  Stamped<mavlink::Heartbeat> heartbeat;
+  Stamped<mavlink::Attitude> attitude;
+  Stamped<mavlink::LocalPositionNed> local_position;
+  Stamped<mavlink::DistanceSensor> distance;  // downward rangefinder only
+  Stamped<mavlink::Altitude> altitude;
+  Stamped<mavlink::ExtendedSysState> extended_state;
+
+  // Takes one frame from the autopilot (others are ignored). Returns true if it was a heartbeat.
+  bool take(const mavlink::Frame& frame, SteadyClock::time_point now);
+  bool armed() const { return heartbeat.at && (heartbeat.message.base_mode & 0x80); }
+};
+
+// Altitude above ground: the downward rangefinder if fresh, else ALTITUDE's bottom clearance or
+// relative altitude, else -z of the local position; nothing if none is fresh.
+std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s);
+
+// The HAL's view of the vehicle (NED and clockwise yaw turned into body FLU and counter-clockwise).
+hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s);
+
+}  // namespace swarmsweep::autopilot

@@ -1,0 +1,66 @@
+#include "swarmsweep/autopilot/setpoint.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace swarmsweep::autopilot {
+
+namespace {
+double clamp_flag(double v, double lo, double hi, bool& clamped) {
+  const double out = std::clamp(v, lo, hi);
+  clamped = clamped || out != v;
+  return out;
+}
+
+Setpoint make(double forward, double left, double yaw_rate_ccw, double current_altitude, double target_altitude,
+              const SetpointLimits& l) {
+  Setpoint sp;
+  const double speed = std::hypot(forward, left);
+  if (speed > l.max_speed_m_s) {
+    forward *= l.max_speed_m_s / speed;
+    left *= l.max_speed_m_s / speed;
+    sp.was_clamped = true;
+  }
+  const double max_rate = l.max_yaw_rate_deg_s * std::numbers::pi / 180;
+  yaw_rate_ccw = clamp_flag(yaw_rate_ccw, -max_rate, max_rate, sp.was_clamped);
+  target_altitude = clamp_flag(target_altitude, l.min_altitude_m, l.max_altitude_m, sp.was_clamped);
+  bool climb_clamped = false;  // the climb rate is meant to saturate: not a clamped command
+  const double climb = clamp_flag(l.altitude_gain * (target_altitude - current_altitude), -l.max_climb_m_s,
+                                  l.max_climb_m_s, climb_clamped);
+  auto& m = sp.message;
+  m.coordinate_frame = mavlink::frame::kBodyNed;
+  m.type_mask = mavlink::kMaskVelocityAndYawRate;
+  m.vx = static_cast<float>(forward);
+  m.vy = static_cast<float>(-left);
+  m.vz = static_cast<float>(-climb);
+  m.yaw_rate = static_cast<float>(-yaw_rate_ccw);
+  return sp;
+}
+}  // namespace
+
+Setpoint still_setpoint() {
+  Setpoint sp;
+  sp.message.coordinate_frame = mavlink::frame::kBodyNed;
+  sp.message.type_mask = mavlink::kMaskVelocityAndYawRate;
+  return sp;
+}
+
+Setpoint hover_setpoint(double current_altitude, double target_altitude, const SetpointLimits& limits) {
+  return make(0, 0, 0, current_altitude, target_altitude, limits);
+}
+
+Setpoint velocity_setpoint(const protocol::Command& c, double current_altitude, const SetpointLimits& limits) {
+  const bool finite = std::isfinite(c.body_vx) && std::isfinite(c.body_vy) && std::isfinite(c.yaw_rate) &&
+                      std::isfinite(c.altitude) && std::isfinite(current_altitude);
+  if (!finite) {
+    Setpoint sp = hover_setpoint(std::isfinite(current_altitude) ? current_altitude : 0,
+                                 std::isfinite(current_altitude) ? current_altitude : 0, limits);
+    if (!std::isfinite(current_altitude)) sp.message.vz = 0;
+    sp.was_invalid = true;
+    return sp;
+  }
+  return make(c.body_vx, c.body_vy, c.yaw_rate, current_altitude, c.altitude, limits);
+}
+
+}  // namespace swarmsweep::autopilot

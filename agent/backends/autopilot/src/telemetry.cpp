@@ -1,0 +1,58 @@
+#include "swarmsweep/autopilot/telemetry.hpp"
+
+#include <cmath>
+
+namespace swarmsweep::autopilot {
+
+namespace {
+constexpr std::uint8_t kAutopilotInvalid = 8;      // MAV_AUTOPILOT_INVALID: not a flight controller
+constexpr std::uint8_t kOrientationDownward = 25;  // MAV_SENSOR_ROTATION_PITCH_270
+}  // namespace
+
+bool Telemetry::take(const mavlink::Frame& f, SteadyClock::time_point now) {
+  if (const auto hb = mavlink::as<mavlink::Heartbeat>(f)) {
+    if (hb->autopilot == kAutopilotInvalid) return false;  // a ground station or companion, not the autopilot
+    if (!heartbeat.at) {
+      sysid = f.sysid;
+      compid = f.compid;
+    }
+    if (f.sysid != sysid || f.compid != compid) return false;
+    heartbeat = {*hb, now};
+    return true;
+  }
+  if (!heartbeat.at || f.sysid != sysid) return false;
+  if (const auto m = mavlink::as<mavlink::Attitude>(f)) attitude = {*m, now};
+  else if (const auto m = mavlink::as<mavlink::LocalPositionNed>(f)) local_position = {*m, now};
+  else if (const auto m = mavlink::as<mavlink::DistanceSensor>(f)) {
+    if (m->orientation == kOrientationDownward) distance = {*m, now};
+  } else if (const auto m = mavlink::as<mavlink::Altitude>(f)) altitude = {*m, now};
+  else if (const auto m = mavlink::as<mavlink::ExtendedSysState>(f)) extended_state = {*m, now};
+  return false;
+}
+
+std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s) {
+  if (t.distance.fresh(now, max_age_s)) return t.distance.message.current_distance / 100.0;
+  if (t.altitude.fresh(now, max_age_s)) {
+    const auto& a = t.altitude.message;
+    return std::isfinite(a.bottom_clearance) && a.bottom_clearance > 0 ? a.bottom_clearance : a.altitude_relative;
+  }
+  if (t.local_position.fresh(now, max_age_s)) return -t.local_position.message.z;
+  return std::nullopt;
+}
+
+hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s) {
+  hal::FlightState s;
+  s.altitude = altitude_above_ground(t, now, max_age_s).value_or(0.0);
+  const double yaw_ned = t.attitude.message.yaw;  // clockwise from north
+  s.yaw = -yaw_ned;
+  s.yaw_rate = -t.attitude.message.yawspeed;
+  if (t.local_position.fresh(now, max_age_s)) {
+    const auto& lp = t.local_position.message;
+    const double forward = lp.vx * std::cos(yaw_ned) + lp.vy * std::sin(yaw_ned);
+    const double right = -lp.vx * std::sin(yaw_ned) + lp.vy * std::cos(yaw_ned);
+    s.body_velocity = {forward, -right, -lp.vz};
+  }
+  return s;
+}
+
+}  // namespace swarmsweep::autopilot
