@@ -86,3 +86,6 @@ if(SWARMSWEEP_CLANGXX)
 else()
   message(WARNING "clang++ not found: the MAVLink fuzz target is not built (deploy/setup.sh installs clang)")
 endif()
+
+file(GLOB autopilot_sources CONFIGURE_DEPENDS autopilot/*.cpp)
+swarmsweep_test(autopilot_tests SOURCES ${autopilot_sources} LIBS swarmsweep_autopilot)
