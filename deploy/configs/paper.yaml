@@ -74,6 +74,31 @@ lockstep:
   free_running: false   # true: the world steps on the wall clock (demos, hardware in the loop);
                         # late agents keep their last setpoint, so runs are not reproducible
 
+vehicle:                # the real backend: agent --backend mavlink flies a PX4 or ArduPilot vehicle
+  autopilot: px4        # px4 | ardupilot (--autopilot overrides)
+  mavlink: udp://:14540 # udp://[HOST]:PORT | udpout://HOST:PORT | serial:///dev/X[:BAUD] (--mavlink overrides)
+  takeoff_altitude_m: 1.5
+  max_speed_m_s: 1.5    # setpoints are clamped to these
+  max_climb_m_s: 0.5
+  max_yaw_rate_deg_s: 90
+  altitude_gain: 1.0    # 1/s: the altitude is held through vz = gain * error
+  min_altitude_m: 0.5   # commanded altitudes are clamped into [min, max]
+  max_altitude_m: 10
+  heartbeat_timeout_s: 1.5   # autopilot unheard this long: controller stopped, hover or land
+  telemetry_max_age_s: 0.5
+  stream_before_mode_s: 1.0  # PX4: setpoints streamed this long before asking for OFFBOARD
+  command_timeout_s: 1.0     # an unanswered command is resent after this
+  command_attempts: 3        # refused or unanswered this often: the agent gives up
+  on_link_lost: hover   # hover | land
+  signing_key_file: ""  # MAVLink 2 signing key (64 hex digits or a passphrase); empty = unsigned
+  accept_unsigned: false
+  perception_max_age_s: 0.5  # perception older than this counts as nothing seen
+  devices:              # where each device comes from: dds (perception topics, radio) | none
+    boundary_camera: dds
+    obstacle_sensor: dds
+    relative_positioning: dds
+    radio: dds
+
 controllers:
   rb:
     speed_m_s: 1.0      # target sampling velocity

@@ -157,6 +157,42 @@ void read_lockstep(YamlSection l, LockstepParams& p) {
   l.finish();
 }
 
+void read_choice(YamlSection& s, const std::string& key, std::string& value, const std::vector<std::string>& choices) {
+  s.get(key, value);
+  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : " or ") + c;
+    s.fail(key, "expected " + list + ", got '" + value + "'");
+  }
+}
+
+void read_vehicle(YamlSection v, VehicleParams& p) {
+  read_choice(v, "autopilot", p.autopilot, {"px4", "ardupilot"});
+  v.get("mavlink", p.mavlink);
+  for (auto [key, value] : {std::pair{"takeoff_altitude_m", &p.takeoff_altitude_m}, {"max_speed_m_s", &p.max_speed_m_s},
+                            {"max_climb_m_s", &p.max_climb_m_s}, {"max_yaw_rate_deg_s", &p.max_yaw_rate_deg_s},
+                            {"altitude_gain", &p.altitude_gain}, {"max_altitude_m", &p.max_altitude_m},
+                            {"heartbeat_timeout_s", &p.heartbeat_timeout_s}, {"telemetry_max_age_s", &p.telemetry_max_age_s},
+                            {"command_timeout_s", &p.command_timeout_s}, {"perception_max_age_s", &p.perception_max_age_s}}) {
+    read_positive(v, key, *value);
+  }
+  read_non_negative(v, "min_altitude_m", p.min_altitude_m);
+  read_non_negative(v, "stream_before_mode_s", p.stream_before_mode_s);
+  v.get("command_attempts", p.command_attempts);
+  require_range(v, "command_attempts", p.command_attempts, 1, 100);
+  read_choice(v, "on_link_lost", p.on_link_lost, {"hover", "land"});
+  v.get("signing_key_file", p.signing_key_file);
+  v.get("accept_unsigned", p.accept_unsigned);
+  if (p.min_altitude_m >= p.max_altitude_m) v.fail("min_altitude_m", "must be below max_altitude_m");
+  auto d = v.section("devices");
+  for (auto [key, value] : {std::pair{"boundary_camera", &p.devices.boundary_camera}, {"obstacle_sensor", &p.devices.obstacle_sensor},
+                            {"relative_positioning", &p.devices.relative_positioning}, {"radio", &p.devices.radio}}) {
+    read_choice(d, key, *value, {"dds", "none"});
+  }
+  d.finish();
+  v.finish();
+}
+
 void read_rb(YamlSection r, controllers::RbParams& p) {
   read_positive(r, "speed_m_s", p.speed_m_s);
   read_positive(r, "altitude_m", p.altitude_m);
@@ -247,6 +283,7 @@ Scenario from_node(const YAML::Node& root) {
   control.finish();
   read_world(top.section("world"), s.world);
   read_lockstep(top.section("lockstep"), s.lockstep);
+  read_vehicle(top.section("vehicle"), s.vehicle);
   auto ctl = top.section("controllers");
   read_rb(ctl.section("rb"), s.controllers.rb);
   read_ldr(ctl.section("ldr_random"), s.controllers.ldr_random);

@@ -6,7 +6,8 @@ namespace swarmsweep::sim {
 
 void check_devices(const std::string& approach, const controllers::ControllerParams& params,
                    const SimCapabilities& capabilities) {
-  SimRobot robot(0, 0, std::make_shared<spdlog::logger>("check", std::make_shared<spdlog::sinks::null_sink_mt>()));
+  SimRobot robot(0, 0, std::make_shared<spdlog::logger>("check", std::make_shared<spdlog::sinks::null_sink_mt>()),
+                 capabilities.devices, capabilities.backend);
   protocol::SensorBundle bundle;
   bundle.period_s = 0.1;
   bundle.sender_positions = capabilities.sender_positions;
@@ -16,8 +17,9 @@ void check_devices(const std::string& approach, const controllers::ControllerPar
 }
 
 SimAgent::SimAgent(int id, const std::string& approach, const controllers::ControllerParams& params,
-                   std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger)
-    : robot_(id, run_seed, std::move(logger)), controller_(controllers::make_controller(approach, params)) {}
+                   std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger, DeviceSet devices,
+                   std::string backend)
+    : robot_(id, run_seed, std::move(logger), devices, std::move(backend)), controller_(controllers::make_controller(approach, params)) {}
 
 protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
   robot_.load(bundle);

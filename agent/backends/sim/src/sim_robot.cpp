@@ -144,8 +144,11 @@ struct SimRobot::Devices {
   bool pheromone_available = false;
 };
 
-SimRobot::SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger)
+SimRobot::SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger, DeviceSet devices,
+                   std::string backend)
     : id_(id),
+      offered_(devices),
+      backend_(std::move(backend)),
       random_(hal::Random::derive(run_seed, static_cast<std::uint64_t>(id))),
       logger_(std::move(logger)),
       devices_(std::make_unique<Devices>()) {
@@ -177,10 +180,16 @@ protocol::Command SimRobot::command() const {
 hal::FlightController& SimRobot::flight() { return devices_->flight; }
 hal::SamplingPayload& SimRobot::payload() { return devices_->payload; }
 const hal::Clock& SimRobot::clock() const { return devices_->clock; }
-const hal::BoundaryCamera* SimRobot::boundary_camera() const { return &devices_->camera; }
-const hal::ObstacleSensor* SimRobot::obstacle_sensor() const { return &devices_->obstacles; }
-const hal::RelativePositioning* SimRobot::relative_positioning() const { return &devices_->positioning; }
-hal::Radio* SimRobot::radio() { return &devices_->radio; }
+const hal::BoundaryCamera* SimRobot::boundary_camera() const {
+  return offered_.boundary_camera ? &devices_->camera : nullptr;
+}
+const hal::ObstacleSensor* SimRobot::obstacle_sensor() const {
+  return offered_.obstacle_sensor ? &devices_->obstacles : nullptr;
+}
+const hal::RelativePositioning* SimRobot::relative_positioning() const {
+  return offered_.relative_positioning ? &devices_->positioning : nullptr;
+}
+hal::Radio* SimRobot::radio() { return offered_.radio ? &devices_->radio : nullptr; }
 const hal::PheromoneSensor* SimRobot::pheromone_sensor() const {
   return devices_->pheromone_available ? &devices_->pheromone : nullptr;
 }

@@ -80,6 +80,38 @@ struct LockstepParams {
   bool free_running = false;  // step on the wall clock instead of waiting for every agent
 };
 
+// Where each device of a real vehicle comes from: "dds" (a perception process or the companion
+// computers' network) or "none" (the vehicle has no such device).
+struct VehicleDevices {
+  std::string boundary_camera = "dds";
+  std::string obstacle_sensor = "dds";
+  std::string relative_positioning = "dds";
+  std::string radio = "dds";
+};
+
+// The real backend: agent --backend mavlink flies a PX4 or ArduPilot vehicle.
+struct VehicleParams {
+  std::string autopilot = "px4";       // px4 | ardupilot
+  std::string mavlink = "udp://:14540";
+  double takeoff_altitude_m = 1.5;
+  double max_speed_m_s = 1.5;
+  double max_climb_m_s = 0.5;
+  double max_yaw_rate_deg_s = 90;
+  double altitude_gain = 1.0;
+  double min_altitude_m = 0.5;
+  double max_altitude_m = 10;
+  double heartbeat_timeout_s = 1.5;
+  double telemetry_max_age_s = 0.5;
+  double stream_before_mode_s = 1.0;
+  double command_timeout_s = 1.0;
+  int command_attempts = 3;
+  std::string on_link_lost = "hover";  // hover | land
+  std::string signing_key_file;        // 64 hex digits or a passphrase; empty = unsigned
+  bool accept_unsigned = false;        // with a key: also take unsigned frames
+  double perception_max_age_s = 0.5;   // older perception counts as nothing seen
+  VehicleDevices devices;
+};
+
 struct Scenario {
   std::string approach = "rb";
   int agents = 25;
@@ -87,6 +119,7 @@ struct Scenario {
   double control_rate_hz = 10;
   WorldParams world;
   LockstepParams lockstep;
+  VehicleParams vehicle;
   controllers::ControllerParams controllers;
 
   double period_s() const { return 1.0 / control_rate_hz; }

@@ -14,6 +14,8 @@ namespace swarmsweep::sim {
 struct SimCapabilities {
   bool sender_positions = false;
   bool pheromones = false;
+  DeviceSet devices;           // a real vehicle may lack some
+  std::string backend = "sim";  // named in the missing-device message
 };
 
 // Initialises a throwaway controller against a sim robot with these capabilities, so that a
@@ -25,7 +27,8 @@ class SimAgent {
  public:
   // Throws std::invalid_argument for an unknown approach, hal::MissingDevice for a missing device.
   SimAgent(int id, const std::string& approach, const controllers::ControllerParams& params,
-           std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger);
+           std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger, DeviceSet devices = {},
+           std::string backend = "sim");
 
   SimAgent(const SimAgent&) = delete;
   SimAgent& operator=(const SimAgent&) = delete;

@@ -8,9 +8,15 @@
 
 namespace swarmsweep::sim {
 
+// The devices a bundle-fed robot offers (the real backend may lack some; the simulator has all).
+struct DeviceSet {
+  bool boundary_camera = true, obstacle_sensor = true, relative_positioning = true, radio = true;
+};
+
 class SimRobot : public hal::Robot {
  public:
-  SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger);
+  SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logger> logger, DeviceSet devices = {},
+           std::string backend = "sim");
   ~SimRobot() override;
 
   // Starts a step: the devices now show this bundle and the outbox is empty.
@@ -19,7 +25,7 @@ class SimRobot : public hal::Robot {
   protocol::Command command() const;
 
   int id() const override { return id_; }
-  std::string backend() const override { return "sim"; }
+  std::string backend() const override { return backend_; }
   hal::FlightController& flight() override;
   hal::SamplingPayload& payload() override;
   const hal::Clock& clock() const override;
@@ -34,6 +40,8 @@ class SimRobot : public hal::Robot {
  private:
   struct Devices;
   int id_;
+  DeviceSet offered_;
+  std::string backend_;
   hal::Random random_;
   std::shared_ptr<spdlog::logger> logger_;
   std::unique_ptr<Devices> devices_;

@@ -1,0 +1,520 @@
+#!/usr/bin/env node
+'use strict';
+// Fake PX4 / ArduPilot-Copter autopilot speaking MAVLink v2 over UDP, for
+// integration tests of swarmsweep's MAVLink backend. See README.md.
+
+const dgram = require('dgram');
+const dns = require('dns');
+const fs = require('fs');
+const { Writable } = require('stream');
+const {
+  MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, send, minimal, common,
+} = require('node-mavlink');
+
+const USAGE = `usage: node fake_autopilot.js --profile px4|ardupilot (--connect HOST:PORT | --listen PORT)
+       [--rate-hz 20] [--log FILE] [--silent-after-s S] [--takeover-after-s S]
+       [--deny-arm N] [--offboard-loss-s 0.5] [--sysid 1] [--compid 1]
+
+  --connect HOST:PORT  bind an ephemeral UDP port on 127.0.0.1, send everything to HOST:PORT
+  --listen PORT        bind 127.0.0.1:PORT, answer the last sender
+  --rate-hz R          telemetry rate (ATTITUDE, LOCAL_POSITION_NED, DISTANCE_SENSOR, ALTITUDE,
+                       EXTENDED_SYS_STATE); HEARTBEAT is always 1 Hz
+  --log FILE           JSON-lines log (default: stdout)
+  --silent-after-s S   S s after first arming, stop sending anything (keeps simulating and logging)
+  --takeover-after-s S S s after entering OFFBOARD (px4) / GUIDED above 0.5 m (ardupilot),
+                       switch to POSCTL / LOITER as a pilot would and ignore further setpoints
+  --deny-arm N         refuse the first N arm requests with TEMPORARILY_REJECTED (1)
+  --offboard-loss-s T  px4: leave OFFBOARD for POSCTL when no setpoint for T s (default 0.5)
+  --sysid N --compid N our MAVLink system / component id (default 1 / 1)
+  --help               this text`;
+
+// ---------------------------------------------------------------- options
+function usageError(msg) {
+  process.stderr.write(`fake_autopilot: ${msg} (try --help)\n`);
+  process.exit(2);
+}
+
+function parseArgs(argv) {
+  const spec = {
+    '--profile': 'str', '--connect': 'str', '--listen': 'int', '--rate-hz': 'num', '--log': 'str',
+    '--silent-after-s': 'num', '--takeover-after-s': 'num', '--deny-arm': 'int',
+    '--offboard-loss-s': 'num', '--sysid': 'int', '--compid': 'int',
+  };
+  const o = {};
+  for (let i = 0; i < argv.length; i++) {
+    let a = argv[i];
+    let v;
+    if (a === '--help' || a === '-h') { process.stdout.write(USAGE + '\n'); process.exit(0); }
+    const eq = a.indexOf('=');
+    if (a.startsWith('--') && eq > 0) { v = a.slice(eq + 1); a = a.slice(0, eq); }
+    const kind = spec[a];
+    if (!kind) usageError(`unknown option '${a}'`);
+    if (v === undefined) {
+      if (i + 1 >= argv.length) usageError(`option ${a} needs a value`);
+      v = argv[++i];
+    }
+    if (kind === 'str') {
+      if (v === '') usageError(`option ${a} needs a non-empty value`);
+      o[a] = v;
+    } else {
+      const n = Number(v);
+      if (v.trim() === '' || !Number.isFinite(n)) usageError(`option ${a}: '${v}' is not a number`);
+      if (kind === 'int' && !Number.isInteger(n)) usageError(`option ${a}: '${v}' is not an integer`);
+      o[a] = n;
+    }
+  }
+  const cfg = {
+    profile: o['--profile'],
+    rateHz: o['--rate-hz'] ?? 20,
+    logFile: o['--log'] ?? null,
+    silentAfter: o['--silent-after-s'] ?? null,
+    takeoverAfter: o['--takeover-after-s'] ?? null,
+    denyArm: o['--deny-arm'] ?? 0,
+    offboardLoss: o['--offboard-loss-s'] ?? 0.5,
+    sysid: o['--sysid'] ?? 1,
+    compid: o['--compid'] ?? 1,
+    connect: null,
+    listen: null,
+  };
+  if (cfg.profile === undefined) usageError('missing --profile px4|ardupilot');
+  if (cfg.profile !== 'px4' && cfg.profile !== 'ardupilot') usageError(`bad --profile '${cfg.profile}' (px4|ardupilot)`);
+  if ((o['--connect'] === undefined) === (o['--listen'] === undefined)) usageError('give exactly one of --connect HOST:PORT and --listen PORT');
+  if (o['--connect'] !== undefined) {
+    const m = /^(.+):(\d+)$/.exec(o['--connect']);
+    if (!m || +m[2] < 1 || +m[2] > 65535) usageError(`bad --connect '${o['--connect']}' (HOST:PORT)`);
+    cfg.connect = { host: m[1].replace(/^\[(.*)\]$/, '$1'), port: +m[2] };
+  } else {
+    if (o['--listen'] < 1 || o['--listen'] > 65535) usageError(`bad --listen port ${o['--listen']}`);
+    cfg.listen = o['--listen'];
+  }
+  if (!(cfg.rateHz > 0 && cfg.rateHz <= 1000)) usageError('--rate-hz must be in (0, 1000]');
+  if (cfg.silentAfter !== null && cfg.silentAfter < 0) usageError('--silent-after-s must be >= 0');
+  if (cfg.takeoverAfter !== null && cfg.takeoverAfter < 0) usageError('--takeover-after-s must be >= 0');
+  if (cfg.denyArm < 0) usageError('--deny-arm must be >= 0');
+  if (!(cfg.offboardLoss > 0)) usageError('--offboard-loss-s must be > 0');
+  if (cfg.sysid < 1 || cfg.sysid > 255) usageError('--sysid must be in 1..255');
+  if (cfg.compid < 1 || cfg.compid > 255) usageError('--compid must be in 1..255');
+  return cfg;
+}
+
+const cfg = parseArgs(process.argv.slice(2));
+const PX4 = cfg.profile === 'px4';
+
+// ---------------------------------------------------------------- constants
+const CMD = { NAV_LAND: 21, NAV_TAKEOFF: 22, DO_SET_MODE: 176, ARM_DISARM: 400 };
+const RES = { ACCEPTED: 0, TEMPORARILY_REJECTED: 1, DENIED: 2, UNSUPPORTED: 3, FAILED: 4 };
+const PX4_MAIN = { 1: 'MANUAL', 2: 'ALTCTL', 3: 'POSCTL', 4: 'AUTO', 5: 'ACRO', 6: 'OFFBOARD', 7: 'STABILIZED', 8: 'RATTITUDE' };
+const PX4_AUTO_SUB = { 1: 'READY', 2: 'TAKEOFF', 3: 'LOITER', 4: 'MISSION', 5: 'RTL', 6: 'LAND' };
+const PX4_POSCTL = 3, PX4_AUTO = 4, PX4_OFFBOARD = 6, PX4_SUB_LAND = 6;
+const APM_MODES = {
+  0: 'STABILIZE', 1: 'ACRO', 2: 'ALT_HOLD', 3: 'AUTO', 4: 'GUIDED', 5: 'LOITER', 6: 'RTL', 7: 'CIRCLE',
+  9: 'LAND', 11: 'DRIFT', 13: 'SPORT', 15: 'AUTOTUNE', 16: 'POSHOLD', 17: 'BRAKE', 18: 'THROW', 21: 'SMART_RTL',
+};
+const APM_GUIDED = 4, APM_LOITER = 5, APM_LAND = 9, APM_STABILIZE = 0;
+const MAX_H = 5, MAX_V = 2, MAX_YAW_RATE = 2;
+const LAND_SPEED = 0.5, APM_TAKEOFF_SPEED = 1.0, APM_SETPOINT_TIMEOUT = 3.0;
+const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY };
+
+// ---------------------------------------------------------------- log
+const T0 = process.hrtime.bigint();
+const now = () => Number(process.hrtime.bigint() - T0) / 1e9;
+let logFd = null;
+if (cfg.logFile) {
+  try { logFd = fs.openSync(cfg.logFile, 'w'); } catch (e) {
+    process.stderr.write(`fake_autopilot: cannot open log '${cfg.logFile}': ${e.message}\n`);
+    process.exit(2);
+  }
+}
+function writeLine(obj) {
+  const line = JSON.stringify(obj) + '\n';
+  try {
+    if (logFd !== null) fs.writeSync(logFd, line);
+    else process.stdout.write(line); // synchronous for files, pipes and TTYs on Linux
+  } catch (_) { /* log sink gone: keep simulating */ }
+}
+const r = (v, d = 3) => Math.round(v * 10 ** d) / 10 ** d;
+function event(name, details = {}) { writeLine({ t: r(now()), kind: 'event', event: name, ...details }); }
+
+// ---------------------------------------------------------------- state
+const st = {
+  // PX4: mode = {main, sub}; ArduPilot: mode = number
+  mode: PX4 ? { main: PX4_POSCTL, sub: 0 } : APM_STABILIZE,
+  armed: false,
+  x: 0, y: 0, z: 0, yaw: 0,
+  vx: 0, vy: 0, vz: 0, yawRate: 0,          // actual (NED), what telemetry reports
+  cmd: { vx: 0, vy: 0, vz: 0, yawRate: 0 }, // last commanded velocity (NED, clamped)
+  setpoints: 0,
+  setpointTimes: [],                        // arrival times within the last second
+  lastSetpoint: -Infinity,
+  apmSetpointStale: false,
+  offboardSince: null,                      // PX4 takeover timer
+  guidedHighSince: null,                    // ArduPilot takeover timer
+  pilotOverride: false,                     // after --takeover-after-s fired
+  denyArmLeft: cfg.denyArm,
+  firstArmedAt: null,
+  silent: false,
+  takeoffTarget: null,                      // ArduPilot NAV_TAKEOFF in progress
+  airborne: false,                          // ArduPilot: took off, guided velocity allowed
+};
+const alt = () => -st.z;
+
+function modeName(m = st.mode) {
+  if (!PX4) return APM_MODES[m] ?? `MODE_${m}`;
+  if (m.main === PX4_AUTO) return m.sub === PX4_SUB_LAND ? 'LAND' : `AUTO_${PX4_AUTO_SUB[m.sub] ?? m.sub}`;
+  return PX4_MAIN[m.main] ?? `MAIN_${m.main}`;
+}
+const customMode = () => (PX4 ? ((st.mode.main << 16) | (st.mode.sub << 24)) >>> 0 : st.mode);
+const isOffboard = () => PX4 && st.mode.main === PX4_OFFBOARD;
+const isGuided = () => !PX4 && st.mode === APM_GUIDED;
+const isLand = () => (PX4 ? st.mode.main === PX4_AUTO && st.mode.sub === PX4_SUB_LAND : st.mode === APM_LAND);
+
+function setMode(newMode, reason) {
+  const from = modeName();
+  const changed = PX4 ? (newMode.main !== st.mode.main || newMode.sub !== st.mode.sub) : newMode !== st.mode;
+  st.mode = newMode;
+  if (!changed) return;
+  const t = now();
+  st.offboardSince = isOffboard() ? t : null;
+  if (!isGuided()) { st.guidedHighSince = null; st.takeoffTarget = null; }
+  st.cmd = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
+  event('mode', { from, to: modeName(), custom_mode: customMode(), reason });
+}
+
+function setArmed(armed, reason) {
+  if (armed === st.armed) return;
+  st.armed = armed;
+  if (armed) {
+    if (st.firstArmedAt === null) st.firstArmedAt = now();
+    event('armed', { reason });
+  } else {
+    st.takeoffTarget = null;
+    st.airborne = false;
+    event('disarmed', { reason });
+  }
+}
+
+// ---------------------------------------------------------------- transport
+let peer = null; // {address, port}
+const sock = dgram.createSocket('udp4');
+const proto = new MavLinkProtocolV2(cfg.sysid, cfg.compid);
+const out = new Writable({
+  write(chunk, _enc, cb) {
+    if (peer && !st.silent) sock.send(chunk, peer.port, peer.address, () => {});
+    cb();
+  },
+});
+function tx(msg) { send(out, msg, proto).catch(() => {}); }
+
+function sendHeartbeat() {
+  const hb = new minimal.Heartbeat();
+  hb.type = 2;                       // MAV_TYPE_QUADROTOR
+  hb.autopilot = PX4 ? 12 : 3;       // MAV_AUTOPILOT_PX4 / ARDUPILOTMEGA
+  hb.baseMode = 1 | (st.armed ? 0x80 : 0);
+  hb.customMode = customMode();
+  hb.systemStatus = st.armed ? 4 : 3; // ACTIVE / STANDBY
+  hb.mavlinkVersion = 3;
+  tx(hb);
+}
+
+function landedState() {
+  const a = alt();
+  if (a <= 1e-3 && !(st.vz < 0)) return 1;              // ON_GROUND
+  if (!PX4 && st.takeoffTarget !== null) return 3;      // TAKEOFF
+  if (PX4 && st.armed && st.vz < 0 && a < 0.5) return 3;
+  if (isLand() || (!st.armed && a > 0)) return 4;       // LANDING
+  return 2;                                             // IN_AIR
+}
+
+function sendTelemetry() {
+  const t = now();
+  const ms = Math.floor(t * 1000) >>> 0;
+  const a = alt();
+
+  const att = new common.Attitude();
+  att.timeBootMs = ms; att.roll = 0; att.pitch = 0; att.yaw = st.yaw;
+  att.rollspeed = 0; att.pitchspeed = 0; att.yawspeed = st.yawRate;
+  tx(att);
+
+  const lp = new common.LocalPositionNed();
+  lp.timeBootMs = ms; lp.x = st.x; lp.y = st.y; lp.z = st.z; lp.vx = st.vx; lp.vy = st.vy; lp.vz = st.vz;
+  tx(lp);
+
+  const ds = new common.DistanceSensor();
+  ds.timeBootMs = ms; ds.minDistance = 10; ds.maxDistance = 4000;
+  ds.currentDistance = Math.min(65535, Math.max(0, Math.round(a * 100)));
+  ds.type = 0; ds.id = 0; ds.orientation = 25; ds.covariance = 0;
+  tx(ds);
+
+  const al = new common.Altitude();
+  al.timeUsec = BigInt(Math.floor(t * 1e6));
+  al.altitudeMonotonic = a; al.altitudeAmsl = a; al.altitudeLocal = a; al.altitudeRelative = a;
+  al.altitudeTerrain = 0; al.bottomClearance = a;
+  tx(al);
+
+  const es = new common.ExtendedSysState();
+  es.vtolState = 0; es.landedState = landedState();
+  tx(es);
+}
+
+// ---------------------------------------------------------------- commands
+function ack(command, result) {
+  const a = new common.CommandAck();
+  a.command = command; a.result = result;
+  tx(a);
+  event('ack', { command, result });
+}
+
+function armRequest(arm) {
+  if (!arm) { setArmed(false, 'command'); return RES.ACCEPTED; }
+  if (st.denyArmLeft > 0) { st.denyArmLeft--; return RES.TEMPORARILY_REJECTED; }
+  if (!PX4 && !isGuided()) return RES.DENIED;
+  setArmed(true, 'command');
+  return RES.ACCEPTED;
+}
+
+function modeRequest(baseMode, main, sub) {
+  if (!(baseMode & 1)) return RES.DENIED; // only custom modes are understood
+  if (PX4) {
+    main = Math.round(main); sub = Math.round(sub || 0);
+    if (!PX4_MAIN[main]) return RES.DENIED;
+    if (main !== PX4_AUTO) sub = 0;
+    if (main === PX4_OFFBOARD) {
+      if (st.pilotOverride) return RES.TEMPORARILY_REJECTED;
+      const t = now();
+      const recent = st.setpointTimes.filter(x => t - x <= 1.0).length;
+      if (recent <= 2) return RES.TEMPORARILY_REJECTED; // needs > 2 Hz of setpoints over the last 1 s
+    }
+    setMode({ main, sub }, 'command');
+    return RES.ACCEPTED;
+  }
+  const m = Math.round(main);
+  if (APM_MODES[m] === undefined) return RES.DENIED;
+  if (m === APM_GUIDED && st.pilotOverride) return RES.TEMPORARILY_REJECTED;
+  setMode(m, 'command');
+  return RES.ACCEPTED;
+}
+
+function handleCommand(c) {
+  // c: {command, p: [p1..p7]}
+  const [p1, p2, p3, , , , p7] = c.p;
+  let res;
+  switch (c.command) {
+    case CMD.DO_SET_MODE: res = modeRequest(p1, p2, p3); break;
+    case CMD.ARM_DISARM:
+      if (p1 === 1) res = armRequest(true);
+      else if (p1 === 0) res = armRequest(false);
+      else res = RES.DENIED;
+      break;
+    case CMD.NAV_TAKEOFF:
+      if (PX4) { res = RES.UNSUPPORTED; break; } // PX4 take-off here is by OFFBOARD vz setpoints
+      if (st.armed && isGuided() && p7 > 0) {
+        st.takeoffTarget = p7;
+        st.cmd = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
+        event('takeoff', { phase: 'start', target_alt: r(p7) });
+        res = RES.ACCEPTED;
+      } else res = RES.FAILED;
+      break;
+    case CMD.NAV_LAND:
+      setMode(PX4 ? { main: PX4_AUTO, sub: PX4_SUB_LAND } : APM_LAND, 'command');
+      res = RES.ACCEPTED;
+      break;
+    default: res = RES.UNSUPPORTED;
+  }
+  ack(c.command, res);
+}
+
+const addressedToUs = ts => ts === 0 || ts === cfg.sysid;
+
+function handleSetpoint(m) {
+  if (!addressedToUs(m.targetSystem)) return;
+  const frame = m.coordinateFrame;
+  const body = frame === 8 || frame === 9 || frame === 12;
+  if (frame !== 1 && !body) return; // unsupported frame: not a setpoint for us
+  const t = now();
+  st.setpoints++;
+  st.lastSetpoint = t;
+  st.apmSetpointStale = false;
+  st.setpointTimes.push(t);
+  while (st.setpointTimes.length && t - st.setpointTimes[0] > 1.0) st.setpointTimes.shift();
+  if (st.pilotOverride) return; // pilot has the sticks
+  const mask = m.typeMask;
+  const use = (bit, v) => ((mask & bit) ? 0 : (Number.isFinite(v) ? v : 0));
+  let vx = use(8, m.vx), vy = use(16, m.vy);
+  const vz = use(32, m.vz), yr = use(2048, m.yawRate);
+  if (body) { // forward/right -> north/east by the current yaw (yaw only)
+    const c = Math.cos(st.yaw), s = Math.sin(st.yaw);
+    [vx, vy] = [vx * c - vy * s, vx * s + vy * c];
+  }
+  const h = Math.hypot(vx, vy);
+  if (h > MAX_H) { vx *= MAX_H / h; vy *= MAX_H / h; }
+  st.cmd = {
+    vx, vy,
+    vz: Math.max(-MAX_V, Math.min(MAX_V, vz)),
+    yawRate: Math.max(-MAX_YAW_RATE, Math.min(MAX_YAW_RATE, yr)),
+  };
+}
+
+function handlePacket(packet) {
+  if (!(packet.protocol instanceof MavLinkProtocolV2)) return; // MAVLink v2 only
+  const clazz = REGISTRY[packet.header.msgid];
+  if (!clazz) return;
+  let m;
+  try { m = packet.protocol.data(packet.payload, clazz); } catch (_) { return; }
+  switch (packet.header.msgid) {
+    case common.CommandLong.MSG_ID:
+      if (!addressedToUs(m.targetSystem)) return;
+      handleCommand({ command: m.command, p: [m._param1, m._param2, m._param3, m._param4, m._param5, m._param6, m._param7] });
+      break;
+    case common.CommandInt.MSG_ID:
+      if (!addressedToUs(m.targetSystem)) return;
+      handleCommand({ command: m.command, p: [m._param1, m._param2, m._param3, m._param4, m._param5, m._param6, m._param7] });
+      break;
+    case common.SetMode.MSG_ID: {
+      if (!addressedToUs(m.targetSystem)) return;
+      const res = PX4 ? modeRequest(m.baseMode, (m.customMode >>> 16) & 0xff, (m.customMode >>> 24) & 0xff)
+        : modeRequest(m.baseMode, m.customMode, 0);
+      if (!PX4) ack(common.SetMode.MSG_ID, res); // ArduPilot acks SET_MODE with COMMAND_ACK(command=11)
+      break;
+    }
+    case common.SetPositionTargetLocalNed.MSG_ID: handleSetpoint(m); break;
+    default: break; // heartbeats and everything else: ignored
+  }
+}
+
+// ---------------------------------------------------------------- simulation
+let lastTick = now();
+function tick() {
+  const t = now();
+  const dt = Math.min(0.25, Math.max(0, t - lastTick));
+  lastTick = t;
+
+  // mode logic driven by time
+  if (isOffboard() && t - st.lastSetpoint > cfg.offboardLoss) {
+    const since = r(t - st.lastSetpoint);
+    event('offboard_lost', { since_last_setpoint_s: since });
+    setMode({ main: PX4_POSCTL, sub: 0 }, 'offboard_lost');
+  }
+  if (isGuided() && !st.apmSetpointStale && t - st.lastSetpoint > APM_SETPOINT_TIMEOUT) {
+    st.apmSetpointStale = true;
+    st.cmd = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
+  }
+  if (cfg.takeoverAfter !== null && !st.pilotOverride) {
+    if (PX4 && isOffboard() && t - st.offboardSince >= cfg.takeoverAfter) {
+      const from = modeName();
+      st.pilotOverride = true;
+      setMode({ main: PX4_POSCTL, sub: 0 }, 'takeover');
+      event('takeover', { from, to: modeName() });
+    }
+    if (!PX4) {
+      if (isGuided() && alt() > 0.5) { if (st.guidedHighSince === null) st.guidedHighSince = t; } else st.guidedHighSince = null;
+      if (st.guidedHighSince !== null && t - st.guidedHighSince >= cfg.takeoverAfter) {
+        const from = modeName();
+        st.pilotOverride = true;
+        setMode(APM_LOITER, 'takeover');
+        event('takeover', { from, to: modeName() });
+      }
+    }
+  }
+  if (cfg.silentAfter !== null && !st.silent && st.firstArmedAt !== null && t - st.firstArmedAt >= cfg.silentAfter) {
+    st.silent = true;
+    event('silent', { after_armed_s: cfg.silentAfter });
+  }
+
+  // desired velocity (NED)
+  let v = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
+  if (st.armed) {
+    if (isLand()) v.vz = LAND_SPEED;
+    else if (PX4 && isOffboard()) v = { ...st.cmd };
+    else if (!PX4 && isGuided()) {
+      if (st.takeoffTarget !== null) v.vz = -APM_TAKEOFF_SPEED;
+      else if (st.airborne) v = { ...st.cmd };
+    }
+  } else if (alt() > 0) v.vz = MAX_V; // disarmed in the air: drops
+  const onGround = alt() <= 1e-6;
+  if (onGround && !(st.armed && v.vz < 0)) v = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
+
+  st.vx = v.vx; st.vy = v.vy; st.vz = v.vz; st.yawRate = v.yawRate;
+  st.x += st.vx * dt; st.y += st.vy * dt; st.z += st.vz * dt;
+  st.yaw += st.yawRate * dt;
+  st.yaw = Math.atan2(Math.sin(st.yaw), Math.cos(st.yaw)); // keep in (-pi, pi]
+  if (st.z > 0) { st.z = 0; if (st.vz > 0) st.vz = 0; }
+
+  if (!PX4 && st.takeoffTarget !== null && alt() >= st.takeoffTarget) {
+    st.z = -st.takeoffTarget;
+    st.vz = 0;
+    event('takeoff', { phase: 'done', alt: r(alt()) });
+    st.takeoffTarget = null;
+    st.airborne = true;
+    st.lastSetpoint = t; // the 3 s setpoint timeout counts from reaching the altitude
+    st.apmSetpointStale = false;
+  }
+  if (!PX4 && st.airborne && alt() <= 1e-6 && st.takeoffTarget === null) st.airborne = false;
+  if (isLand() && st.armed && alt() <= 1e-6) { st.vz = 0; setArmed(false, 'landed'); }
+}
+
+function logState() {
+  writeLine({
+    t: r(now()), kind: 'state', mode: modeName(), armed: st.armed,
+    x: r(st.x), y: r(st.y), z: r(st.z), alt: r(alt()), yaw: r(st.yaw, 4),
+    vx: r(st.vx), vy: r(st.vy), vz: r(st.vz), yaw_rate: r(st.yawRate, 4),
+    setpoints: st.setpoints, silent: st.silent,
+  });
+}
+
+// ---------------------------------------------------------------- wiring
+// One splitter per datagram: a UDP datagram holds whole frames, so a bogus or cut frame must not
+// swallow bytes of the next datagram (node-mavlink's splitter is a byte-stream splitter).
+const parser = new MavLinkPacketParser();
+function splitDatagram(buf) {
+  const splitter = new MavLinkPacketSplitter();
+  splitter.on('data', chunk => parser.write(chunk));
+  splitter.end(buf);
+}
+parser.on('data', p => {
+  try { handlePacket(p); } catch (e) { process.stderr.write(`fake_autopilot: dropped a packet: ${e && e.message}\n`); }
+});
+
+sock.on('message', (buf, rinfo) => {
+  if (cfg.listen !== null) {
+    const fresh = !peer || peer.address !== rinfo.address || peer.port !== rinfo.port;
+    peer = { address: rinfo.address, port: rinfo.port };
+    if (fresh) sendHeartbeat(); // let a new client see us without waiting a full second
+  }
+  splitDatagram(buf);
+});
+sock.on('error', e => {
+  process.stderr.write(`fake_autopilot: socket error: ${e.message}\n`);
+  process.exit(1);
+});
+
+const timers = [];
+function start() {
+  timers.push(setInterval(() => { tick(); if (peer) sendTelemetry(); }, 1000 / cfg.rateHz));
+  timers.push(setInterval(() => { if (peer) sendHeartbeat(); }, 1000));
+  timers.push(setInterval(logState, 100));
+  logState();
+  if (peer) sendHeartbeat();
+}
+
+function shutdown() {
+  for (const t of timers) clearInterval(t);
+  logState();
+  try { sock.close(); } catch (_) { /* already closed */ }
+  if (logFd !== null) { try { fs.closeSync(logFd); } catch (_) { /* ignore */ } }
+  process.exit(0);
+}
+process.on('SIGTERM', shutdown);
+process.on('SIGINT', shutdown);
+
+if (cfg.connect) {
+  dns.lookup(cfg.connect.host, { family: 4 }, (err, address) => {
+    if (err) {
+      process.stderr.write(`fake_autopilot: cannot resolve '${cfg.connect.host}': ${err.message}\n`);
+      process.exit(2);
+    }
+    peer = { address, port: cfg.connect.port };
+    sock.bind(0, '127.0.0.1', start);
+  });
+} else {
+  sock.bind(cfg.listen, '127.0.0.1', start);
+}
