@@ -51,6 +51,13 @@ target_include_directories(swarmsweep_autopilot PUBLIC backends/autopilot/includ
 target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_hal swarmsweep_protocol spdlog::spdlog)
 
 # The agent process: one UAV, one controller, one backend chosen at run time.
+# The real vehicle: the autopilot session plus perception and radio over DDS, free-running.
+add_library(swarmsweep_vehicle STATIC backends/vehicle/perception_link.cpp backends/vehicle/step_log.cpp
+  backends/vehicle/vehicle_run.cpp)
+target_include_directories(swarmsweep_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/vehicle)
+target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_sim_backend swarmsweep_config
+  swarmsweep_idl nlohmann_json::nlohmann_json)
+
 add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_config swarmsweep_idl CLI11::CLI11)
+target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_vehicle swarmsweep_config swarmsweep_idl CLI11::CLI11)

@@ -3,7 +3,9 @@
 
 #include "swarmsweep/config/app.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep/mavlink/link.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
+#include "vehicle_run.hpp"
 
 #include <iostream>
 
@@ -18,7 +20,14 @@ int main(int argc, char** argv) {
     std::string backend = "sim";
     double wait_world_s = 120;
     app.add_option("--id", id, "this agent's id, 0..agents-1")->required()->check(CLI::Range(0, 999));
-    app.add_option("--backend", backend, "sim (lockstep world simulator over DDS)")->check(CLI::IsMember({"sim"}));
+    std::string mavlink_url, autopilot_name, step_log;
+    app.add_option("--backend", backend, "sim (lockstep world simulator over DDS) | mavlink (a PX4 or ArduPilot vehicle)")
+        ->check(CLI::IsMember({"sim", "mavlink"}));
+    app.add_option("--mavlink", mavlink_url, "mavlink backend: udp://[HOST]:PORT, udpout://HOST:PORT or serial:///dev/X[:BAUD] "
+                                             "(default: the scenario's vehicle.mavlink)");
+    app.add_option("--autopilot", autopilot_name, "mavlink backend: px4 | ardupilot (default: the scenario's vehicle.autopilot)")
+        ->check(CLI::IsMember({"px4", "ardupilot"}));
+    app.add_option("--step-log", step_log, "mavlink backend: write every step's sensor bundle and command here (JSON lines)");
     app.add_option("--wait-world-s", wait_world_s, "give up when no world simulator appears for this long")
         ->check(CLI::PositiveNumber);
     config::ProcessOptions process;
@@ -40,6 +49,28 @@ int main(int argc, char** argv) {
       throw config::ConfigError(e.what());
     }
     const auto world = config::resolved_world(scenario);
+    if (backend == "mavlink") {
+      auto vehicle_scenario = scenario;
+      if (!mavlink_url.empty()) vehicle_scenario.vehicle.mavlink = mavlink_url;
+      if (!autopilot_name.empty()) vehicle_scenario.vehicle.autopilot = autopilot_name;
+      try {
+        mavlink::parse_link_url(vehicle_scenario.vehicle.mavlink);
+      } catch (const mavlink::LinkError& e) {
+        throw config::ConfigError(std::string("--mavlink: ") + e.what());
+      }
+      const auto& d = vehicle_scenario.vehicle.devices;
+      sim::SimCapabilities real;  // a real radio reports no sender positions; there are no pheromones
+      real.devices = {d.boundary_camera == "dds", d.obstacle_sensor == "dds", d.relative_positioning == "dds", d.radio == "dds"};
+      real.backend = "mavlink";
+      try {
+        sim::check_devices(scenario.approach, scenario.controllers, real);
+      } catch (const hal::MissingDevice& e) {
+        throw config::ConfigError(std::string(e.what()) + " (see the scenario's vehicle.devices)");
+      }
+      swarmsweep::dds::load_profiles(process.dds_profile);
+      const auto& stop = config::install_stop_handler();
+      return vehicle::run_vehicle({id, vehicle_scenario, step_log}, stop, log);
+    }
     try {
       sim::check_devices(scenario.approach, scenario.controllers,
                          {world.radio_sender_position.value_or(false), world.pheromone_enabled.value_or(false)});

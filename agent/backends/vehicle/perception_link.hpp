@@ -1,0 +1,35 @@
+// The real vehicle's non-flight devices over DDS: the latest boundary, obstacle and neighbour
+// perception published for this agent by its perception processes, and the radio between agents'
+// companion computers (topics and their contract: idl/swarmsweep.idl, README "Real vehicle").
+#pragma once
+
+#include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep/protocol/step_data.hpp"
+
+#include <memory>
+
+namespace swarmsweep::vehicle {
+
+std::string perception_topic(int agent_id, const std::string& kind);  // kind: boundary | obstacles | neighbours
+inline constexpr const char* kRadioTopic = "swarmsweep/radio";
+
+class PerceptionLink {
+ public:
+  PerceptionLink(dds::Participant& participant, int agent_id, const config::VehicleDevices& devices, double max_age_s);
+  ~PerceptionLink();
+
+  // Fills the bundle's perception and inbox from what has arrived (stale perception = nothing seen).
+  void fill(protocol::SensorBundle& bundle, double now_s);
+  void broadcast(const std::vector<protocol::Broadcast>& outbox, double now_s);
+  std::uint64_t stale_samples() const { return stale_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t stale_ = 0;
+};
+
+double wall_clock_s();  // system clock, s since 1970: the perception stamps' clock
+
+}  // namespace swarmsweep::vehicle
