@@ -61,3 +61,6 @@ target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_
 add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_vehicle swarmsweep_config swarmsweep_idl CLI11::CLI11)
+
+add_executable(perception_publish tools/perception_publish.cpp)
+target_link_libraries(perception_publish PRIVATE swarmsweep_vehicle swarmsweep_config swarmsweep_idl yaml-cpp CLI11::CLI11)

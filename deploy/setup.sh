@@ -34,6 +34,19 @@ if ((${#missing[@]})); then
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >>"${log}" 2>&1 || fail "apt-get install failed"
 fi
 
+# The fake autopilot of the MAVLink tests (node-mavlink, pinned by its package-lock.json).
+if ! command -v npm >/dev/null 2>&1; then
+  echo "setup: installing Debian's nodejs and npm"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get install -y -qq --no-install-recommends nodejs npm >>"${log}" 2>&1 || fail "apt-get install nodejs npm failed"
+fi
+fake="${root}/tests/fake_autopilot"
+if [ ! -f "${fake}/node_modules/.package-lock.json" ] || [ "${fake}/package-lock.json" -nt "${fake}/node_modules/.package-lock.json" ]; then
+  echo "setup: installing the fake autopilot's npm packages (tests/fake_autopilot)"
+  npm ci --prefix "${fake}" --no-audit --no-fund >>"${log}" 2>&1 || fail "npm ci in tests/fake_autopilot failed"
+fi
+
 [ "${1:-}" = "--no-build" ] && exit 0
 
 echo "setup: building into build/ (log: build/setup.log)"

@@ -47,6 +47,12 @@ foreach(victim 1 0)
   set_tests_properties(integration.sons_self_healing.${victim} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
   math(EXPR domain "${domain} + 1")
 endforeach()
+foreach(profile px4 ardupilot)
+  add_test(NAME integration.mavlink_backend.${profile}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/mavlink_backend.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
+  set_tests_properties(integration.mavlink_backend.${profile} PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
+  math(EXPR domain "${domain} + 1")
+endforeach()
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
 foreach(module test_summary test_experiment_run)

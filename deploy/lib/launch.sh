@@ -16,6 +16,7 @@ bin_of() {
     agent) echo "${BUILD_DIR}/agent/agent" ;;
     monitor) echo "${BUILD_DIR}/monitor/monitor" ;;
     inproc_run) echo "${BUILD_DIR}/worldsim/inproc_run" ;;
+    perception_publish) echo "${BUILD_DIR}/agent/perception_publish" ;;
   esac
 }
 

@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# mavlink_backend.sh BUILD_DIR PROFILE DOMAIN
+# An agent running RB on the MAVLink backend against the node-mavlink fake autopilot (PROFILE px4
+# or ardupilot), with scripted perception over DDS: it takes control (mode, arming), takes off to
+# 1.5 m, flies its setpoints, turns at a scripted boundary detection, and when the autopilot goes
+# silent it stops the controller and hovers.
+TEST_NAME="mavlink_backend.$2"
+source "$(dirname "$0")/common.sh"
+profile="$2"
+DOMAIN="$3"
+fake_dir="${here}/../fake_autopilot"
+[ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
+port=$((14600 + (RANDOM % 400)))
+
+cat > "${OUT}/script.yaml" <<'YAML'
+# 2 s after the controller takes command: the arena edge 2 cm ahead, for 1 s.
+- {at_s: 2, until_s: 3, boundary: [[0.02, -1.0, 0.0]]}
+YAML
+
+node "${fake_dir}/fake_autopilot.js" --profile "${profile}" --connect "127.0.0.1:${port}" --log "${OUT}/fake.jsonl" \
+  --silent-after-s 14 > "${OUT}/fake.out" 2>&1 &
+fake_pid=$!
+"$(bin_of agent)" --backend mavlink --mavlink "udp://127.0.0.1:${port}" --autopilot "${profile}" --approach rb \
+  --agents 1 --id 0 --domain "${DOMAIN}" --step-log "${OUT}/steps.jsonl" --log-file "${OUT}/agent.log" \
+  > "${OUT}/agent.out" 2>&1 &
+agent_pid=$!
+AGENT_PIDS=("${agent_pid}" "${fake_pid}")
+
+wait_for_log "${OUT}/agent.log" "the controller is in command" 40 || fail "the agent never took control"
+"$(bin_of perception_publish)" --domain "${DOMAIN}" --agent 0 --script "${OUT}/script.yaml" \
+  --log-file "${OUT}/perception.log" > "${OUT}/perception.out" 2>&1 &
+AGENT_PIDS+=($!)
+wait_for_log "${OUT}/agent.log" "heartbeat lost" 40 || fail "the agent did not notice the silent autopilot"
+sleep 2
+kill -INT "${agent_pid}"
+status=0
+wait "${agent_pid}" || status=$?
+[ "${status}" = 130 ] || fail "the agent exited with ${status}, expected 130 (stopped after a fault)"
+kill -TERM "${fake_pid}" 2>/dev/null || true
+wait "${fake_pid}" 2>/dev/null || true
+
+"${PYTHON}" - "${OUT}" "${profile}" <<'PY' || fail "the flight does not meet the expectations (see above)"
+import json, math, sys
+out, profile = sys.argv[1], sys.argv[2]
+fake = [json.loads(l) for l in open(f"{out}/fake.jsonl")]
+states = [r for r in fake if r["kind"] == "state"]
+events = [r for r in fake if r["kind"] == "event"]
+steps = [json.loads(l) for l in open(f"{out}/steps.jsonl")][1:]
+agent_log = open(f"{out}/agent.log").read()
+problems = []
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok: problems.append(what)
+
+control = "OFFBOARD" if profile == "px4" else "GUIDED"
+check(any(e["event"] == "mode" and e.get("to") == control for e in events), f"the autopilot was switched to {control}")
+check(any(e["event"] == "armed" for e in events), "the vehicle was armed")
+flying = [s for s in states if s["armed"] and s["mode"] == control and s["alt"] > 1.3]
+check(len(flying) > 20, "it flew in the control mode above 1.3 m")
+alts = [s["alt"] for s in flying]
+check(alts and abs(sorted(alts)[len(alts) // 2] - 1.5) < 0.1, f"it held 1.5 m (median {sorted(alts)[len(alts)//2] if alts else 'n/a'})")
+check(len(steps) > 30, f"the controller ran ({len(steps)} steps)")
+first_edge = next((i for i, s in enumerate(steps) if s["bundle"]["edges"]), None)
+check(first_edge is not None, "the scripted boundary detection reached the controller")
+if first_edge is not None:
+    before = steps[:first_edge]
+    check(all(abs(s["command"]["yaw_rate"]) < 1e-9 and abs(s["command"]["body_vx"] - 1.0) < 1e-6 for s in before[5:]),
+          "before the boundary RB flew straight ahead at 1 m/s")
+    check(any(abs(s["command"]["yaw_rate"]) > 0.5 for s in steps[first_edge:first_edge + 30]), "at the boundary RB turned")
+    speeds = [math.hypot(s["vx"], s["vy"]) for s in flying[5:25]]
+    check(speeds and abs(sorted(speeds)[len(speeds) // 2] - 1.0) < 0.1, "the vehicle flew the 1 m/s setpoints")
+    yaws = [s["yaw"] for s in states if s["armed"]]
+    check(max(abs(y) for y in yaws) > 0.5, "the vehicle turned (yaw changed by more than 0.5 rad)")
+check("heartbeat lost" in agent_log and "controller stopped" in agent_log, "the agent reported the lost autopilot")
+silent = [s for s in states if s.get("silent")]
+check(len(silent) > 5, "the fake went silent")
+late = silent[len(silent) // 2:]
+check(late and all(math.hypot(s["vx"], s["vy"]) < 0.05 and abs(s["yaw_rate"]) < 1e-6 for s in late),
+      "after the fault the agent sent hover setpoints")
+sys.exit(1 if problems else 0)
+PY
+echo "PASS: ${profile}"
