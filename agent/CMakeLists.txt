@@ -64,3 +64,6 @@ target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_vehicle sw
 
 add_executable(perception_publish tools/perception_publish.cpp)
 target_link_libraries(perception_publish PRIVATE swarmsweep_vehicle swarmsweep_config swarmsweep_idl yaml-cpp CLI11::CLI11)
+
+add_executable(agent_replay tools/agent_replay.cpp)
+target_link_libraries(agent_replay PRIVATE swarmsweep_vehicle swarmsweep_config CLI11::CLI11)

@@ -17,6 +17,7 @@ bin_of() {
     monitor) echo "${BUILD_DIR}/monitor/monitor" ;;
     inproc_run) echo "${BUILD_DIR}/worldsim/inproc_run" ;;
     perception_publish) echo "${BUILD_DIR}/agent/perception_publish" ;;
+    agent_replay) echo "${BUILD_DIR}/agent/agent_replay" ;;
   esac
 }
 

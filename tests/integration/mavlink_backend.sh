@@ -79,4 +79,19 @@ check(late and all(math.hypot(s["vx"], s["vy"]) < 0.05 and abs(s["yaw_rate"]) < 
       "after the fault the agent sent hover setpoints")
 sys.exit(1 if problems else 0)
 PY
-echo "PASS: ${profile}"
+# The step log replays into the same controller offline with identical commands; a changed
+# bundle is caught.
+"$(bin_of agent_replay)" --approach rb "${OUT}/steps.jsonl" > "${OUT}/replay.out" || fail "replay differs: $(cat "${OUT}/replay.out")"
+"${PYTHON}" - "${OUT}/steps.jsonl" "${OUT}/tampered.jsonl" <<'PY'
+import json, sys
+lines = open(sys.argv[1]).read().splitlines()
+record = json.loads(lines[10])
+record["bundle"]["edges"] = [[0.01, -1.0, 0.0]]  # a boundary the controller did not see
+lines[10] = json.dumps(record)
+open(sys.argv[2], "w").write("\n".join(lines) + "\n")
+PY
+if "$(bin_of agent_replay)" --approach rb "${OUT}/tampered.jsonl" > "${OUT}/tampered.out"; then
+  fail "a tampered step log replayed as identical"
+fi
+grep -q "differs at step" "${OUT}/tampered.out" || fail "the replay did not say where it differs"
+echo "PASS: ${profile} ($(cat "${OUT}/replay.out"))"

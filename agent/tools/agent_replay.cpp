@@ -1,0 +1,67 @@
+// agent_replay: feeds a real-backend step log (agent --step-log) back into the same controller
+// offline and checks that it gives the same command at every step, bit for bit.
+#include "step_log.hpp"
+#include "swarmsweep/config/app.hpp"
+#include "swarmsweep/sim/sim_agent.hpp"
+
+#include <spdlog/sinks/null_sink.h>
+
+#include <fstream>
+#include <iostream>
+
+using namespace swarmsweep;
+
+int main(int argc, char** argv) {
+  return config::run_main("agent_replay", [&] {
+    CLI::App app{"Replays an agent's step log (agent --backend mavlink --step-log) into its controller and compares the commands."};
+    std::string path;
+    config::ScenarioOptions options;
+    options.add_to(app, false);
+    app.add_option("step_log", path, "the step log (JSON lines)")->required()->check(CLI::ExistingFile);
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+      return app.exit(e);
+    }
+    std::ifstream in(path);
+    std::string line;
+    if (!std::getline(in, line)) throw config::ConfigError(path + ": empty step log");
+    nlohmann::json header;
+    try {
+      header = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception&) {
+      throw config::ConfigError(path + ": the first line is not a step-log header");
+    }
+    if (!header.contains("swarmsweep_step_log")) throw config::ConfigError(path + ": not a swarmsweep step log");
+    auto scenario = options.load();
+    const int id = header.at("agent_id");
+    const std::string approach = header.at("approach");
+    const std::uint64_t seed = header.at("seed");
+    const auto& d = scenario.vehicle.devices;
+    sim::SimAgent agent(id, approach, scenario.controllers, seed,
+                        std::make_shared<spdlog::logger>("replay", std::make_shared<spdlog::sinks::null_sink_mt>()),
+                        {d.boundary_camera == "dds", d.obstacle_sensor == "dds", d.relative_positioning == "dds", d.radio == "dds"},
+                        "mavlink");
+    std::size_t steps = 0;
+    for (std::size_t number = 2; std::getline(in, line); ++number) {
+      nlohmann::json record;
+      try {
+        record = nlohmann::json::parse(line);
+      } catch (const nlohmann::json::exception&) {
+        std::cerr << "agent_replay: " << path << ":" << number << ": not JSON (a log cut short?); stopping there\n";
+        break;
+      }
+      const auto bundle = record.at("bundle").get<protocol::SensorBundle>();
+      const auto logged = record.at("command").get<protocol::Command>();
+      const auto replayed = agent.step(bundle);
+      if (!(replayed == logged)) {
+        std::cout << "differs at step " << bundle.step << " (line " << number << "): logged "
+                  << nlohmann::json(logged).dump() << ", replayed " << nlohmann::json(replayed).dump() << '\n';
+        return 1;
+      }
+      ++steps;
+    }
+    std::cout << approach << " agent " << id << ": " << steps << " steps replayed, every command identical\n";
+    return steps > 0 ? 0 : 1;
+  });
+}
