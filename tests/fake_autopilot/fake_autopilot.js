@@ -3,17 +3,18 @@
 // Fake PX4 / ArduPilot-Copter autopilot speaking MAVLink v2 over UDP, for
 // integration tests of swarmsweep's MAVLink backend. See README.md.
 
+const crypto = require('crypto');
 const dgram = require('dgram');
 const dns = require('dns');
 const fs = require('fs');
-const { Writable } = require('stream');
 const {
-  MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, send, minimal, common,
+  MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, minimal, common,
 } = require('node-mavlink');
 
 const USAGE = `usage: node fake_autopilot.js --profile px4|ardupilot (--connect HOST:PORT | --listen PORT)
        [--rate-hz 20] [--log FILE] [--silent-after-s S] [--takeover-after-s S]
        [--deny-arm N] [--offboard-loss-s 0.5] [--sysid 1] [--compid 1]
+       [--signing-key PASSPHRASE_OR_HEX]
 
   --connect HOST:PORT  bind an ephemeral UDP port on 127.0.0.1, send everything to HOST:PORT
   --listen PORT        bind 127.0.0.1:PORT, answer the last sender
@@ -26,6 +27,9 @@ const USAGE = `usage: node fake_autopilot.js --profile px4|ardupilot (--connect 
   --deny-arm N         refuse the first N arm requests with TEMPORARILY_REJECTED (1)
   --offboard-loss-s T  px4: leave OFFBOARD for POSCTL when no setpoint for T s (default 0.5)
   --sysid N --compid N our MAVLink system / component id (default 1 / 1)
+  --signing-key K      MAVLink 2 signing: key = the 32 bytes of K if K is exactly 64 hex digits,
+                       else SHA-256(K as UTF-8). Everything sent is signed (link id 0); incoming
+                       frames without a valid signature (or with a replayed timestamp) are dropped
   --help               this text`;
 
 // ---------------------------------------------------------------- options
@@ -34,11 +38,18 @@ function usageError(msg) {
   process.exit(2);
 }
 
+// Same rule as the C++ side (swarmsweep::mavlink::key_from_text): exactly 64 hex digits are the
+// key itself, anything else is hashed.
+function keyFromText(text) {
+  if (/^[0-9a-fA-F]{64}$/.test(text)) return Buffer.from(text, 'hex');
+  return crypto.createHash('sha256').update(Buffer.from(text, 'utf8')).digest();
+}
+
 function parseArgs(argv) {
   const spec = {
     '--profile': 'str', '--connect': 'str', '--listen': 'int', '--rate-hz': 'num', '--log': 'str',
     '--silent-after-s': 'num', '--takeover-after-s': 'num', '--deny-arm': 'int',
-    '--offboard-loss-s': 'num', '--sysid': 'int', '--compid': 'int',
+    '--offboard-loss-s': 'num', '--sysid': 'int', '--compid': 'int', '--signing-key': 'str',
   };
   const o = {};
   for (let i = 0; i < argv.length; i++) {
@@ -73,6 +84,7 @@ function parseArgs(argv) {
     offboardLoss: o['--offboard-loss-s'] ?? 0.5,
     sysid: o['--sysid'] ?? 1,
     compid: o['--compid'] ?? 1,
+    signingKey: o['--signing-key'] === undefined ? null : keyFromText(o['--signing-key']),
     connect: null,
     listen: null,
   };
@@ -193,17 +205,64 @@ function setArmed(armed, reason) {
   }
 }
 
+// ---------------------------------------------------------------- signing (MAVLink 2)
+// Trailer of a signed frame (13 bytes after the CRC): link id (1), timestamp (6, little endian,
+// 10 us units since 2015-01-01 00:00 UTC), signature (6) = the first 6 bytes of
+// SHA-256(key + frame from the 0xFD magic byte through the CRC + link id + timestamp).
+// Built here with node's crypto rather than node-mavlink's sign(), whose timestamp has
+// millisecond resolution (two frames in one millisecond would share a timestamp).
+const IFLAG_SIGNED = 0x01, SIGNATURE_LEN = 13, LINK_ID = 0;
+const EPOCH_2015_MS = Date.UTC(2015, 0, 1);
+const WALL0_MS = Date.now(), HR0 = process.hrtime.bigint();
+const signingTimeNow = () => Math.floor((WALL0_MS - EPOCH_2015_MS) * 100 + Number(process.hrtime.bigint() - HR0) / 1e4);
+const signatureOf = (key, signedPart) => crypto.createHash('sha256').update(key).update(signedPart).digest().subarray(0, 6);
+
+let lastTxStamp = 0;
+function signFrame(frame) { // frame: a v2 frame whose incompat flags already hold IFLAG_SIGNED (the CRC covers them)
+  lastTxStamp = Math.max(signingTimeNow(), lastTxStamp + 1); // strictly increasing
+  const b = Buffer.alloc(frame.length + SIGNATURE_LEN);
+  frame.copy(b, 0);
+  b[frame.length] = LINK_ID;
+  b.writeUIntLE(lastTxStamp, frame.length + 1, 6);
+  signatureOf(cfg.signingKey, b.subarray(0, frame.length + 7)).copy(b, frame.length + 7);
+  return b;
+}
+
+const rxStamps = new Map(); // "sysid/compid/link" -> last accepted timestamp
+function verifyFrame(b) {
+  if (b.length < 12 || b[0] !== MavLinkProtocolV2.START_BYTE || !(b[2] & IFLAG_SIGNED)) return false;
+  if (b.length !== MavLinkProtocolV2.PAYLOAD_OFFSET + b[1] + 2 + SIGNATURE_LEN) return false;
+  const sigAt = b.length - 6;
+  if (!crypto.timingSafeEqual(signatureOf(cfg.signingKey, b.subarray(0, sigAt)), b.subarray(sigAt))) return false;
+  const stream = `${b[5]}/${b[6]}/${b[sigAt - 7]}`;
+  const ts = b.readUIntLE(sigAt - 6, 6);
+  const last = rxStamps.get(stream);
+  if (last !== undefined && ts <= last) return false; // replay or out of order
+  rxStamps.set(stream, ts);
+  return true;
+}
+
+const badSig = { count: 0, logged: 0, lastEventAt: -Infinity };
+function logBadSignatures() { // at most one event per second, and only when the count moved
+  const t = now();
+  if (badSig.count === badSig.logged || t - badSig.lastEventAt < 1.0) return;
+  badSig.lastEventAt = t;
+  badSig.logged = badSig.count;
+  event('bad_signature', { count: badSig.count });
+}
+
 // ---------------------------------------------------------------- transport
 let peer = null; // {address, port}
 const sock = dgram.createSocket('udp4');
-const proto = new MavLinkProtocolV2(cfg.sysid, cfg.compid);
-const out = new Writable({
-  write(chunk, _enc, cb) {
-    if (peer && !st.silent) sock.send(chunk, peer.port, peer.address, () => {});
-    cb();
-  },
-});
-function tx(msg) { send(out, msg, proto).catch(() => {}); }
+const proto = new MavLinkProtocolV2(cfg.sysid, cfg.compid, cfg.signingKey ? IFLAG_SIGNED : 0);
+let txSeq = 0;
+function tx(msg) {
+  let b;
+  try { b = proto.serialize(msg, txSeq); } catch (_) { return; }
+  txSeq = (txSeq + 1) & 255;
+  if (cfg.signingKey) b = signFrame(b);
+  if (peer && !st.silent) sock.send(b, peer.port, peer.address, () => {});
+}
 
 function sendHeartbeat() {
   const hb = new minimal.Heartbeat();
@@ -458,29 +517,39 @@ function logState() {
     x: r(st.x), y: r(st.y), z: r(st.z), alt: r(alt()), yaw: r(st.yaw, 4),
     vx: r(st.vx), vy: r(st.vy), vz: r(st.vz), yaw_rate: r(st.yawRate, 4),
     setpoints: st.setpoints, silent: st.silent,
+    ...(cfg.signingKey ? { bad_signatures: badSig.count } : {}),
   });
 }
 
 // ---------------------------------------------------------------- wiring
 // One splitter per datagram: a UDP datagram holds whole frames, so a bogus or cut frame must not
 // swallow bytes of the next datagram (node-mavlink's splitter is a byte-stream splitter).
+// With --signing-key each frame is checked here, before it is parsed; in --listen mode only a sender
+// of a validly signed frame becomes the peer.
 const parser = new MavLinkPacketParser();
-function splitDatagram(buf) {
+function splitDatagram(buf, rinfo) {
   const splitter = new MavLinkPacketSplitter();
-  splitter.on('data', chunk => parser.write(chunk));
+  splitter.on('data', chunk => {
+    if (cfg.signingKey) {
+      if (!verifyFrame(chunk.buffer)) { badSig.count++; logBadSignatures(); return; }
+      if (cfg.listen !== null) adoptPeer(rinfo);
+    }
+    parser.write(chunk);
+  });
   splitter.end(buf);
 }
 parser.on('data', p => {
   try { handlePacket(p); } catch (e) { process.stderr.write(`fake_autopilot: dropped a packet: ${e && e.message}\n`); }
 });
 
+function adoptPeer(rinfo) {
+  const fresh = !peer || peer.address !== rinfo.address || peer.port !== rinfo.port;
+  peer = { address: rinfo.address, port: rinfo.port };
+  if (fresh) sendHeartbeat(); // let a new client see us without waiting a full second
+}
 sock.on('message', (buf, rinfo) => {
-  if (cfg.listen !== null) {
-    const fresh = !peer || peer.address !== rinfo.address || peer.port !== rinfo.port;
-    peer = { address: rinfo.address, port: rinfo.port };
-    if (fresh) sendHeartbeat(); // let a new client see us without waiting a full second
-  }
-  splitDatagram(buf);
+  if (cfg.listen !== null && !cfg.signingKey) adoptPeer(rinfo);
+  splitDatagram(buf, rinfo);
 });
 sock.on('error', e => {
   process.stderr.write(`fake_autopilot: socket error: ${e.message}\n`);
@@ -491,7 +560,7 @@ const timers = [];
 function start() {
   timers.push(setInterval(() => { tick(); if (peer) sendTelemetry(); }, 1000 / cfg.rateHz));
   timers.push(setInterval(() => { if (peer) sendHeartbeat(); }, 1000));
-  timers.push(setInterval(logState, 100));
+  timers.push(setInterval(() => { if (cfg.signingKey) logBadSignatures(); logState(); }, 100));
   logState();
   if (peer) sendHeartbeat();
 }

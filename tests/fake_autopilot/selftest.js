@@ -3,6 +3,7 @@
 // Self-test of fake_autopilot.js: plays a simple offboard client with node-mavlink against the fake
 // (spawned as a child process). One line per check; exit 0 when all pass, 1 on the first failure.
 
+const crypto = require('crypto');
 const dgram = require('dgram');
 const fs = require('fs');
 const os = require('os');
@@ -10,7 +11,7 @@ const path = require('path');
 const { spawn, spawnSync } = require('child_process');
 const { Writable } = require('stream');
 const {
-  MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, send, minimal, common,
+  MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, MavLinkPacketSignature, minimal, common,
 } = require('node-mavlink');
 
 const FAKE = path.join(__dirname, 'fake_autopilot.js');
@@ -55,11 +56,18 @@ function readLog(file) {
 }
 
 // ------------------------------------------------------------------ the client
+// key: sign everything sent (node-mavlink's sign(), link id 1, millisecond timestamps kept strictly
+// increasing); verifyKey: accept only frames whose signature node-mavlink's matches(verifyKey) accepts.
 class Client {
-  constructor(fakePort = null) {
+  constructor(fakePort = null, { key = null, verifyKey = null } = {}) {
     this.sock = dgram.createSocket('udp4');
     this.peer = fakePort ? { address: '127.0.0.1', port: fakePort } : null;
     this.proto = new MavLinkProtocolV2(255, 190);
+    this.signedProto = new MavLinkProtocolV2(255, 190, MavLinkProtocolV2.IFLAG_SIGNED);
+    this.key = key; this.verifyKey = verifyKey;
+    this.seq = 0; this.lastSignMs = 0; this.txCount = 0;
+    this.sent = {};                     // msgid -> last frame sent
+    this.sig = { ok: 0, bad: 0, unsigned: 0, lastTs: -1, nonIncreasing: 0, linkIds: new Set() };
     this.datagrams = 0;
     this.hb = null; this.hbCount = 0;
     this.dist = null; this.lpos = null; this.alt = null; this.landed = null;
@@ -86,6 +94,14 @@ class Client {
 
   onPacket(p) {
     if (!(p.protocol instanceof MavLinkProtocolV2) || p.header.sysid !== 1) return;
+    if (this.verifyKey) {
+      if (!p.signature || !(p.header.incompatibilityFlags & MavLinkProtocolV2.IFLAG_SIGNED)) { this.sig.unsigned++; return; }
+      if (!p.signature.matches(this.verifyKey)) { this.sig.bad++; return; }
+      this.sig.ok++;
+      if (p.signature.timestamp <= this.sig.lastTs) this.sig.nonIncreasing++;
+      this.sig.lastTs = p.signature.timestamp;
+      this.sig.linkIds.add(p.signature.linkId);
+    }
     const clazz = REGISTRY[p.header.msgid];
     if (!clazz) return;
     const m = p.protocol.data(p.payload, clazz);
@@ -101,7 +117,17 @@ class Client {
     }
   }
 
-  tx(msg, proto = this.proto) { return send(this.out, msg, proto); }
+  tx(msg, proto = this.proto, key = this.key) {
+    let b = (key ? this.signedProto : proto).serialize(msg, this.seq);
+    this.seq = (this.seq + 1) & 255;
+    if (key) {
+      this.lastSignMs = Math.max(Date.now(), this.lastSignMs + 1);
+      b = this.signedProto.sign(b, 1, key, this.lastSignMs);
+    }
+    this.sent[msg.constructor.MSG_ID] = b;
+    this.txCount++;
+    return new Promise(res => this.out.write(b, () => res(b.length)));
+  }
 
   startHeartbeat() {
     const beat = () => {
@@ -113,17 +139,17 @@ class Client {
     this.hbTimer = setInterval(beat, 1000);
   }
 
-  async command(cmd, timeoutMs = 1500) {
+  async command(cmd, timeoutMs = 1500, key = this.key) {
     cmd.targetSystem = 1; cmd.targetComponent = 1;
     const n = this.acks.length;
-    await this.tx(cmd);
+    await this.tx(cmd, this.proto, key);
     const a = await waitUntil(() => this.acks.slice(n).find(x => x.command === cmd.command), timeoutMs);
     if (!a) throw new CheckFailed(`no COMMAND_ACK for command ${cmd.command} within ${timeoutMs} ms`);
     return a.result;
   }
 
   setMode(custom) { const c = new common.DoSetModeCommand(); c.mode = 1; c.customMode = custom; return this.command(c); }
-  arm(on = true) { const c = new common.ComponentArmDisarmCommand(); c.arm = on ? 1 : 0; return this.command(c); }
+  arm(on = true, key = this.key) { const c = new common.ComponentArmDisarmCommand(); c.arm = on ? 1 : 0; return this.command(c, 1500, key); }
 
   startStream(vx, vy, vz, yawRate = 0, frame = 8, hz = 10) {
     this.stopStream();
@@ -219,8 +245,8 @@ async function px4Scenario() {
     hb = await waitUntil(() => cl.hb && px4Main(cl.hb) === 6 && cl.hb, 1500);
     check(hb, 'px4: heartbeat main mode OFFBOARD(6)');
 
-    res = await cl.arm(true);
-    check(res === 0, `px4: arm accepted (ACK result ${res})`);
+    res = await cl.arm(true, crypto.randomBytes(32)); // no --signing-key: signed frames are taken unchecked
+    check(res === 0, `px4: arm (signed with some random key, fake has no key) accepted (ACK result ${res})`);
     hb = await waitUntil(() => cl.hb && armedHb(cl.hb) && cl.hb, 1500);
     check(hb && hb.systemStatus === 4, 'px4: heartbeat armed (base_mode 0x80), system_status ACTIVE');
 
@@ -351,6 +377,76 @@ async function faultScenario() {
   fs.rmSync(logFile, { force: true });
 }
 
+async function signingScenario() {
+  const port = await freeUdpPort();
+  const key = MavLinkPacketSignature.key('swarmsweep test'); // node-mavlink: SHA-256 of the passphrase
+  const fake = spawnFake(['--profile', 'px4', '--listen', String(port), '--signing-key', 'swarmsweep test']);
+  const good = new Client(port, { key, verifyKey: key });
+  const bad = new Client(port, { key: MavLinkPacketSignature.key('another key') });
+  await good.bind();
+  await bad.bind();
+  try {
+    await sleep(150); // let the fake bind
+    good.startHeartbeat();
+    let hb = await good.nextHeartbeat(3000);
+    check(hb.autopilot === 12 && good.sig.ok > 0 && good.sig.bad === 0 && good.sig.unsigned === 0,
+      'signing: the fake answers a signed client with signed frames that node-mavlink signature.matches(key) accepts');
+    bad.startHeartbeat();
+    good.startStream(0, 0, -0.5);
+    await sleep(600);
+    let res = await good.setMode(6);
+    check(res === 0, `signing: OFFBOARD accepted for the signed client (ACK result ${res})`);
+    res = await good.arm(true);
+    check(res === 0, `signing: arm accepted for the signed client (ACK result ${res})`);
+    const armFrame = good.sent[common.CommandLong.MSG_ID];
+
+    const nAcks = good.acks.length;
+    const land = new common.NavLandCommand(); land.targetSystem = 1; land.targetComponent = 1;
+    await bad.tx(land);                                    // another key
+    const sm = new common.DoSetModeCommand(); sm.mode = 1; sm.customMode = 3; sm.targetSystem = 1; sm.targetComponent = 1;
+    await bad.tx(sm);
+    await good.tx(land, good.proto, null);                 // unsigned
+    good.sock.send(armFrame, port, '127.0.0.1');           // replay of a good frame (same timestamp)
+    await sleep(1200);
+    bad.close();
+    await sleep(300);
+    hb = good.hb;
+    check(bad.acks.length === 0 && bad.datagrams === 0 && good.acks.length === nAcks && px4Main(hb) === 6 && armedHb(hb),
+      'signing: other key / unsigned / replayed commands get no COMMAND_ACK (still OFFBOARD, armed; nothing sent to the other-key client)');
+    const evs = fake.lines.filter(l => l.kind === 'event' && l.event === 'bad_signature');
+    const spaced = evs.every((e, i) => i === 0 || (e.t - evs[i - 1].t >= 0.99 && e.count > evs[i - 1].count));
+    check(evs.length >= 2 && spaced, `signing: log has bad_signature events at most 1/s (${evs.map(e => `t=${e.t} count=${e.count}`).join(', ')})`);
+    const st = fake.lines.filter(l => l.kind === 'state').pop();
+    check(st && st.bad_signatures === bad.txCount + 2 && evs[evs.length - 1].count === st.bad_signatures,
+      `signing: state bad_signatures=${st && st.bad_signatures} = ${bad.txCount} other-key frames + 1 unsigned + 1 replay`);
+    check(good.sig.ok > 50 && good.sig.bad === 0 && good.sig.unsigned === 0 && good.sig.nonIncreasing === 0
+      && good.sig.linkIds.size === 1 && good.sig.linkIds.has(0),
+      `signing: ${good.sig.ok} frames from the fake all signed, link id 0, timestamps strictly increasing`);
+  } finally {
+    good.close();
+    bad.close();
+  }
+  await stopFake(fake, 'signing');
+
+  // key text: exactly 64 hex digits are the key itself; anything else (here 63 hex digits) is hashed
+  const hex = crypto.randomBytes(32).toString('hex');
+  for (const [text, k, what] of [[hex, Buffer.from(hex, 'hex'), '64 hex digits = raw key'],
+    [hex.slice(1), crypto.createHash('sha256').update(hex.slice(1)).digest(), '63 hex digits = SHA-256 of the text']]) {
+    const cl = new Client(null, { key: k, verifyKey: k });
+    const p = await cl.bind();
+    const f = spawnFake(['--profile', 'px4', '--connect', `127.0.0.1:${p}`, '--signing-key', text]);
+    try {
+      cl.startHeartbeat();
+      await cl.nextHeartbeat(3000);
+      const r = await cl.arm(true);
+      check(cl.sig.ok > 0 && cl.sig.bad === 0 && r === 0, `signing: --signing-key ${what} (heartbeat verifies, arm acked ${r})`);
+    } finally {
+      cl.close();
+    }
+    await stopFake(f, 'signing key text');
+  }
+}
+
 async function main() {
   const deadline = setTimeout(() => fail('self-test took longer than 60 s'), 60000);
   deadline.unref();
@@ -358,6 +454,7 @@ async function main() {
   await px4Scenario();
   await ardupilotScenario();
   await faultScenario();
+  await signingScenario();
   console.log(`${passed} passed, 0 failed (${((Date.now() - T0) / 1000).toFixed(1)} s)`);
   process.exit(0);
 }
