@@ -8,26 +8,28 @@ source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
 DOMAIN="$(free_domain)"
+RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
+mkdir -p "${OUT}/logs"
 
 # fly NAME PROFILE FAKE_ARGS...: starts the fake and the agent; the agent's pid is in $agent_pid.
 fly() {
   local name="$1" profile="$2"
   shift 2
   local port=$((14600 + (RANDOM % 400)))
-  node "${fake_dir}/fake_autopilot.js" --profile "${profile}" --connect "127.0.0.1:${port}" --log "${OUT}/${name}.fake.jsonl" "$@" \
+  node "${fake_dir}/fake_autopilot.js" --profile "${profile}" --connect "127.0.0.1:${port}" --log "${OUT}/logs/${name}.fake.log" "$@" \
     > "${OUT}/${name}.fake.out" 2>&1 &
   AGENT_PIDS+=($!)
   "$(bin_of agent)" --backend mavlink --mavlink "udp://127.0.0.1:${port}" --autopilot "${profile}" --approach rb \
-    --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
+    --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
 }
 
 fly retried px4 --deny-arm 2
-wait_for_log "${OUT}/retried.agent.log" "the controller is in command" 40 || fail "after two refused arm commands the agent never flew"
-[ "$(grep -c "refused COMPONENT_ARM_DISARM (temporarily rejected" "${OUT}/retried.agent.log")" = 2 ] \
+wait_for_log "${OUT}/logs/retried.agent.log" "the controller is in command" 40 || fail "after two refused arm commands the agent never flew"
+[ "$(grep -c "refused COMPONENT_ARM_DISARM (temporarily rejected" "${OUT}/logs/retried.agent.log")" = 2 ] \
   || fail "expected two logged arm refusals"
-grep -q "COMPONENT_ARM_DISARM again (attempt 3 of 3)" "${OUT}/retried.agent.log" || fail "no third arm attempt logged"
+grep -q "COMPONENT_ARM_DISARM again (attempt 3 of 3)" "${OUT}/logs/retried.agent.log" || fail "no third arm attempt logged"
 kill -INT "${agent_pid}"
 wait "${agent_pid}" || true
 echo "ok   a refused arm is retried and the flight goes on"
@@ -37,18 +39,18 @@ status=0
 timeout 60 tail --pid="${agent_pid}" -f /dev/null || fail "the agent did not give up on the refused arm"
 wait "${agent_pid}" || status=$?
 [ "${status}" = 1 ] || fail "an agent whose arm command is always refused exited with ${status}, expected 1"
-grep -q "COMPONENT_ARM_DISARM not accepted after 3 attempts (refused): giving up" "${OUT}/refused.agent.log" \
+grep -q "COMPONENT_ARM_DISARM not accepted after 3 attempts (refused): giving up" "${OUT}/logs/refused.agent.log" \
   || fail "the agent did not say why it gave up"
 echo "ok   an arm refused three times ends the agent with exit 1 and a clear error"
 
 fly takeover ardupilot --takeover-after-s 3
-wait_for_log "${OUT}/takeover.agent.log" "a pilot took over" 40 || fail "the agent did not notice the pilot taking over"
+wait_for_log "${OUT}/logs/takeover.agent.log" "a pilot took over" 40 || fail "the agent did not notice the pilot taking over"
 sleep 1.5
 kill -INT "${agent_pid}"
 status=0
 wait "${agent_pid}" || status=$?
 [ "${status}" = 130 ] || fail "after a takeover the agent exited with ${status}, expected 130"
-"${PYTHON}" - "${OUT}/takeover.fake.jsonl" <<'PY' || fail "setpoints kept coming after the takeover"
+"${PYTHON}" - "${OUT}/logs/takeover.fake.log" <<'PY' || fail "setpoints kept coming after the takeover"
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 t_over = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "takeover")

@@ -7,6 +7,8 @@ source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
 DOMAIN="$(free_domain)"
+RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
+mkdir -p "${OUT}/logs"
 echo "swarmsweep signing test" > "${OUT}/right.key"
 echo "another key" > "${OUT}/wrong.key"
 
@@ -14,29 +16,29 @@ fly() {
   local name="$1" key_file="$2" port=$((14600 + (RANDOM % 400)))
   printf 'vehicle:\n  signing_key_file: %s\n' "${key_file}" > "${OUT}/${name}.yaml"
   node "${fake_dir}/fake_autopilot.js" --profile px4 --connect "127.0.0.1:${port}" --signing-key "swarmsweep signing test" \
-    --log "${OUT}/${name}.fake.jsonl" > "${OUT}/${name}.fake.out" 2>&1 &
+    --log "${OUT}/logs/${name}.fake.log" > "${OUT}/${name}.fake.out" 2>&1 &
   AGENT_PIDS+=($!)
   "$(bin_of agent)" --backend mavlink --config "${OUT}/${name}.yaml" --mavlink "udp://127.0.0.1:${port}" --approach rb \
-    --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
+    --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
 }
 
 fly right "${OUT}/right.key"
-wait_for_log "${OUT}/right.agent.log" "the controller is in command" 40 || fail "with the right key the agent never flew"
+wait_for_log "${OUT}/logs/right.agent.log" "the controller is in command" 40 || fail "with the right key the agent never flew"
 kill -INT "${agent_pid}"
 wait "${agent_pid}" || true
-grep -q "bad signature 0" "${OUT}/right.agent.log" || fail "the agent refused some of the autopilot's signed frames"
-if grep -q '"bad_signature"' "${OUT}/right.fake.jsonl"; then fail "the fake refused some of the agent's signed frames"; fi
+grep -q "bad signature 0" "${OUT}/logs/right.agent.log" || fail "the agent refused some of the autopilot's signed frames"
+if grep -q '"bad_signature"' "${OUT}/logs/right.fake.log"; then fail "the fake refused some of the agent's signed frames"; fi
 echo "ok   the same key: signed both ways, the agent took control and flew"
 
 fly wrong "${OUT}/wrong.key"
 sleep 6
-grep -q "autopilot found" "${OUT}/wrong.agent.log" && fail "with the wrong key the agent accepted the autopilot's frames"
+grep -q "autopilot found" "${OUT}/logs/wrong.agent.log" && fail "with the wrong key the agent accepted the autopilot's frames"
 kill -INT "${agent_pid}"
 wait "${agent_pid}" || true
-grep -q '"bad_signature"' "${OUT}/wrong.fake.jsonl" || fail "the fake did not report the agent's badly signed frames"
-grep -Eq "bad signature [1-9]" "${OUT}/wrong.agent.log" || fail "the agent did not count the autopilot's badly signed frames"
-if grep -q '"event":"armed"' "${OUT}/wrong.fake.jsonl"; then fail "a wrongly signed agent armed the vehicle"; fi
+grep -q '"bad_signature"' "${OUT}/logs/wrong.fake.log" || fail "the fake did not report the agent's badly signed frames"
+grep -Eq "bad signature [1-9]" "${OUT}/logs/wrong.agent.log" || fail "the agent did not count the autopilot's badly signed frames"
+if grep -q '"event":"armed"' "${OUT}/logs/wrong.fake.log"; then fail "a wrongly signed agent armed the vehicle"; fi
 echo "ok   another key: neither side accepts the other, nothing is armed"
 echo "PASS"
