@@ -67,7 +67,7 @@ set_tests_properties(integration.experiment_backends_match PROPERTIES ENVIRONMEN
                      LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
 
 file(GLOB mavlink_sources CONFIGURE_DEPENDS mavlink/*.cpp)
-swarmsweep_test(mavlink_tests SOURCES ${mavlink_sources} LIBS swarmsweep_mavlink)
+swarmsweep_test(mavlink_tests SOURCES ${mavlink_sources} LIBS swarmsweep_mavlink util)
 
 # A libFuzzer target for the MAVLink parser, built with clang (installed by deploy/setup.sh) and run
 # for a bounded time from the seed corpus.
@@ -95,3 +95,6 @@ endif()
 
 file(GLOB autopilot_sources CONFIGURE_DEPENDS autopilot/*.cpp)
 swarmsweep_test(autopilot_tests SOURCES ${autopilot_sources} LIBS swarmsweep_autopilot)
+
+file(GLOB vehicle_sources CONFIGURE_DEPENDS vehicle/*.cpp)
+swarmsweep_test(vehicle_tests SOURCES ${vehicle_sources} LIBS swarmsweep_vehicle)

@@ -6,6 +6,10 @@
 
 #include <array>
 
+#include <poll.h>
+#include <pty.h>
+#include <unistd.h>
+
 namespace swarmsweep::mavlink {
 namespace {
 
@@ -70,6 +74,50 @@ TEST(UdpLink, APortInUseIsAClearError) {
     FAIL() << "a second bind succeeded";
   } catch (const LinkError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot bind UDP port 14988"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace swarmsweep::mavlink
+
+namespace swarmsweep::mavlink {
+namespace {
+
+TEST(SerialLink, ReadsAndWritesAPseudoTerminal) {
+  int master = -1, slave = -1;
+  char name[256] = {};
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  auto link = open_link(parse_link_url(std::string("serial://") + name + ":115200"));
+  Encoder encoder(1, 1);
+  const auto hb = encoder.encode(Heartbeat{});
+  ASSERT_EQ(::write(master, hb.data(), hb.size()), static_cast<ssize_t>(hb.size()));
+  std::array<std::uint8_t, 256> buffer{};
+  std::size_t got = 0;
+  for (int i = 0; i < 20 && got < hb.size(); ++i) {
+    got += link->receive({buffer.data() + got, buffer.size() - got}, std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(got, hb.size());
+  EXPECT_TRUE(std::equal(hb.begin(), hb.end(), buffer.begin()));
+  const auto att = encoder.encode(Attitude{});
+  link->send(att);
+  std::array<std::uint8_t, 256> back{};
+  std::size_t n = 0;
+  for (int i = 0; i < 20 && n < att.size(); ++i) {
+    pollfd p{master, POLLIN, 0};
+    if (::poll(&p, 1, 100) > 0) n += static_cast<std::size_t>(::read(master, back.data() + n, back.size() - n));
+  }
+  ASSERT_EQ(n, att.size());
+  EXPECT_TRUE(std::equal(att.begin(), att.end(), back.begin()));
+  ::close(slave);
+  ::close(master);
+}
+
+TEST(SerialLink, AMissingDeviceIsAClearError) {
+  try {
+    open_link(parse_link_url("serial:///dev/swarmsweep-no-such-tty:57600"));
+    FAIL() << "opened a missing device";
+  } catch (const LinkError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot open /dev/swarmsweep-no-such-tty"), std::string::npos) << e.what();
   }
 }
 

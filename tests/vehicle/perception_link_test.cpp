@@ -1,0 +1,98 @@
+// The real backend's perception and radio over DDS (issue 6, item 4): fresh perception reaches the
+// bundle, stale perception counts as nothing seen, and radio broadcasts reach the other agents but
+// not the sender. Two participants on a test domain of this machine.
+#include "perception_link.hpp"
+#include "swarmsweep.h"
+#include "swarmsweepPubSubTypes.h"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+namespace swarmsweep::vehicle {
+namespace {
+
+constexpr int kDomain = 197;
+
+// Polls until `done` holds or 5 s pass.
+template <class F>
+bool eventually(F done) {
+  for (int i = 0; i < 100; ++i) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
+  dds::Participant agent_side(kDomain, "agent");
+  dds::Participant perception_side(kDomain, "perception");
+  PerceptionLink link(agent_side, 4, config::VehicleDevices{}, 0.5);
+  auto* writer = perception_side.writer(
+      perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(4, "boundary")), dds::stream_writer_qos());
+  msg::BoundaryPerception b;
+  b.agent_id(4);
+  b.n_edges(1);
+  b.edges()[0].distance(0.03);
+  b.edges()[0].normal_x(-1);
+  protocol::SensorBundle bundle;
+  ASSERT_TRUE(eventually([&] {
+    b.stamp_s(wall_clock_s());
+    writer->write(&b);
+    bundle = {};
+    link.fill(bundle, wall_clock_s());
+    return !bundle.edges.empty();
+  })) << "no perception arrived";
+  EXPECT_DOUBLE_EQ(bundle.edges[0].distance, 0.03);
+  EXPECT_DOUBLE_EQ(bundle.edges[0].normal_x, -1);
+  // The same sample a second later is too old: nothing seen.
+  protocol::SensorBundle later;
+  link.fill(later, wall_clock_s() + 1.0);
+  EXPECT_TRUE(later.edges.empty());
+  EXPECT_GE(link.stale_samples(), 1u);
+}
+
+TEST(PerceptionLink, RadioReachesTheOthersButNotTheSender) {
+  dds::Participant a(kDomain, "a"), b(kDomain, "b");
+  PerceptionLink sender(a, 1, config::VehicleDevices{}, 0.5);
+  PerceptionLink receiver(b, 2, config::VehicleDevices{}, 0.5);
+  protocol::SensorBundle got;
+  ASSERT_TRUE(eventually([&] {
+    sender.broadcast({{10.0, {0x53, 1, 2, 3}}}, wall_clock_s());
+    receiver.fill(got, wall_clock_s());
+    return !got.inbox.empty();
+  })) << "no radio frame arrived";
+  EXPECT_EQ(got.inbox[0].sender, 1);
+  EXPECT_EQ(got.inbox[0].payload, (protocol::RadioPayload{0x53, 1, 2, 3}));
+  EXPECT_FALSE(got.inbox[0].has_position);  // a real radio says nothing of where the sender is
+  protocol::SensorBundle own;
+  sender.fill(own, wall_clock_s());
+  EXPECT_TRUE(own.inbox.empty()) << "an agent heard its own broadcast";
+}
+
+TEST(PerceptionLink, ADeviceSetToNoneIsNeverFilled) {
+  dds::Participant agent_side(kDomain, "agent"), perception_side(kDomain, "perception");
+  config::VehicleDevices devices;
+  devices.boundary_camera = "none";
+  PerceptionLink link(agent_side, 5, devices, 0.5);
+  PerceptionLink control(agent_side, 5, config::VehicleDevices{}, 0.5);  // proves the samples flow
+  auto* writer = perception_side.writer(
+      perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(5, "boundary")), dds::stream_writer_qos());
+  msg::BoundaryPerception b;
+  b.n_edges(1);
+  for (int i = 0; i < 20; ++i) {
+    b.stamp_s(wall_clock_s());
+    writer->write(&b);
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  protocol::SensorBundle bundle, seen;
+  link.fill(bundle, wall_clock_s());
+  control.fill(seen, wall_clock_s());
+  EXPECT_TRUE(bundle.edges.empty());
+  EXPECT_EQ(seen.edges.size(), 1u);
+}
+
+}  // namespace
+}  // namespace swarmsweep::vehicle
