@@ -3,7 +3,8 @@
 # The MAVLink backend's fault handling against the fake autopilot:
 #  - a refused arm command is retried, and the flight goes on once it is accepted (PX4);
 #  - an arm refused more often than vehicle.command_attempts ends the agent with a clear error;
-#  - a pilot taking over (the autopilot leaves GUIDED) stops the agent commanding (ArduPilot).
+#  - a pilot taking over (the autopilot leaves GUIDED) stops the agent commanding (ArduPilot);
+#  - with vehicle.on_link_lost: land, a silent autopilot is told to land (ArduPilot).
 source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
@@ -19,7 +20,7 @@ fly() {
   node "${fake_dir}/fake_autopilot.js" --profile "${profile}" --connect "127.0.0.1:${port}" --log "${OUT}/logs/${name}.fake.log" "$@" \
     > "${OUT}/${name}.fake.out" 2>&1 &
   AGENT_PIDS+=($!)
-  "$(bin_of agent)" --backend mavlink --mavlink "udp://127.0.0.1:${port}" --autopilot "${profile}" --approach rb \
+  "$(bin_of agent)" --backend mavlink ${AGENT_CONFIG:+--config "${AGENT_CONFIG}"} --mavlink "udp://127.0.0.1:${port}" --autopilot "${profile}" --approach rb \
     --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
@@ -59,4 +60,13 @@ print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {le
 sys.exit(0 if counts and counts[-1] == counts[0] else 1)
 PY
 echo "ok   after a takeover the agent sends no more setpoints"
+
+printf 'vehicle:\n  on_link_lost: land\n' > "${OUT}/land.yaml"
+AGENT_CONFIG="${OUT}/land.yaml" fly land ardupilot --silent-after-s 6
+wait_for_log "${OUT}/logs/land.agent.log" "controller stopped, landing" 40 || fail "the agent did not react to the silent autopilot"
+wait_for_log "${OUT}/logs/land.fake.log" '"event":"disarmed"' 20 || fail "the vehicle did not land and disarm"
+grep -q '"to":"LAND"' "${OUT}/logs/land.fake.log" || fail "the autopilot was not switched to LAND"
+kill -INT "${agent_pid}"
+wait "${agent_pid}" || true
+echo "ok   with on_link_lost: land, the silent autopilot is told to land, and lands"
 echo "PASS"
