@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
+#include <string>
 
 namespace swarmsweep::dds {
 
@@ -16,8 +17,16 @@ std::string topics::sensors(int agent_id) {
 }
 
 namespace {
+// Data sharing goes through /dev/shm, which network namespaces on one host share: set
+// SWARMSWEEP_DDS_NO_DATA_SHARING=1 (with the UDP-only profile) when traffic must cross a network.
+bool data_sharing_disabled() {
+  const char* v = std::getenv("SWARMSWEEP_DDS_NO_DATA_SHARING");
+  return v && std::string(v) == "1";
+}
+
 template <class Qos>
 void lockstep_common(Qos& qos) {
+  if (data_sharing_disabled()) qos.data_sharing().off();
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
