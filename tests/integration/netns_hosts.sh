@@ -28,8 +28,12 @@ make_hosts() {
     ip -n "${NS_PREFIX}-${h}" link set lo up
     ip -n "${NS_PREFIX}-${h}" link set "${NS_PREFIX}${i}h" name eth0
     ip -n "${NS_PREFIX}-${h}" addr add "10.77.0.${i}/24" dev eth0
+    # No multicast on the links, as on many lab networks (the bridge floods none either): discovery
+    # must go through the server. Without ROS_DISCOVERY_SERVER the run fails (checked by hand).
+    ip -n "${NS_PREFIX}-${h}" link set eth0 multicast off
     ip -n "${NS_PREFIX}-${h}" link set eth0 up
     ip -n "${NS_PREFIX}-sw" link set "${NS_PREFIX}${i}s" master br0
+    bridge -n "${NS_PREFIX}-sw" link set dev "${NS_PREFIX}${i}s" mcast_flood off
     ip -n "${NS_PREFIX}-sw" link set "${NS_PREFIX}${i}s" up
     i=$((i + 1))
   done
