@@ -55,7 +55,7 @@ foreach(profile px4 ardupilot)
 endforeach()
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
-foreach(module test_summary test_experiment_run)
+foreach(module test_summary test_experiment_run test_launch_manifest_errors)
   add_test(NAME experiment.${module} COMMAND /usr/bin/python3 -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
   set_tests_properties(experiment.${module} PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}

@@ -1,0 +1,255 @@
+"""Starts one swarm run from a manifest: the world, the monitor and every agent, each on the host
+the manifest names (this machine, over ssh, or behind any command prefix), and stops them all
+cleanly when the run ends, on Ctrl-C, or when a process fails to start.
+
+Manifest (YAML; see deploy/swarm.example.yaml):
+  scenario: deploy/configs/paper.yaml   # relative to the repository; the same file on every host
+  approach: rb                          # optional overrides of the scenario
+  seed: 1
+  domain: 5
+  discovery_server: HOST_NAME:11811     # optional: a discovery server on that host (name from hosts:)
+  dds_profile: deploy/dds/udp_only.xml  # optional, relative to the repository
+  no_data_sharing: false                # true for emulated hosts sharing one machine's /dev/shm
+  root: /opt/swarmsweep                 # the repository on remote hosts (default: this one's path)
+  hosts:
+    ground: {}                          # this machine
+    cc1: {ssh: pi@192.168.1.21}         # over ssh (key-based, non-interactive)
+    ns1: {prefix: [ip, netns, exec, ns1], address: 10.77.0.2}   # behind a command prefix
+  world: ground
+  monitor: ground
+  agents: {cc1: "0-12", ns1: "13-24"}   # ids as "a-b,c,..." per host
+"""
+import argparse
+import os
+import re
+import shlex
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+KEYS = {"scenario", "approach", "seed", "domain", "discovery_server", "dds_profile", "no_data_sharing", "root", "hosts",
+        "world", "monitor", "agents"}
+
+
+class ManifestError(Exception):
+    pass
+
+
+def parse_ids(text, where):
+    ids = []
+    for part in str(text).split(","):
+        part = part.strip()
+        m = re.fullmatch(r"(\d+)(?:-(\d+))?", part)
+        if not m:
+            raise ManifestError(f"{where}: '{part}' is not an id or a range a-b")
+        lo, hi = int(m.group(1)), int(m.group(2) or m.group(1))
+        if hi < lo:
+            raise ManifestError(f"{where}: range {part} runs backwards")
+        ids.extend(range(lo, hi + 1))
+    return ids
+
+
+def load_manifest(path):
+    try:
+        m = yaml.safe_load(Path(path).read_text()) or {}
+    except OSError as e:
+        raise ManifestError(f"cannot read {path}: {e.strerror}")
+    except yaml.YAMLError as e:
+        raise ManifestError(f"{path}: not valid YAML ({str(e).splitlines()[0]})")
+    if not isinstance(m, dict):
+        raise ManifestError(f"{path}: expected a mapping")
+    unknown = sorted(set(m) - KEYS)
+    if unknown:
+        raise ManifestError(f"{path}: unknown key '{unknown[0]}' (known: {', '.join(sorted(KEYS))})")
+    hosts = m.get("hosts") or {}
+    if not isinstance(hosts, dict) or not hosts:
+        raise ManifestError(f"{path}: hosts: expected at least one host")
+    for name, h in hosts.items():
+        h = hosts[name] = h or {}
+        if set(h) - {"ssh", "prefix", "address"}:
+            raise ManifestError(f"{path}: hosts.{name}: unknown key '{sorted(set(h) - {'ssh', 'prefix', 'address'})[0]}'")
+        if "ssh" in h and "prefix" in h:
+            raise ManifestError(f"{path}: hosts.{name}: give ssh or prefix, not both")
+    for role in ("world", "monitor"):
+        if m.get(role) not in hosts:
+            raise ManifestError(f"{path}: {role}: expected one of the hosts ({', '.join(hosts)})")
+    agents = m.get("agents") or {}
+    if not isinstance(agents, dict) or not agents:
+        raise ManifestError(f"{path}: agents: expected host: ids")
+    placed = {}
+    for host, ids in agents.items():
+        if host not in hosts:
+            raise ManifestError(f"{path}: agents: unknown host '{host}'")
+        for i in parse_ids(ids, f"{path}: agents.{host}"):
+            if i in placed:
+                raise ManifestError(f"{path}: agent {i} is placed on both {placed[i]} and {host}")
+            placed[i] = host
+    m["placed"] = dict(sorted(placed.items()))
+    if sorted(placed) != list(range(len(placed))):
+        raise ManifestError(f"{path}: agents: ids must be 0..N-1 without gaps")
+    if m.get("discovery_server"):
+        host, _, port = str(m["discovery_server"]).partition(":")
+        if host not in hosts or not port.isdigit():
+            raise ManifestError(f"{path}: discovery_server: expected HOST:PORT with HOST one of the hosts")
+    scenario = ROOT / m.get("scenario", "deploy/configs/paper.yaml")
+    if not scenario.is_file():
+        raise ManifestError(f"{path}: scenario: cannot read {scenario}")
+    m["scenario_path"] = scenario
+    return m
+
+
+class Launcher:
+    def __init__(self, manifest, out, build):
+        self.m, self.out, self.build = manifest, out, build
+        self.remote_root = Path(manifest.get("root") or ROOT)
+        self.children = []
+
+    def is_remote(self, host):
+        return "ssh" in self.m["hosts"][host]
+
+    def root_on(self, host):
+        return self.remote_root if self.is_remote(host) else ROOT
+
+    def env(self, host):
+        env = {}
+        if self.m.get("discovery_server"):
+            server, _, port = str(self.m["discovery_server"]).partition(":")
+            env["ROS_DISCOVERY_SERVER"] = f"{self.address(server)}:{port}"
+        if self.m.get("dds_profile"):
+            env["SWARMSWEEP_DDS_PROFILE"] = str(self.root_on(host) / self.m["dds_profile"])
+        if self.m.get("no_data_sharing"):
+            env["SWARMSWEEP_DDS_NO_DATA_SHARING"] = "1"
+        return env
+
+    def address(self, host):
+        h = self.m["hosts"][host]
+        if "address" in h:
+            return h["address"]
+        if "ssh" in h:
+            return h["ssh"].split("@")[-1]
+        return "127.0.0.1"
+
+    def scenario_args(self, host):
+        args = ["--config", str(self.root_on(host) / self.m["scenario_path"].relative_to(ROOT)), "--agents",
+                str(len(self.m["placed"]))]
+        for key in ("approach", "seed", "domain"):
+            if self.m.get(key) is not None:
+                args += [f"--{key}", str(self.m[key])]
+        return args
+
+    def command(self, host, argv):
+        """The argv that runs `argv` (with the run's environment) on `host`."""
+        env = [f"{k}={v}" for k, v in self.env(host).items()]
+        h = self.m["hosts"][host]
+        if "ssh" in h:
+            remote = " ".join(shlex.quote(a) for a in ["env", *env, *argv])
+            return ["ssh", "-o", "BatchMode=yes", "-tt", h["ssh"], remote]
+        return [*(h.get("prefix") or []), "env", *env, *argv]
+
+    def exe(self, host, name):
+        sub = {"worldsim": "worldsim", "monitor": "monitor", "agent": "agent"}[name]
+        if not self.is_remote(host):
+            return str(self.build / sub / name)
+        return str(self.remote_root / "build" / sub / name)
+
+    def log_args(self, host, name):
+        # A remote process's log file would land on its own disk: its output comes back over ssh instead.
+        return [] if self.is_remote(host) else ["--log-file", str(self.out / "logs" / f"{name}.log")]
+
+    def plan(self):
+        """(label, host, argv) for every process, in start order."""
+        steps = []
+        if self.m.get("discovery_server"):
+            host, _, port = str(self.m["discovery_server"]).partition(":")
+            steps.append(("discovery server", host, ["fastdds", "discovery", "-i", "0", "-l", self.address(host), "-p", port]))
+        w = self.m["world"]
+        steps.append(("world", w, [self.exe(w, "worldsim"), *self.scenario_args(w), *self.log_args(w, "worldsim")]))
+        for i, host in self.m["placed"].items():
+            steps.append((f"agent {i}", host, [self.exe(host, "agent"), "--id", str(i), *self.scenario_args(host),
+                                               *self.log_args(host, f"agent_{i:02d}")]))
+        domain = str(self.m.get("domain", 0))
+        mon = self.m["monitor"]
+        out = self.out if not self.is_remote(mon) else self.remote_root / "runs" / self.out.name
+        steps.append(("monitor", mon, [self.exe(mon, "monitor"), "--domain", domain, "--out", str(out),
+                                       *self.log_args(mon, "monitor")]))
+        return steps
+
+    def start(self, label, host, argv, foreground=False):
+        cmd = self.command(host, argv)
+        if foreground:
+            return subprocess.Popen(cmd, start_new_session=True)
+        log = open(self.out / "logs" / f"{label.replace(' ', '_')}.stdout", "w")
+        child = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+        self.children.append((label, child))
+        return child
+
+    def stop_all(self):
+        for sig in (signal.SIGINT, signal.SIGKILL):
+            for _, child in self.children:
+                if child.poll() is None:
+                    try:
+                        os.killpg(child.pid, sig)
+                    except ProcessLookupError:
+                        pass
+            deadline = time.monotonic() + 3
+            while time.monotonic() < deadline and any(c.poll() is None for _, c in self.children):
+                time.sleep(0.05)
+
+    def run(self):
+        (self.out / "logs").mkdir(parents=True, exist_ok=True)
+        steps = self.plan()
+        monitor = steps.pop()
+        try:
+            for label, host, argv in steps:
+                self.start(label, host, argv)
+                if label == "discovery server":
+                    time.sleep(1)  # let it bind before the clients look for it
+            time.sleep(0.5)
+            dead = [label for label, c in self.children if c.poll() not in (None, 0)]
+            if dead:
+                print(f"launch: {dead[0]} failed to start (see {self.out / 'logs'})", file=sys.stderr)
+                return 1
+            print(f"launch: {len(self.m['placed'])} agents on {len(set(self.m['placed'].values()))} hosts; "
+                  f"logs in {self.out / 'logs'}", flush=True)
+            child = self.start(*monitor, foreground=True)
+            self.children.append(("monitor", child))
+            return child.wait()
+        except KeyboardInterrupt:
+            print("\nlaunch: stopping every process", file=sys.stderr)
+            return 130
+        finally:
+            self.stop_all()
+
+
+def main(argv):
+    p = argparse.ArgumentParser(prog="deploy/launch", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("manifest", type=Path, help="swarm manifest (YAML)")
+    p.add_argument("--out", type=Path, help="run folder (default runs/launch-<date-time>)")
+    p.add_argument("--build-dir", type=Path, default=ROOT / "build", help="where the executables are")
+    p.add_argument("--dry-run", action="store_true", help="print the commands, start nothing")
+    args = p.parse_args(argv)
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    try:
+        manifest = load_manifest(args.manifest)
+    except ManifestError as e:
+        print(f"launch: {e}", file=sys.stderr)
+        return 2
+    out = (args.out or ROOT / "runs" / time.strftime("launch-%Y%m%d-%H%M%S")).resolve()
+    launcher = Launcher(manifest, out, args.build_dir.resolve())
+    if args.dry_run:
+        for label, host, argv in launcher.plan():
+            print(f"{label:>16} @ {host}: {shlex.join(launcher.command(host, argv))}")
+        return 0
+    # Ctrl-C and SIGTERM stop the run (a shell starts background jobs with SIGINT ignored: undo that).
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    signal.signal(signal.SIGTERM, signal.default_int_handler)
+    return launcher.run()
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
