@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 
@@ -101,8 +102,12 @@ void load_profiles(const std::string& xml_file) {
     if (const char* env = std::getenv("SWARMSWEEP_DDS_PROFILE")) file = env;
   }
   if (file.empty()) return;
-  if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) !=
-      ReturnCode_t::RETCODE_OK) {
+  if (!std::ifstream(file)) throw std::runtime_error("cannot read the Fast DDS profile file '" + file + "'");
+  // Only the factory's own first load applies a file's default profile (is_default_profile) to
+  // new participants; a later load_XML_profiles_file() does not. So hand it the file that way,
+  // before anything else has created the factory.
+  ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", file.c_str(), 1);
+  if (fdds::DomainParticipantFactory::get_instance()->load_profiles() != ReturnCode_t::RETCODE_OK) {
     throw std::runtime_error("cannot load the Fast DDS profile file '" + file + "'");
   }
 }
