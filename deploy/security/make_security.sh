@@ -94,7 +94,7 @@ for p in "${participants[@]}"; do
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="omg_shared_ca_permissions.xsd">
   <permissions>
     <grant name="${p}">
-      <subject_name>O=swarmsweep, CN=${p}</subject_name>
+      <subject_name>CN=${p}, O=swarmsweep</subject_name>
       <validity><not_before>${now}</not_before><not_after>${until}</not_after></validity>
       <allow_rule>
         <domains><id_range><min>0</min><max>232</max></id_range></domains>

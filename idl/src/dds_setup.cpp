@@ -120,8 +120,14 @@ Participant::Participant(int domain, const std::string& name) {
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
   participant_ = factory->create_participant(domain, qos);
-  if (!participant_) throw std::runtime_error("cannot create a DDS participant on domain " +
-                                              std::to_string(domain));
+  if (!participant_) {
+    bool secured = false;
+    for (const auto& p : qos.properties().properties()) secured = secured || p.name().rfind("dds.sec.", 0) == 0;
+    throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
+                             (secured ? " (DDS Security refused its identity, permissions or governance: check the "
+                                        "files its profile names, and that they are signed by the CA)"
+                                      : ""));
+  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher/subscriber");
