@@ -100,6 +100,11 @@ def load_manifest(path):
     if not scenario.is_file():
         raise ManifestError(f"{path}: scenario: cannot read {scenario}")
     m["scenario_path"] = scenario
+    if m.get("domain") is None:  # the scenario's own domain, so that the monitor watches the same one
+        try:
+            m["domain"] = int(((yaml.safe_load(scenario.read_text()) or {}).get("lockstep") or {}).get("domain", 0))
+        except (yaml.YAMLError, ValueError, AttributeError) as e:
+            raise ManifestError(f"{path}: cannot read the domain of {scenario}: {e}")
     return m
 
 

@@ -118,6 +118,21 @@ TEST(Telemetry, NedVelocityAndClockwiseYawBecomeTheHalsBodyFrame) {
   feed(forward);
   EXPECT_NEAR(flight_state(t, now, 0.5).altitude, 1.48, 1e-9);  // a forward rangefinder is not altitude
   EXPECT_FALSE(altitude_above_ground(t, now + std::chrono::seconds(2), 0.5).has_value());  // all stale
+
+  Telemetry u = t;
+  u.distance = {};
+  mavlink::DistanceSensor nothing_in_range;
+  nothing_in_range.orientation = 25;
+  nothing_in_range.min_distance = 10;
+  nothing_in_range.max_distance = 4000;
+  nothing_in_range.current_distance = 4000;  // at its maximum: nothing seen
+  mavlink::Frame f;
+  f.sysid = 1;
+  f.compid = 1;
+  f.msgid = mavlink::DistanceSensor::kId;
+  f.payload = mavlink::pack(nothing_in_range);
+  u.take(f, now);
+  EXPECT_NEAR(flight_state(u, now, 0.5).altitude, 1.2, 1e-6);  // an out-of-range reading is no altitude
 }
 
 TEST(Telemetry, AGroundStationsHeartbeatIsNotTheAutopilot) {

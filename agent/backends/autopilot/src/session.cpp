@@ -123,7 +123,7 @@ void Session::command(std::uint16_t id, std::array<float, 7> params, SteadyClock
 }
 
 bool Session::drive_command(SteadyClock::time_point now) {
-  if (!pending_ || seconds(now - pending_->sent_at) < o_.command_timeout_s) return true;
+  if (!pending_ || pending_->accepted || seconds(now - pending_->sent_at) < o_.command_timeout_s) return true;
   const char* name = command_name(pending_->command.command);
   if (pending_->attempts >= o_.command_attempts) {
     log_->error("autopilot: {} not accepted after {} attempts{}: giving up", name, pending_->attempts,
@@ -142,6 +142,7 @@ void Session::take_ack(const mavlink::CommandAck& ack) {
   if (!pending_ || ack.command != pending_->command.command) return;
   if (ack.result == mavlink::kResultAccepted || ack.result == mavlink::kResultInProgress) {
     pending_->refused_last = false;
+    pending_->accepted = ack.result == mavlink::kResultAccepted;
     return;  // the state the command asks for shows in the telemetry; until then it may be resent
   }
   pending_->refused_last = true;
@@ -151,10 +152,14 @@ void Session::take_ack(const mavlink::CommandAck& ack) {
 
 Phase Session::tick(const protocol::Command* controller_command, SteadyClock::time_point now) {
   send_heartbeat(now);
+  if (const double alt = altitude(now); std::isfinite(alt)) last_altitude_ = alt;
   const auto& hb = telemetry_.heartbeat;
   const bool found = hb.at.has_value();
-  if (found && phase_ != Phase::LinkLost && seconds(now - *hb.at) > o_.heartbeat_timeout_s) {
-    hover_altitude_ = std::isfinite(altitude(now)) ? altitude(now) : o_.takeoff_altitude_m;
+  // After a takeover or a failure we no longer command: a silent link then changes nothing.
+  const bool commanding = phase_ != Phase::LinkLost && phase_ != Phase::PilotTookOver && phase_ != Phase::Failed;
+  if (found && commanding && seconds(now - *hb.at) > o_.heartbeat_timeout_s) {
+    // Hold the last altitude we knew (telemetry is stale by now), never climb to the take-off height.
+    hover_altitude_ = std::isfinite(last_altitude_) ? last_altitude_ : 0.0;
     log_->error("autopilot heartbeat lost for {:.1f} s while {}: controller stopped, {}", seconds(now - *hb.at),
                 to_string(phase_), o_.on_link_lost == OnLinkLost::Land ? "landing" : "hovering");
     enter(Phase::LinkLost, now);
@@ -202,7 +207,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
       if (o_.profile.takeoff_by_command) {
         const float target = static_cast<float>(o_.takeoff_altitude_m);
         if (!pending_) command(mavlink::command::kNavTakeoff, {0, 0, 0, 0, 0, 0, target}, now);
-        else if (pending_->refused_last || seconds(now - pending_->sent_at) >= o_.command_timeout_s * 5) fail_if(drive_command(now));
+        else fail_if(drive_command(now));  // resent only while refused or unanswered
       } else if (std::isfinite(alt)) {
         send_setpoint(hover_setpoint(alt, o_.takeoff_altitude_m, o_.limits), now);
       } else {
@@ -234,6 +239,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
     }
     case Phase::LinkLost:
       if (o_.on_link_lost == OnLinkLost::Hover) hover(now);
+      else if (pending_) drive_command(now);  // resend NAV_LAND until acknowledged or out of attempts
       break;
     case Phase::PilotTookOver:
     case Phase::Failed:

@@ -24,7 +24,10 @@ bool Telemetry::take(const mavlink::Frame& f, SteadyClock::time_point now) {
   if (const auto m = mavlink::as<mavlink::Attitude>(f)) attitude = {*m, now};
   else if (const auto m = mavlink::as<mavlink::LocalPositionNed>(f)) local_position = {*m, now};
   else if (const auto m = mavlink::as<mavlink::DistanceSensor>(f)) {
-    if (m->orientation == kOrientationDownward) distance = {*m, now};
+    // A reading outside the sensor's own range (0 or max: nothing in range) is no altitude.
+    const bool in_range = m->max_distance == 0 ||
+                          (m->current_distance >= m->min_distance && m->current_distance < m->max_distance);
+    if (m->orientation == kOrientationDownward && in_range) distance = {*m, now};
   } else if (const auto m = mavlink::as<mavlink::Altitude>(f)) altitude = {*m, now};
   else if (const auto m = mavlink::as<mavlink::ExtendedSysState>(f)) extended_state = {*m, now};
   return false;

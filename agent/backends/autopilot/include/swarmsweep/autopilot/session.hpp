@@ -10,6 +10,7 @@
 
 #include <spdlog/logger.h>
 
+#include <cmath>
 #include <memory>
 #include <optional>
 
@@ -68,6 +69,7 @@ class Session {
     int attempts = 0;
     SteadyClock::time_point sent_at{};
     bool refused_last = false;
+    bool accepted = false;  // acknowledged: not resent (its effect shows in the telemetry)
   };
 
   template <typename M>
@@ -94,6 +96,7 @@ class Session {
   SteadyClock::time_point started_ = SteadyClock::now(), phase_since_{}, last_heartbeat_sent_{};
   std::optional<PendingCommand> pending_;
   double hover_altitude_ = 0;  // altitude held after a fault
+  double last_altitude_ = NAN;  // the last fresh altitude, however old now
   std::uint64_t invalid_commands_ = 0;
 };
 
