@@ -54,7 +54,8 @@ int main(int argc, char** argv) {
       const auto bundle = record.at("bundle").get<protocol::SensorBundle>();
       const auto logged = record.at("command").get<protocol::Command>();
       const auto replayed = agent.step(bundle);
-      if (!(replayed == logged)) {
+      // Compared as JSON: non-finite values are strings there, so a NaN command equals itself.
+      if (nlohmann::json(replayed) != nlohmann::json(logged)) {
         std::cout << "differs at step " << bundle.step << " (line " << number << "): logged "
                   << nlohmann::json(logged).dump() << ", replayed " << nlohmann::json(replayed).dump() << '\n';
         return 1;

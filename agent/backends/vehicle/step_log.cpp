@@ -1,5 +1,7 @@
 #include "step_log.hpp"
 
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace swarmsweep::protocol {
@@ -7,45 +9,59 @@ namespace swarmsweep::protocol {
 using nlohmann::json;
 
 namespace {
-json vec(const Vec3& v) { return json::array({v.x, v.y, v.z}); }
-Vec3 vec(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+// JSON has no NaN or infinity (nlohmann writes them as null): those go as strings, so that a step
+// with a non-finite value replays as it was.
+json num(double x) {
+  if (std::isfinite(x)) return x;
+  return std::isnan(x) ? "nan" : (x > 0 ? "inf" : "-inf");
+}
+double num(const json& j) {
+  if (j.is_number()) return j.get<double>();
+  const std::string s = j.get<std::string>();
+  if (s == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (s == "inf") return std::numeric_limits<double>::infinity();
+  if (s == "-inf") return -std::numeric_limits<double>::infinity();
+  throw std::invalid_argument("step log: '" + s + "' is not a number");
+}
+json vec(const Vec3& v) { return json::array({num(v.x), num(v.y), num(v.z)}); }
+Vec3 vec(const json& j) { return {num(j.at(0)), num(j.at(1)), num(j.at(2))}; }
 }  // namespace
 
 void to_json(json& j, const SensorBundle& b) {
-  j = {{"agent_id", b.agent_id}, {"step", b.step}, {"time_s", b.time_s}, {"period_s", b.period_s},
-       {"altitude", b.altitude}, {"body_velocity", vec(b.body_velocity)}, {"yaw", b.yaw}, {"yaw_rate", b.yaw_rate},
-       {"sender_positions", b.sender_positions}};
+  j = {{"agent_id", b.agent_id}, {"step", b.step}, {"time_s", num(b.time_s)}, {"period_s", num(b.period_s)},
+       {"altitude", num(b.altitude)}, {"body_velocity", vec(b.body_velocity)}, {"yaw", num(b.yaw)},
+       {"yaw_rate", num(b.yaw_rate)}, {"sender_positions", b.sender_positions}};
   j["edges"] = json::array();
-  for (const auto& e : b.edges) j["edges"].push_back({e.distance, e.normal_x, e.normal_y});
+  for (const auto& e : b.edges) j["edges"].push_back({num(e.distance), num(e.normal_x), num(e.normal_y)});
   j["obstacles"] = json::array();
   for (const auto& o : b.obstacles) j["obstacles"].push_back(vec(o));
   j["neighbours"] = json::array();
-  for (const auto& n : b.neighbours) j["neighbours"].push_back({{"id", n.id}, {"position", vec(n.position)}, {"yaw", n.yaw}});
+  for (const auto& n : b.neighbours) j["neighbours"].push_back({{"id", n.id}, {"position", vec(n.position)}, {"yaw", num(n.yaw)}});
   j["inbox"] = json::array();
   for (const auto& m : b.inbox) {
     j["inbox"].push_back({{"sender", m.sender}, {"has_position", m.has_position}, {"position", vec(m.position)}, {"payload", m.payload}});
   }
-  j["pheromone"] = {{"available", b.pheromone.available}, {"ahead", b.pheromone.ahead}, {"left", b.pheromone.left},
-                    {"right", b.pheromone.right}};
+  j["pheromone"] = {{"available", b.pheromone.available}, {"ahead", num(b.pheromone.ahead)},
+                    {"left", num(b.pheromone.left)}, {"right", num(b.pheromone.right)}};
 }
 
 void from_json(const json& j, SensorBundle& b) {
   b.agent_id = j.at("agent_id");
   b.step = j.at("step");
-  b.time_s = j.at("time_s");
-  b.period_s = j.at("period_s");
-  b.altitude = j.at("altitude");
+  b.time_s = num(j.at("time_s"));
+  b.period_s = num(j.at("period_s"));
+  b.altitude = num(j.at("altitude"));
   b.body_velocity = vec(j.at("body_velocity"));
-  b.yaw = j.at("yaw");
-  b.yaw_rate = j.at("yaw_rate");
+  b.yaw = num(j.at("yaw"));
+  b.yaw_rate = num(j.at("yaw_rate"));
   b.sender_positions = j.at("sender_positions");
-  for (const auto& e : j.at("edges")) b.edges.push_back({e.at(0), e.at(1), e.at(2)});
+  for (const auto& e : j.at("edges")) b.edges.push_back({num(e.at(0)), num(e.at(1)), num(e.at(2))});
   for (const auto& o : j.at("obstacles")) b.obstacles.push_back(vec(o));
   for (const auto& n : j.at("neighbours")) {
     NeighbourObservation o;
     o.id = n.at("id");
     o.position = vec(n.at("position"));
-    o.yaw = n.at("yaw");
+    o.yaw = num(n.at("yaw"));
     b.neighbours.push_back(o);
   }
   for (const auto& m : j.at("inbox")) {
@@ -57,25 +73,25 @@ void from_json(const json& j, SensorBundle& b) {
     b.inbox.push_back(std::move(r));
   }
   const auto& p = j.at("pheromone");
-  b.pheromone = {p.at("available"), p.at("ahead"), p.at("left"), p.at("right")};
+  b.pheromone = {p.at("available").get<bool>(), num(p.at("ahead")), num(p.at("left")), num(p.at("right"))};
 }
 
 void to_json(json& j, const Command& c) {
-  j = {{"agent_id", c.agent_id}, {"step", c.step}, {"body_vx", c.body_vx}, {"body_vy", c.body_vy},
-       {"yaw_rate", c.yaw_rate}, {"altitude", c.altitude}, {"sampling", c.sampling}};
+  j = {{"agent_id", c.agent_id}, {"step", c.step}, {"body_vx", num(c.body_vx)}, {"body_vy", num(c.body_vy)},
+       {"yaw_rate", num(c.yaw_rate)}, {"altitude", num(c.altitude)}, {"sampling", c.sampling}};
   j["outbox"] = json::array();
-  for (const auto& o : c.outbox) j["outbox"].push_back({{"range", o.range}, {"payload", o.payload}});
+  for (const auto& o : c.outbox) j["outbox"].push_back({{"range", num(o.range)}, {"payload", o.payload}});
 }
 
 void from_json(const json& j, Command& c) {
   c.agent_id = j.at("agent_id");
   c.step = j.at("step");
-  c.body_vx = j.at("body_vx");
-  c.body_vy = j.at("body_vy");
-  c.yaw_rate = j.at("yaw_rate");
-  c.altitude = j.at("altitude");
+  c.body_vx = num(j.at("body_vx"));
+  c.body_vy = num(j.at("body_vy"));
+  c.yaw_rate = num(j.at("yaw_rate"));
+  c.altitude = num(j.at("altitude"));
   c.sampling = j.at("sampling");
-  for (const auto& o : j.at("outbox")) c.outbox.push_back({o.at("range"), o.at("payload").get<RadioPayload>()});
+  for (const auto& o : j.at("outbox")) c.outbox.push_back({num(o.at("range")), o.at("payload").get<RadioPayload>()});
 }
 
 }  // namespace swarmsweep::protocol
