@@ -58,9 +58,8 @@ int main(int argc, char** argv) {
       } catch (const mavlink::LinkError& e) {
         throw config::ConfigError(std::string("--mavlink: ") + e.what());
       }
-      const auto& d = vehicle_scenario.vehicle.devices;
       sim::SimCapabilities real;  // a real radio reports no sender positions; there are no pheromones
-      real.devices = {d.boundary_camera == "dds", d.obstacle_sensor == "dds", d.relative_positioning == "dds", d.radio == "dds"};
+      real.devices = vehicle::offered_devices(vehicle_scenario.vehicle.devices);
       real.backend = "mavlink";
       try {
         sim::check_devices(scenario.approach, scenario.controllers, real);
@@ -72,8 +71,10 @@ int main(int argc, char** argv) {
       return vehicle::run_vehicle({id, vehicle_scenario, step_log}, stop, log);
     }
     try {
-      sim::check_devices(scenario.approach, scenario.controllers,
-                         {world.radio_sender_position.value_or(false), world.pheromone_enabled.value_or(false)});
+      sim::SimCapabilities simulated;
+      simulated.sender_positions = world.radio_sender_position.value_or(false);
+      simulated.pheromones = world.pheromone_enabled.value_or(false);
+      sim::check_devices(scenario.approach, scenario.controllers, simulated);
     } catch (const hal::MissingDevice& e) {
       throw config::ConfigError(std::string(e.what()) + " (see the scenario's world section)");
     }

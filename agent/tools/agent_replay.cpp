@@ -1,6 +1,7 @@
 // agent_replay: feeds a real-backend step log (agent --step-log) back into the same controller
 // offline and checks that it gives the same command at every step, bit for bit.
 #include "step_log.hpp"
+#include "vehicle_run.hpp"
 #include "swarmsweep/config/app.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
 
@@ -37,10 +38,9 @@ int main(int argc, char** argv) {
     const int id = header.at("agent_id");
     const std::string approach = header.at("approach");
     const std::uint64_t seed = header.at("seed");
-    const auto& d = scenario.vehicle.devices;
     sim::SimAgent agent(id, approach, scenario.controllers, seed,
                         std::make_shared<spdlog::logger>("replay", std::make_shared<spdlog::sinks::null_sink_mt>()),
-                        {d.boundary_camera == "dds", d.obstacle_sensor == "dds", d.relative_positioning == "dds", d.radio == "dds"},
+                        vehicle::offered_devices(scenario.vehicle.devices),
                         "mavlink");
     std::size_t steps = 0;
     for (std::size_t number = 2; std::getline(in, line); ++number) {

@@ -39,11 +39,11 @@ std::optional<mavlink::SecretKey> signing_key(const config::VehicleParams& v) {
   return mavlink::key_from_text(text);
 }
 
-sim::DeviceSet offered(const config::VehicleDevices& d) {
+}  // namespace
+
+sim::DeviceSet offered_devices(const config::VehicleDevices& d) {
   return {d.boundary_camera == "dds", d.obstacle_sensor == "dds", d.relative_positioning == "dds", d.radio == "dds"};
 }
-
-}  // namespace
 
 int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop, std::shared_ptr<spdlog::logger> log) {
   const auto& s = options.scenario;
@@ -59,7 +59,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
                              std::move(signer), std::move(verifier));
   dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id));
   PerceptionLink perception(participant, options.agent_id, v.devices, v.perception_max_age_s);
-  sim::SimAgent agent(options.agent_id, s.approach, s.controllers, s.seed, log, offered(v.devices), "mavlink");
+  sim::SimAgent agent(options.agent_id, s.approach, s.controllers, s.seed, log, offered_devices(v.devices), "mavlink");
   std::optional<StepLog> step_log;
   if (!options.step_log.empty()) step_log.emplace(options.step_log, options.agent_id, s.approach, s.seed);
   log->info("agent {} ({}, backend mavlink, {} autopilot) on {}: waiting for the autopilot", options.agent_id,

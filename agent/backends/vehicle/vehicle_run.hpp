@@ -5,6 +5,7 @@
 #pragma once
 
 #include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/sim/sim_robot.hpp"
 
 #include <spdlog/logger.h>
 
@@ -19,6 +20,9 @@ struct VehicleRunOptions {
   config::Scenario scenario;
   std::string step_log;  // JSON lines of bundles and commands; empty = none
 };
+
+// The devices a real vehicle offers its controller: those the scenario's vehicle.devices takes from DDS.
+sim::DeviceSet offered_devices(const config::VehicleDevices& devices);
 
 // Returns the process exit code: 0 stopped after a normal flight, 1 on a failed session or a
 // controller error, 130 when stopped while flying or after a fault (the fault is in the log).
