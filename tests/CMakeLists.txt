@@ -27,6 +27,10 @@ target_compile_definitions(config_tests PRIVATE SWARMSWEEP_SOURCE_DIR="${PROJECT
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
 
+# An impostor for the security scenarios (not installed: a test tool).
+add_executable(command_injector tools/command_injector.cpp)
+target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
+
 # Whole-system scenarios with real processes over DDS on this machine (label: integration).
 file(GLOB integration_scripts CONFIGURE_DEPENDS integration/test_*.sh)
 foreach(script ${integration_scripts})

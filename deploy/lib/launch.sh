@@ -18,6 +18,7 @@ bin_of() {
     inproc_run) echo "${BUILD_DIR}/worldsim/inproc_run" ;;
     perception_publish) echo "${BUILD_DIR}/agent/perception_publish" ;;
     agent_replay) echo "${BUILD_DIR}/agent/agent_replay" ;;
+    command_injector) echo "${BUILD_DIR}/tests/command_injector" ;;
   esac
 }
 

@@ -41,17 +41,21 @@ now="$(date -u +%Y-%m-%dT%H:%M:%S)"
 until="$(date -u -d "+${days} days" +%Y-%m-%dT%H:%M:%S)"
 
 # Topics each kind of participant may publish and subscribe (idl/swarmsweep.idl, dds_setup.hpp).
+# Everything an agent publishes is on its own topics, so agent N's certificate publishes only
+# agent N's commands, status and radio.
 topics() {  # topics PARTICIPANT publish|subscribe
-  local p="$1" dir="$2"
+  local p="$1" dir="$2" id
   case "${p}:${dir}" in
-    world:publish) echo "swarmsweep/sensors/* swarmsweep/progress swarmsweep/result swarmsweep/agent_status" ;;
-    world:subscribe) echo "swarmsweep/commands swarmsweep/agent_status swarmsweep/monitor_ack" ;;
-    monitor:publish) echo "swarmsweep/monitor_ack swarmsweep/agent_status" ;;
-    monitor:subscribe) echo "swarmsweep/progress swarmsweep/result swarmsweep/agent_status" ;;
-    agent_*:publish) echo "swarmsweep/commands swarmsweep/agent_status swarmsweep/radio" ;;
+    world:publish) echo "swarmsweep/sensors/* swarmsweep/progress swarmsweep/result" ;;
+    world:subscribe) echo "swarmsweep/commands/* swarmsweep/agent_status/* swarmsweep/monitor_ack" ;;
+    monitor:publish) echo "swarmsweep/monitor_ack" ;;
+    monitor:subscribe) echo "swarmsweep/progress swarmsweep/result swarmsweep/agent_status/*" ;;
+    agent_*:publish)
+      id="${p#agent_}"
+      echo "swarmsweep/commands/${id} swarmsweep/agent_status/${id} swarmsweep/radio/${id}" ;;
     agent_*:subscribe)
-      local id="${p#agent_}"
-      echo "swarmsweep/sensors/${id} swarmsweep/agent_status swarmsweep/progress swarmsweep/radio swarmsweep/perception/${id}/*" ;;
+      id="${p#agent_}"
+      echo "swarmsweep/sensors/${id} swarmsweep/progress swarmsweep/radio/* swarmsweep/perception/${id}/*" ;;
   esac
 }
 topic_list() { local t; for t in $1; do printf '          <topic>%s</topic>\n' "${t}"; done; }

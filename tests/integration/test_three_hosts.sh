@@ -3,8 +3,9 @@
 # Three emulated hosts (network namespaces, veth links, shared memory and data sharing off, so that
 # all traffic crosses the links): the world, the monitor and a Fast DDS discovery server on one,
 # 13 and 12 agents on the two others. A lockstep RB run completes with the same results as the
-# in-process run of the same seed. Then again, with the second agent host's link cut mid-run: its
-# agents are declared failed and the run completes without them.
+# in-process run of the same seed (discovery through ROS_DISCOVERY_SERVER). Then again, with the
+# discovery server in a profile from deploy/dds/make_discovery_profile.sh instead, and with the
+# second agent host's link cut mid-run: its agents are declared failed and the run completes.
 source "$(dirname "$0")/common.sh"
 source "${here}/netns_hosts.sh"
 make_hosts world hosta hostb
@@ -48,10 +49,13 @@ run split 3
 "${PYTHON}" "${here}/compare_runs.py" "${OUT}/split" "${OUT}/inprocess" || fail "the three-host run differs from the in-process run"
 echo "ok   25 agents on two emulated hosts: same results as in one process"
 
+"${here}/../../deploy/dds/make_discovery_profile.sh" "${server}" --out "${OUT}/discovery_client.xml"
+unset ROS_DISCOVERY_SERVER
+export SWARMSWEEP_DDS_PROFILE="${OUT}/discovery_client.xml"
 run cut 3 1000
 grep -q "cut hostb" "${OUT}/cut/cut.out" || fail "the link was never cut"
 [ "$(json_field "${OUT}/cut/metrics.json" 'm["completed"]')" = "True" ] || fail "the run with a cut link did not complete"
 failed=$(json_field "${OUT}/cut/metrics.json" 'sorted(f["id"] for f in m["failed_agents"])')
 [ "${failed}" = "$(python3 -c 'print(list(range(13, 25)))')" ] || fail "expected agents 13-24 failed, got ${failed}"
-echo "ok   cutting host b's link mid-run: agents 13-24 declared failed, the run completed with 13"
+echo "ok   discovery from a profile file; cutting host b's link mid-run: agents 13-24 declared failed, the run completed with 13"
 echo "PASS"

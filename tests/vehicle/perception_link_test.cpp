@@ -29,7 +29,7 @@ bool eventually(F done) {
 TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
   dds::Participant agent_side(kDomain, "agent");
   dds::Participant perception_side(kDomain, "perception");
-  PerceptionLink link(agent_side, 4, config::VehicleDevices{}, 0.5);
+  PerceptionLink link(agent_side, 4, 8, config::VehicleDevices{}, 0.5);
   auto* writer = perception_side.writer(
       perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(4, "boundary")), dds::stream_writer_qos());
   msg::BoundaryPerception b;
@@ -56,8 +56,8 @@ TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
 
 TEST(PerceptionLink, RadioReachesTheOthersButNotTheSender) {
   dds::Participant a(kDomain, "a"), b(kDomain, "b");
-  PerceptionLink sender(a, 1, config::VehicleDevices{}, 0.5);
-  PerceptionLink receiver(b, 2, config::VehicleDevices{}, 0.5);
+  PerceptionLink sender(a, 1, 8, config::VehicleDevices{}, 0.5);
+  PerceptionLink receiver(b, 2, 8, config::VehicleDevices{}, 0.5);
   protocol::SensorBundle got;
   ASSERT_TRUE(eventually([&] {
     sender.broadcast({{10.0, {0x53, 1, 2, 3}}}, wall_clock_s());
@@ -72,12 +72,33 @@ TEST(PerceptionLink, RadioReachesTheOthersButNotTheSender) {
   EXPECT_TRUE(own.inbox.empty()) << "an agent heard its own broadcast";
 }
 
+// Agent 3 publishing on its own radio topic a frame that claims to come from agent 7 is dropped;
+// its honest frame on the same topic gets through (DDS permissions cover the topic, not the payload).
+TEST(PerceptionLink, AFrameClaimingAnotherSenderThanItsTopicIsDropped) {
+  dds::Participant a(kDomain, "a"), b(kDomain, "b");
+  PerceptionLink receiver(b, 2, 8, config::VehicleDevices{}, 0.5);
+  auto* writer = a.writer(a.topic<msg::RadioFramePubSubType>(dds::topics::radio(3)), dds::stream_writer_qos());
+  msg::RadioFrame forged;
+  forged.sender(7);
+  forged.length(1);
+  msg::RadioFrame honest = forged;
+  honest.sender(3);
+  protocol::SensorBundle got;
+  ASSERT_TRUE(eventually([&] {
+    writer->write(&forged);
+    writer->write(&honest);
+    receiver.fill(got, wall_clock_s());
+    return !got.inbox.empty();
+  })) << "no radio frame arrived";
+  for (const auto& m : got.inbox) EXPECT_EQ(m.sender, 3) << "a forged sender got through";
+}
+
 TEST(PerceptionLink, ADeviceSetToNoneIsNeverFilled) {
   dds::Participant agent_side(kDomain, "agent"), perception_side(kDomain, "perception");
   config::VehicleDevices devices;
   devices.boundary_camera = "none";
-  PerceptionLink link(agent_side, 5, devices, 0.5);
-  PerceptionLink control(agent_side, 5, config::VehicleDevices{}, 0.5);  // proves the samples flow
+  PerceptionLink link(agent_side, 5, 8, devices, 0.5);
+  PerceptionLink control(agent_side, 5, 8, config::VehicleDevices{}, 0.5);  // proves the samples flow
   auto* writer = perception_side.writer(
       perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(5, "boundary")), dds::stream_writer_qos());
   msg::BoundaryPerception b;

@@ -37,12 +37,24 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       sensor_writers.push_back(participant.writer(
           participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(id)), dds::lockstep_writer_qos()));
     }
-    auto reader_qos = dds::lockstep_reader_qos(n + 8);
+    // One command and one status topic per agent (dds::topics): permissions can then tie each to
+    // that agent's certificate. The reader, not the payload, says whose answer it is.
+    auto reader_qos = dds::lockstep_reader_qos(1);
     reader_qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    command_reader = participant.reader(participant.topic<msg::CommandStepPubSubType>(dds::topics::kCommands),
-                                        reader_qos, this);
-    status_reader = participant.reader(participant.topic<msg::AgentStatusPubSubType>(dds::topics::kAgentStatus),
-                                       dds::state_reader_qos(n + 8), this);
+    for (int id = 0; id < n; ++id) {
+      command_readers.push_back(participant.reader(
+          participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(id)), reader_qos));
+      status_readers.push_back(participant.reader(
+          participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(id)), dds::state_reader_qos(1)));
+      agent_of[command_readers.back()] = {id, true};
+      agent_of[status_readers.back()] = {id, false};
+    }
+    // Listeners only once the map is complete; a status that came before is taken here.
+    for (int id = 0; id < n; ++id) {
+      command_readers[static_cast<std::size_t>(id)]->set_listener(this);
+      status_readers[static_cast<std::size_t>(id)]->set_listener(this);
+      take_status(id);
+    }
     ack_reader = participant.reader(participant.topic<msg::MonitorAckPubSubType>(dds::topics::kMonitorAck),
                                     dds::state_reader_qos(64), this);
     progress_writer = participant.writer(participant.topic<msg::RunProgressPubSubType>(dds::topics::kProgress),
@@ -52,22 +64,32 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   }
 
   void on_data_available(fdds::DataReader* reader) override {
-    if (reader == command_reader) take_commands();
-    else if (reader == status_reader) take_status();
-    else if (reader == ack_reader) take_acks();
+    if (reader == ack_reader) return take_acks();
+    if (auto it = agent_of.find(reader); it != agent_of.end()) {
+      if (it->second.commands) take_commands(it->second.id);
+      else take_status(it->second.id);
+    }
+  }
+
+  // A sample on agent `topic_id`'s topic that names another agent is forged (or a bug): dropped.
+  bool forged_locked(int topic_id, int payload_id, const char* what) {
+    if (payload_id == topic_id) return false;
+    if (forgeries_reported.insert(topic_id).second) {
+      log->warn("{} on agent {}'s topic claim to be agent {}'s: dropped", what, topic_id, payload_id);
+    }
+    ++forgeries;
+    return true;
   }
 
   // Runs in Fast DDS's receive thread; the last answer of a step also advances the world and
   // publishes the next step from here, which saves a thread hand-off per step.
-  void take_commands() {
+  void take_commands(int id) {
     msg::CommandStep wire;
     fdds::SampleInfo info;
     std::lock_guard lock(mutex);
-    while (command_reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const int id = wire.agent_id();
-      if (id < 0 || id >= scenario.agents) continue;
-      writers_of[info.publication_handle] = id;
+    auto* reader = command_readers[static_cast<std::size_t>(id)];
+    while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || forged_locked(id, wire.agent_id(), "commands")) continue;
       const auto i = static_cast<std::size_t>(id);
       if (!stepping || wire.step() != current_step || answered[i] || !expected.count(id)) continue;
       commands[i] = dds::from_wire(wire);
@@ -179,17 +201,13 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (answered_count >= expected.size()) complete_step_locked();
   }
 
-  void take_status() {
+  void take_status(int id) {
     msg::AgentStatus status;
     fdds::SampleInfo info;
     std::lock_guard lock(mutex);
-    while (status_reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data) continue;
-      const int id = status.agent_id();
-      if (id < 0 || id >= scenario.agents) {
-        log->warn("ignoring agent {}: this run has agents 0..{}", id, scenario.agents - 1);
-        continue;
-      }
+    auto* reader = status_readers[static_cast<std::size_t>(id)];
+    while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data || forged_locked(id, status.agent_id(), "status reports")) continue;
       if (status.approach() != scenario.approach) {
         log->error("agent {} runs '{}' but this run is '{}': ignored", id, status.approach(), scenario.approach);
         continue;
@@ -216,12 +234,12 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   }
 
   void on_liveliness_changed(fdds::DataReader* reader, const fdds::LivelinessChangedStatus& status) override {
-    if (reader != command_reader || status.not_alive_count_change <= 0) return;
+    if (status.not_alive_count_change <= 0) return;
+    auto it = agent_of.find(reader);
+    if (it == agent_of.end() || !it->second.commands) return;
     std::lock_guard lock(mutex);
-    if (auto it = writers_of.find(status.last_publication_handle); it != writers_of.end()) {
-      lost.insert(it->second);
-      cv.notify_one();
-    }
+    lost.insert(it->second.id);
+    cv.notify_one();
   }
 
   bool sensors_matched(int id) {
@@ -257,8 +275,12 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::shared_ptr<spdlog::logger> log;
   dds::Participant participant;
   std::vector<fdds::DataWriter*> sensor_writers;
-  fdds::DataReader* command_reader = nullptr;
-  fdds::DataReader* status_reader = nullptr;
+  struct Source {
+    int id;
+    bool commands;  // else status
+  };
+  std::vector<fdds::DataReader*> command_readers, status_readers;
+  std::map<const fdds::DataReader*, Source> agent_of;  // filled before any listener runs, then read-only
   fdds::DataReader* ack_reader = nullptr;
   fdds::DataWriter* progress_writer = nullptr;
   fdds::DataWriter* result_writer = nullptr;
@@ -282,7 +304,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::vector<protocol::Command> commands;
   std::set<int> ready;
   std::set<int> lost;
-  std::map<fdds::InstanceHandle_t, int> writers_of;
+  std::set<int> forgeries_reported;
+  std::int64_t forgeries = 0;
   bool acked = false;
 };
 

@@ -29,8 +29,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     writer_qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
     writer_qos.liveliness().lease_duration = eprosima::fastrtps::Duration_t(o.liveliness_lease_s);
     writer_qos.liveliness().announcement_period = eprosima::fastrtps::Duration_t(o.liveliness_lease_s / 2);
-    command_writer = participant.writer(participant.topic<msg::CommandStepPubSubType>(dds::topics::kCommands), writer_qos);
-    status_writer = participant.writer(participant.topic<msg::AgentStatusPubSubType>(dds::topics::kAgentStatus),
+    command_writer = participant.writer(participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(o.id)), writer_qos);
+    status_writer = participant.writer(participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(o.id)),
                                        dds::state_writer_qos());
     sensor_reader = participant.reader(participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(o.id)),
                                        dds::lockstep_reader_qos(1), this);

@@ -73,11 +73,12 @@ struct PerceptionLink::Impl {
   Latest<msg::BoundaryPerception, msg::BoundaryPerceptionPubSubType> boundary;
   Latest<msg::ObstaclePerception, msg::ObstaclePerceptionPubSubType> obstacles;
   Latest<msg::NeighbourPerception, msg::NeighbourPerceptionPubSubType> neighbours;
-  fdds::DataReader* radio_in = nullptr;
+  std::vector<std::pair<int, fdds::DataReader*>> radio_in;  // (sender, its topic's reader), in id order
   fdds::DataWriter* radio_out = nullptr;
 };
 
-PerceptionLink::PerceptionLink(dds::Participant& p, int agent_id, const config::VehicleDevices& devices, double max_age_s)
+PerceptionLink::PerceptionLink(dds::Participant& p, int agent_id, int agents, const config::VehicleDevices& devices,
+                               double max_age_s)
     : impl_(std::make_unique<Impl>()) {
   impl_->id = agent_id;
   impl_->max_age_s = max_age_s;
@@ -85,9 +86,11 @@ PerceptionLink::PerceptionLink(dds::Participant& p, int agent_id, const config::
   impl_->obstacles.open(p, perception_topic(agent_id, "obstacles"), devices.obstacle_sensor == "dds");
   impl_->neighbours.open(p, perception_topic(agent_id, "neighbours"), devices.relative_positioning == "dds");
   if (devices.radio == "dds") {
-    auto* topic = p.topic<msg::RadioFramePubSubType>(kRadioTopic);
-    impl_->radio_in = p.reader(topic, radio_reader_qos());
-    impl_->radio_out = p.writer(topic, radio_writer_qos());
+    for (int other = 0; other < agents; ++other) {
+      if (other == agent_id) continue;
+      impl_->radio_in.emplace_back(other, p.reader(p.topic<msg::RadioFramePubSubType>(dds::topics::radio(other)), radio_reader_qos()));
+    }
+    impl_->radio_out = p.writer(p.topic<msg::RadioFramePubSubType>(dds::topics::radio(agent_id)), radio_writer_qos());
   }
 }
 
@@ -117,11 +120,13 @@ void PerceptionLink::fill(protocol::SensorBundle& b, double now_s) {
       b.neighbours.push_back(o);
     }
   }
-  if (d.radio_in) {
-    msg::RadioFrame f;
-    fdds::SampleInfo info;
-    while (d.radio_in->take_next_sample(&f, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || f.sender() == d.id || b.inbox.size() >= protocol::kMaxInbox) continue;
+  msg::RadioFrame f;
+  fdds::SampleInfo info;
+  for (auto [sender, reader] : d.radio_in) {
+    while (reader->take_next_sample(&f, &info) == ReturnCode_t::RETCODE_OK) {
+      // A frame claiming another sender than its topic's is forged: DDS permissions tie the topic,
+      // not the payload, to a certificate.
+      if (!info.valid_data || f.sender() != sender || b.inbox.size() >= protocol::kMaxInbox) continue;
       protocol::ReceivedMessage r;
       r.sender = f.sender();
       const std::size_t n = std::min<std::size_t>(f.length(), protocol::kRadioPayload);

@@ -12,11 +12,12 @@
 namespace swarmsweep::vehicle {
 
 std::string perception_topic(int agent_id, const std::string& kind);  // kind: boundary | obstacles | neighbours
-inline constexpr const char* kRadioTopic = "swarmsweep/radio";
 
 class PerceptionLink {
  public:
-  PerceptionLink(dds::Participant& participant, int agent_id, const config::VehicleDevices& devices, double max_age_s);
+  // agents: the swarm's size; the radio listens on every other agent's topic (dds::topics::radio).
+  PerceptionLink(dds::Participant& participant, int agent_id, int agents, const config::VehicleDevices& devices,
+                 double max_age_s);
   ~PerceptionLink();
 
   // Fills the bundle's perception and inbox from what has arrived (stale perception = nothing seen).

@@ -58,7 +58,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
   autopilot::Session session(mavlink::open_link(mavlink::parse_link_url(v.mavlink)), session_options(v), log,
                              std::move(signer), std::move(verifier));
   dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id));
-  PerceptionLink perception(participant, options.agent_id, v.devices, v.perception_max_age_s);
+  PerceptionLink perception(participant, options.agent_id, s.agents, v.devices, v.perception_max_age_s);
   sim::SimAgent agent(options.agent_id, s.approach, s.controllers, s.seed, log, offered_devices(v.devices), "mavlink");
   std::optional<StepLog> step_log;
   if (!options.step_log.empty()) step_log.emplace(options.step_log, options.agent_id, s.approach, s.seed);

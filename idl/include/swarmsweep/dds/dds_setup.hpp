@@ -17,10 +17,13 @@ namespace swarmsweep::dds {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// One topic per agent for everything an agent publishes, so that DDS permissions (which name
+// topics) can let agent N's certificate publish agent N's topics and no other agent's.
 namespace topics {
-std::string sensors(int agent_id);
-inline constexpr const char* kCommands = "swarmsweep/commands";
-inline constexpr const char* kAgentStatus = "swarmsweep/agent_status";
+std::string sensors(int agent_id);       // world -> agent
+std::string commands(int agent_id);      // agent -> world
+std::string agent_status(int agent_id);  // agent -> world
+std::string radio(int agent_id);         // agent -> every agent (real backend)
 inline constexpr const char* kProgress = "swarmsweep/progress";
 inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
