@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
     const auto dir = out_dir.empty() ? report::default_run_dir(metrics["approach"].get<std::string>(),
                                                                metrics["seed"].get<std::uint64_t>())
                                      : std::filesystem::path(out_dir);
-    report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots);
+    report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots, result->recording);
     mon.acknowledge(metrics["steps"].get<std::int64_t>());
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     return 0;

@@ -24,6 +24,9 @@ file(GLOB config_sources CONFIGURE_DEPENDS config/*.cpp)
 swarmsweep_test(config_tests SOURCES ${config_sources} LIBS swarmsweep_config)
 target_compile_definitions(config_tests PRIVATE SWARMSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+file(GLOB record_sources CONFIGURE_DEPENDS record/*.cpp)
+swarmsweep_test(record_tests SOURCES ${record_sources} LIBS swarmsweep_record)
+
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
 

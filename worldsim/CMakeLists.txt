@@ -8,6 +8,12 @@ target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal
 swarmsweep_forbid_includes(TARGET swarmsweep_world DIRS ${CMAKE_CURRENT_SOURCE_DIR}/model
   PATTERN "fastdds|fastrtps|fastcdr|swarmsweep/dds" REASON "the world model is transport-free")
 
+# Recordings of runs (every UAV, every step) for replay: quantised, delta-coded, gzip.
+find_package(ZLIB REQUIRED)
+add_library(swarmsweep_record STATIC record/src/recording.cpp record/src/world_frames.cpp)
+target_include_directories(swarmsweep_record PUBLIC record/include)
+target_link_libraries(swarmsweep_record PUBLIC swarmsweep_world nlohmann_json::nlohmann_json ZLIB::ZLIB)
+
 # Run folders: metrics.json, visits.csv, coverage.csv, heatmap.png.
 add_library(swarmsweep_report STATIC report/src/run_folder.cpp)
 target_include_directories(swarmsweep_report PUBLIC report/include)
@@ -17,15 +23,16 @@ target_compile_definitions(swarmsweep_report PRIVATE
 
 # The lockstep world simulator over DDS.
 add_executable(worldsim server/lockstep_server.cpp server/worldsim_main.cpp)
-target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_result_wire CLI11::CLI11)
+target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire CLI11::CLI11)
 
 # The same world and controllers stepped in one process, no DDS.
 add_library(swarmsweep_inproc STATIC inproc/inprocess_runner.cpp)
 target_include_directories(swarmsweep_inproc PUBLIC inproc)
-target_link_libraries(swarmsweep_inproc PUBLIC swarmsweep_world swarmsweep_sim_backend)
+target_link_libraries(swarmsweep_inproc PUBLIC swarmsweep_world swarmsweep_record swarmsweep_sim_backend)
 add_executable(inproc_run inproc/inproc_main.cpp)
 target_link_libraries(inproc_run PRIVATE swarmsweep_inproc swarmsweep_report CLI11::CLI11)
 
 # The result topic <-> run records (world server and monitor).
 add_library(swarmsweep_result_wire STATIC report/src/result_wire.cpp)
 target_link_libraries(swarmsweep_result_wire PUBLIC swarmsweep_report swarmsweep_idl)
+

@@ -140,6 +140,7 @@ void to_wire(const p::Command& in, msg::CommandStep& out) {
   out.yaw_rate(in.yaw_rate);
   out.altitude(in.altitude);
   out.sampling(in.sampling);
+  out.parent(in.parent);
   out.n_outbox(static_cast<unsigned short>(in.outbox.size()));
   for (std::size_t i = 0; i < in.outbox.size(); ++i) {
     auto& b = out.outbox()[i];
@@ -159,6 +160,7 @@ p::Command from_wire(const msg::CommandStep& in) {
   out.yaw_rate = in.yaw_rate();
   out.altitude = in.altitude();
   out.sampling = in.sampling();
+  out.parent = in.parent();
   const auto n = std::min<std::size_t>(in.n_outbox(), p::kMaxOutbox);
   for (std::size_t i = 0; i < n; ++i) {
     const auto& b = in.outbox()[i];

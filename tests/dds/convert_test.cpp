@@ -45,6 +45,7 @@ TEST(Convert, CommandRoundTripsBitForBit) {
   c.yaw_rate = 1e-300;
   c.altitude = 1.5;
   c.sampling = true;
+  c.parent = 7;
   for (std::size_t i = 0; i < protocol::kMaxOutbox; ++i) {
     c.outbox.push_back({2.5 * i, protocol::RadioPayload(protocol::kRadioPayload - i, 0xAB)});
   }

@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     const double wall = elapsed();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};
-    report::write_run_folder(dir, metrics, record.cells, record.coverage, !no_plots);
+    report::write_run_folder(dir, metrics, record.cells, record.coverage, !no_plots, record.recording);
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     return 0;
   });

@@ -1,5 +1,6 @@
 #include "inprocess_runner.hpp"
 
+#include "swarmsweep/record/world_frames.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
 
 #include <spdlog/sinks/null_sink.h>
@@ -12,9 +13,14 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
                                std::shared_ptr<spdlog::logger> agent_logger) {
   if (!agent_logger) agent_logger = std::make_shared<spdlog::logger>("agents", std::make_shared<spdlog::sinks::null_sink_mt>());
   const auto params = config::resolved_world(scenario);
-  sim::check_devices(scenario.approach, scenario.controllers,
-                     {params.radio_sender_position.value_or(false), params.pheromone_enabled.value_or(false)});
+  sim::SimCapabilities capabilities;
+  capabilities.sender_positions = params.radio_sender_position.value_or(false);
+  capabilities.pheromones = params.pheromone_enabled.value_or(false);
+  sim::check_devices(scenario.approach, scenario.controllers, capabilities);
   world::CoverageRun run(scenario);
+  record::Recorder recorder(run.world(), scenario.approach, scenario.seed);
+  recorder.add(run.world());
+  run.on_step = [&](const world::World& w) { recorder.add(w); };
   // Controllers keep references to their robots, so agents stay where they are built.
   std::vector<std::unique_ptr<sim::SimAgent>> agents;
   for (int id = 0; id < scenario.agents; ++id) {
@@ -37,7 +43,9 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
       on_progress({run.world().step(), run.world().time_s(), run.world().coverage().covered_fraction()});
     }
   }
-  return run.record();
+  auto result = run.record();
+  result.recording = recorder.finish();
+  return result;
 }
 
 }  // namespace swarmsweep::inproc

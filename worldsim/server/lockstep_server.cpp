@@ -1,6 +1,7 @@
 #include "lockstep_server.hpp"
 
 #include "swarmsweep/dds/convert.hpp"
+#include "swarmsweep/record/world_frames.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/result_wire.hpp"
 #include "swarmsweep.h"
@@ -45,10 +46,11 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       command_readers.push_back(participant.reader(
           participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(id)), reader_qos));
       status_readers.push_back(participant.reader(
-          participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(id)), dds::state_reader_qos(1)));
+          participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(id)), dds::state_reader_qos(8)));
       agent_of[command_readers.back()] = {id, true};
       agent_of[status_readers.back()] = {id, false};
     }
+    // (Room for a few instances: a forged agent_id takes one, and must not crowd out the real one.)
     // Listeners only once the map is complete; a status that came before is taken here.
     for (int id = 0; id < n; ++id) {
       command_readers[static_cast<std::size_t>(id)]->set_listener(this);
@@ -319,6 +321,9 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto& m = *impl_;
   const auto& s = m.scenario;
   m.run.emplace(s);
+  record::Recorder recorder(m.run->world(), s.approach, s.seed);
+  recorder.add(m.run->world());
+  m.run->on_step = [&](const world::World& w) { recorder.add(w); };
   m.on_progress = on_progress;
   m.pointers.assign(static_cast<std::size_t>(s.agents), nullptr);
   const auto n = static_cast<std::size_t>(s.agents);
@@ -371,6 +376,8 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   timing_.steps_per_s = m.run->world().step() / std::max(timing_.wall_s, 1e-9);
   timing_.resends = m.resends;
   auto record = m.run->record();
+  record.recording = recorder.finish();
+  m.run->on_step = nullptr;
   lock.unlock();
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.

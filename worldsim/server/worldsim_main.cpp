@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     log->info("{}", report::summary_line(metrics));
     log->info("lockstep: {} steps in {:.2f} s = {:.0f} steps/s ({} re-sends)", record.steps, t.wall_s,
               t.steps_per_s, t.resends);
-    if (!out_dir.empty()) report::write_run_folder(out_dir, metrics, record.cells, record.coverage);
+    if (!out_dir.empty()) report::write_run_folder(out_dir, metrics, record.cells, record.coverage, true, record.recording);
     if (!server.publish_result(record, metrics, g_stop)) {
       log->info("no monitor acknowledged the result within {} s", scenario.lockstep.linger_s);
     }

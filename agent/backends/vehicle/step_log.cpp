@@ -78,7 +78,8 @@ void from_json(const json& j, SensorBundle& b) {
 
 void to_json(json& j, const Command& c) {
   j = {{"agent_id", c.agent_id}, {"step", c.step}, {"body_vx", num(c.body_vx)}, {"body_vy", num(c.body_vy)},
-       {"yaw_rate", num(c.yaw_rate)}, {"altitude", num(c.altitude)}, {"sampling", c.sampling}};
+       {"yaw_rate", num(c.yaw_rate)}, {"altitude", num(c.altitude)}, {"sampling", c.sampling},
+       {"parent", c.parent}};
   j["outbox"] = json::array();
   for (const auto& o : c.outbox) j["outbox"].push_back({{"range", num(o.range)}, {"payload", o.payload}});
 }
@@ -91,6 +92,7 @@ void from_json(const json& j, Command& c) {
   c.yaw_rate = num(j.at("yaw_rate"));
   c.altitude = num(j.at("altitude"));
   c.sampling = j.at("sampling");
+  c.parent = j.value("parent", -1);
   for (const auto& o : j.at("outbox")) c.outbox.push_back({num(o.at("range")), o.at("payload").get<RadioPayload>()});
 }
 

@@ -46,6 +46,7 @@ void CoverageRun::advance(const std::vector<const protocol::Command*>& commands)
     }
   }
   world_.advance(commands);
+  if (on_step) on_step(world_);
   const auto& grid = world_.coverage();
   if (!record_start_) return;
   const std::int64_t recorded = world_.step() - *record_start_;

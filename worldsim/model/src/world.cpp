@@ -77,8 +77,10 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
       actuation_[i].setpoint = {0, 0, 0, uavs_[i].position.z()};  // hover
     }
     actuation_[i].sampling = c.sampling;
+    actuation_[i].parent = c.parent;
     outboxes_[i] = c.outbox;
   }
+  counted_cells_.clear();
   const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
   const double dt = period_s_ / substeps;
   for (int k = 0; k < substeps; ++k) substep(dt);
@@ -109,6 +111,7 @@ void World::substep(double dt) {
 }
 
 void World::count_visit(const CellIndex& c) {
+  counted_cells_.push_back(c.iy * grid_.nx() + c.ix);
   if (pheromone_on_) pheromone_.deposit(c, p_.pheromone_deposit);
 }
 

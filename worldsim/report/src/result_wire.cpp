@@ -19,6 +19,7 @@ msg::RunResult to_wire(const nlohmann::json& metrics, const world::RunRecord& re
     w.covered_fraction(s.covered_fraction);
     out.coverage().push_back(w);
   }
+  out.recording(record.recording);
   return out;
 }
 
@@ -27,6 +28,7 @@ ReceivedResult from_wire(const msg::RunResult& in) {
   r.metrics = nlohmann::json::parse(in.metrics_json());
   for (const auto& c : in.cells()) r.cells.push_back({c.x(), c.y(), c.visits()});
   for (const auto& s : in.coverage()) r.coverage.push_back({s.time_s(), s.step(), s.covered_fraction()});
+  r.recording = in.recording();
   return r;
 }
 

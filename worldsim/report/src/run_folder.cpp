@@ -41,7 +41,8 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
 
 void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& metrics,
                       const std::vector<world::CellVisit>& cells,
-                      const std::vector<world::CoverageSample>& coverage, bool plots) {
+                      const std::vector<world::CoverageSample>& coverage, bool plots,
+                      const std::vector<std::uint8_t>& recording) {
   std::filesystem::create_directories(dir);
   {
     std::ofstream out(dir / "metrics.json");
@@ -59,6 +60,11 @@ void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& me
     out << "t_s,step,covered_fraction\n";
     for (const auto& c : coverage) out << fmt::format("{},{},{}\n", c.time_s, c.step, c.covered_fraction);
     if (!out) throw std::runtime_error("cannot write " + (dir / "coverage.csv").string());
+  }
+  if (!recording.empty()) {
+    std::ofstream out(dir / "recording.bin.gz", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(recording.data()), static_cast<std::streamsize>(recording.size()));
+    if (!out) throw std::runtime_error("cannot write " + (dir / "recording.bin.gz").string());
   }
   if (!plots) return;
   const char* script_env = std::getenv("SWARMSWEEP_PLOT_SCRIPT");

@@ -29,7 +29,9 @@ protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
     initialised_ = true;
   }
   controller_->step();
-  return robot_.command();
+  auto command = robot_.command();
+  command.parent = controller_->telemetry().parent;
+  return command;
 }
 
 }  // namespace swarmsweep::sim

@@ -87,6 +87,7 @@ struct Command {
   double altitude = 0;              // m, target
   bool sampling = false;
   std::vector<Broadcast> outbox;
+  std::int32_t parent = -1;  // telemetry for the monitor (controllers::Telemetry), not a setpoint
   bool operator==(const Command&) const = default;
 };
 

@@ -83,6 +83,7 @@ class SonsController : public Controller {
   void init(hal::Robot& robot) override;
   void step() override;
   const SonsNode& node() const { return node_; }
+  Telemetry telemetry() const override { return {node_.parent()}; }
 
  private:
   Formation formation_;

@@ -37,6 +37,7 @@ class CoverageGrid {
   int nx() const { return nx_; }
   int ny() const { return ny_; }
   double cell_m() const { return cell_m_; }
+  const Eigen::Vector2d& origin() const { return origin_; }
   Eigen::Vector2d cell_centre(const CellIndex& c) const;
   std::size_t arena_cells() const { return arena_cells_; }
   std::size_t covered_cells() const { return covered_; }

@@ -6,6 +6,7 @@
 #include "swarmsweep/config/scenario.hpp"
 #include "swarmsweep/world/world.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -47,6 +48,7 @@ struct RunRecord {
   std::vector<FailedAgent> failed;
   std::vector<CoverageSample> coverage;
   std::vector<CellVisit> cells;
+  std::vector<std::uint8_t> recording;  // record::encode of every step, when the runner records
 };
 
 // Start poses for the scenario's approach (decentralised placement for the random walks).
@@ -63,6 +65,8 @@ class CoverageRun {
   void fail_agent(int id, const std::string& reason);
   bool failed(int id) const;
   RunRecord record() const;
+  // Called after every world step, set-up steps included (recording, live view).
+  std::function<void(const World&)> on_step;
 
  private:
   config::Scenario s_;

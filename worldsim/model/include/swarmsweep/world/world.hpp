@@ -48,11 +48,18 @@ class World {
   const PheromoneField& pheromone() const { return pheromone_; }
   const FlightStats& stats() const { return stats_; }
   std::size_t live_count() const;
+  // What the last advance() did, for recording and viewing: the cells it counted (row-major grid
+  // indices, in order), and each UAV's sampling flag, broadcasts and reported SoNS parent.
+  const std::vector<int>& counted_cells() const { return counted_cells_; }
+  bool sampling(std::size_t id) const { return actuation_[id].sampling; }
+  const std::vector<protocol::Broadcast>& broadcasts(std::size_t id) const { return outboxes_[id]; }
+  int parent(std::size_t id) const { return actuation_[id].parent; }
 
  private:
   struct Actuation {
     UavSetpoint setpoint;
     bool sampling = false;
+    int parent = -1;
   };
   void substep(double dt);
   void count_visit(const CellIndex& c);
@@ -75,6 +82,7 @@ class World {
   std::vector<std::vector<protocol::ReceivedMessage>> inboxes_;
   std::vector<protocol::SensorBundle> bundles_;
   FlightStats stats_;
+  std::vector<int> counted_cells_;
   std::int64_t step_ = 0;
 };
 

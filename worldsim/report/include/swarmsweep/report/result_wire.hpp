@@ -14,6 +14,7 @@ struct ReceivedResult {
   nlohmann::json metrics;
   std::vector<world::CellVisit> cells;
   std::vector<world::CoverageSample> coverage;
+  std::vector<std::uint8_t> recording;
 };
 ReceivedResult from_wire(const msg::RunResult& result);
 

@@ -15,10 +15,12 @@ namespace swarmsweep::report {
 nlohmann::json metrics_json(const world::RunRecord& record);
 
 // Writes metrics.json (metrics plus `extra`, e.g. wall-clock timing), visits.csv, coverage.csv,
-// then, if `plots`, draws heatmap.png and coverage.png with monitor/plot_run.py (a warning if that fails).
+// recording.bin.gz when `recording` is not empty, then, if `plots`, draws heatmap.png and
+// coverage.png with monitor/plot_run.py (a warning if that fails).
 void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& metrics,
                       const std::vector<world::CellVisit>& cells,
-                      const std::vector<world::CoverageSample>& coverage, bool plots = true);
+                      const std::vector<world::CoverageSample>& coverage, bool plots = true,
+                      const std::vector<std::uint8_t>& recording = {});
 
 // runs/<date-time>-<approach>-<seed>
 std::filesystem::path default_run_dir(const std::string& approach, std::uint64_t seed);

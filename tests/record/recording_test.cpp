@@ -1,0 +1,108 @@
+// Recordings (issue 8): a run's recording decodes to exactly the frames the world produced, its
+// last frame agrees with the run's metrics, and damaged files are refused with a clear error.
+#include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/record/world_frames.hpp"
+#include "swarmsweep/world/coverage_run.hpp"
+
+#include <gtest/gtest.h>
+
+namespace swarmsweep::record {
+namespace {
+
+// A short run on the default arena, with constant commands that make the UAVs fly, broadcast and sample.
+struct RecordedRun {
+  Recording expected;
+  std::vector<std::uint8_t> bytes;
+  double covered_fraction = 0;
+};
+
+RecordedRun short_run(int steps) {
+  config::Scenario s;
+  s.approach = "rb";
+  s.agents = 4;
+  world::CoverageRun run(s);
+  Recorder recorder(run.world(), s.approach, s.seed);
+  RecordedRun out;
+  out.expected.header = header_of(run.world(), s.approach, s.seed);
+  out.expected.frames.push_back(frame_of(run.world()));
+  recorder.add(run.world());
+  run.on_step = [&](const world::World& w) {
+    recorder.add(w);
+    out.expected.frames.push_back(frame_of(w));
+  };
+  std::vector<protocol::Command> commands(4);
+  std::vector<const protocol::Command*> pointers;
+  for (int i = 0; i < 4; ++i) {
+    commands[i].agent_id = i;
+    commands[i].body_vx = 0.3 + 0.2 * i;
+    commands[i].yaw_rate = 0.2 * (i - 1.5);
+    commands[i].altitude = 1.5;
+    commands[i].sampling = true;
+    commands[i].parent = i - 1;
+    if (i % 2) commands[i].outbox.push_back({10.0, {1, 2, 3}});
+    pointers.push_back(&commands[i]);
+  }
+  for (int k = 0; k < steps && !run.finished(); ++k) run.advance(pointers);
+  out.bytes = recorder.finish();
+  out.covered_fraction = run.world().coverage().covered_fraction();
+  return out;
+}
+
+TEST(Recording, DecodesToTheFramesTheWorldProduced) {
+  const auto run = short_run(300);
+  const auto decoded = decode(run.bytes);
+  EXPECT_EQ(decoded.header, run.expected.header);
+  ASSERT_EQ(decoded.frames.size(), run.expected.frames.size());
+  EXPECT_EQ(decoded, run.expected);
+  // The frames carry what the run did: flight, sampling, broadcasts, hierarchy, counted cells.
+  const auto& last = decoded.frames.back();
+  EXPECT_EQ(last.step, 300);
+  EXPECT_NE(last.uavs[3].x, decoded.frames.front().uavs[3].x);
+  EXPECT_TRUE(last.uavs[0].flags & kAlive);
+  EXPECT_TRUE(last.uavs[0].flags & kSampling);
+  EXPECT_FALSE(last.uavs[0].flags & kBroadcast);
+  EXPECT_TRUE(last.uavs[1].flags & kBroadcast);
+  EXPECT_EQ(last.uavs[1].broadcast_range, 100);
+  EXPECT_EQ(last.uavs[2].parent, 1);
+  std::size_t counted = 0;
+  for (const auto& f : decoded.frames) counted += f.counted_cells.size();
+  EXPECT_GT(counted, 0u);
+}
+
+TEST(Recording, TheLastFrameHoldsTheRunsCoverage) {
+  const auto run = short_run(300);
+  const auto decoded = decode(run.bytes);
+  std::vector<int> visits(decoded.header.inside.size(), 0);
+  std::uint32_t covered = 0;
+  for (const auto& f : decoded.frames) {
+    for (auto c : f.counted_cells) covered += visits[static_cast<std::size_t>(c)]++ == 0;
+  }
+  EXPECT_EQ(covered, decoded.frames.back().covered_cells);
+  EXPECT_DOUBLE_EQ(static_cast<double>(covered) / decoded.header.arena_cells, run.covered_fraction);
+}
+
+TEST(Recording, DamagedBytesAreRefusedWithAReason) {
+  auto bytes = short_run(50).bytes;
+  EXPECT_THROW(decode({}), RecordingError);
+  auto truncated = bytes;
+  truncated.resize(truncated.size() / 2);
+  EXPECT_THROW(decode(truncated), RecordingError);
+  auto flipped = bytes;
+  flipped[flipped.size() / 2] ^= 0x40;  // gzip's CRC catches it
+  EXPECT_THROW(decode(flipped), RecordingError);
+  Recording not_ours;
+  not_ours.header.agents = 1;
+  auto other = encode(not_ours);
+  EXPECT_NO_THROW(decode(other));
+}
+
+TEST(Recording, QuantisationIsMillimetresAndTenthsOfMilliradians) {
+  EXPECT_EQ(quantise(1.2345, kMetresPerUnit), 1235);
+  EXPECT_EQ(quantise(-0.0004, kMetresPerUnit), 0);
+  EXPECT_EQ(quantise(3.14159, kRadiansPerUnit), 31416);
+  EXPECT_EQ(quantise(std::nan(""), kMetresPerUnit), 0);
+  EXPECT_NEAR(yaw_of(31416), 3.1416, 1e-12);
+}
+
+}  // namespace
+}  // namespace swarmsweep::record
