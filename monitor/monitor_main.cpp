@@ -1,14 +1,56 @@
-// monitor: shows a running coverage run and writes its run folder when it ends.
+// monitor: shows a running coverage run and writes its run folder when it ends; with --http it
+// also serves a live web view of the run, and with --replay it serves a finished run's recording.
+#include "live_view.hpp"
+#include "replay.hpp"
 #include "run_monitor.hpp"
+#include "web_server.hpp"
 
 #include "swarmsweep/config/app.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
+#include <optional>
+#include <thread>
 
 using namespace swarmsweep;
+
+namespace {
+// Starts the web page's server, says where it is, or throws with the reason.
+std::unique_ptr<monitor::WebServer> serve(monitor::EventHub& hub, const std::string& host, int port,
+                                          const std::shared_ptr<spdlog::logger>& log) {
+  auto server = std::make_unique<monitor::WebServer>(hub, monitor::default_web_dir(), log);
+  const int bound = server->start(host, port);
+  std::cout << "web view: http://" << (host == "0.0.0.0" ? "localhost" : host) << ":" << bound << "/" << std::endl;
+  return server;
+}
+
+int replay_main(const std::string& run_dir, const std::string& host, int port, double speed,
+                const std::shared_ptr<spdlog::logger>& log) {
+  const std::filesystem::path dir(run_dir);
+  if (!std::filesystem::exists(dir / record::kFileName)) {
+    throw config::ConfigError(run_dir + " has no " + record::kFileName + " (recorded runs only)");
+  }
+  nlohmann::json metrics = nlohmann::json::object();
+  if (std::ifstream in(dir / "metrics.json"); in) {
+    try {
+      metrics = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw config::ConfigError((dir / "metrics.json").string() + ": " + e.what());
+    }
+  }
+  auto recording = record::read_file(dir / record::kFileName);
+  log->info("replaying {}: {} frames of {} UAVs", run_dir, recording.frames.size(), recording.header.agents);
+  monitor::EventHub hub;
+  monitor::Replay replay(std::move(recording), metrics, hub, speed);
+  auto server = serve(hub, host, port, log);
+  server->on_control([&](const std::string& body) { return replay.control(body); });
+  replay.run(config::install_stop_handler());
+  return 0;
+}
+}  // namespace
 
 int main(int argc, char** argv) {
   return config::run_main("monitor", [&] {
@@ -21,6 +63,17 @@ int main(int argc, char** argv) {
     app.add_option("--timeout-s", timeout_s, "give up after this long without a result (0 = never)")
         ->check(CLI::NonNegativeNumber);
     app.add_option("--every-s", every_s, "seconds between progress lines")->check(CLI::PositiveNumber);
+    std::optional<int> http_port;
+    app.add_option("--http", http_port, "serve the web view on this port (0 = any free port)")->check(CLI::Range(0, 65535));
+    std::string http_host = "0.0.0.0";
+    app.add_option("--http-host", http_host, "address the web view listens on");
+    double linger_s = 2;
+    app.add_option("--http-linger-s", linger_s, "keep serving this long after the run ends")->check(CLI::NonNegativeNumber);
+    std::string replay_dir;
+    app.add_option("--replay", replay_dir, "serve this run folder's recording instead of watching DDS (needs --http)")
+        ->check(CLI::ExistingDirectory);
+    double replay_speed = 10;
+    app.add_option("--replay-speed", replay_speed, "replay speed, times real time")->check(CLI::Range(0.01, 10000.0));
     bool no_plots = false;
     app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     config::ProcessOptions process;
@@ -31,10 +84,21 @@ int main(int argc, char** argv) {
       return app.exit(e);
     }
     auto log = config::setup_logging("monitor", process.log_file, process.log_level);
+    if (!replay_dir.empty()) {
+      if (!http_port) throw config::ConfigError("--replay needs --http PORT");
+      return replay_main(replay_dir, http_host, *http_port, replay_speed, log);
+    }
     swarmsweep::dds::load_profiles(process.dds_profile);
     const auto& g_stop = config::install_stop_handler();
 
     monitor::RunMonitor mon(domain, log);
+    monitor::EventHub hub;
+    std::unique_ptr<monitor::LiveView> live;
+    std::unique_ptr<monitor::WebServer> server;
+    if (http_port) {
+      live = std::make_unique<monitor::LiveView>(mon.participant(), hub);
+      server = serve(hub, http_host, *http_port, log);
+    }
     log->info("monitoring domain {}", domain);
     auto result = mon.wait(
         [&](const monitor::ProgressView& p) {
@@ -54,6 +118,13 @@ int main(int argc, char** argv) {
     report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots, result->recording);
     mon.acknowledge(metrics["steps"].get<std::int64_t>());
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
+    if (server) {
+      hub.publish("end", metrics.dump());
+      hub.close();
+      std::cout << "watch it again: monitor --replay " << dir.string() << " --http " << *http_port << std::endl;
+      std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
+      live.reset();
+    }
     return 0;
   });
 }

@@ -67,6 +67,8 @@ std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(
   return std::nullopt;
 }
 
+dds::Participant& RunMonitor::participant() { return impl_->participant; }
+
 void RunMonitor::acknowledge(std::int64_t steps) {
   msg::MonitorAck ack;
   ack.monitor_id(static_cast<std::int32_t>(getpid()));

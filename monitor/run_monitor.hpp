@@ -2,6 +2,7 @@
 // a monitor started late, or after the run is over while the world still lingers, gets it all.
 #pragma once
 
+#include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/result_wire.hpp"
 
 #include <spdlog/logger.h>
@@ -31,6 +32,7 @@ class RunMonitor {
   std::optional<report::ReceivedResult> wait(const std::function<void(const ProgressView&)>& on_progress,
                                              double every_s, double timeout_s, const std::atomic<bool>& stop);
   void acknowledge(std::int64_t steps);
+  dds::Participant& participant();
 
  private:
   struct Impl;

@@ -22,7 +22,7 @@ target_compile_definitions(swarmsweep_report PRIVATE
   SWARMSWEEP_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/monitor/plot_run.py")
 
 # The lockstep world simulator over DDS.
-add_executable(worldsim server/lockstep_server.cpp server/worldsim_main.cpp)
+add_executable(worldsim server/lockstep_server.cpp server/view_publisher.cpp server/worldsim_main.cpp)
 target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire CLI11::CLI11)
 
 # The same world and controllers stepped in one process, no DDS.

@@ -71,6 +71,8 @@ lockstep:
   resend_s: 0.05        # re-send a step to an agent that has not answered after this
   linger_s: 10          # keep the result available for a late monitor this long
   progress_every_steps: 50
+  view_hz: 20           # live view (monitor --http): UAV states per wall-clock second, 0 = off
+  view_heatmap_hz: 2    # and coverage heatmaps; neither changes the run
   free_running: false   # true: the world steps on the wall clock (demos, hardware in the loop);
                         # late agents keep their last setpoint, so runs are not reproducible
 

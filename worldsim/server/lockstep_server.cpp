@@ -2,6 +2,7 @@
 
 #include "swarmsweep/dds/convert.hpp"
 #include "swarmsweep/record/world_frames.hpp"
+#include "view_publisher.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/result_wire.hpp"
 #include "swarmsweep.h"
@@ -323,7 +324,12 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   m.run.emplace(s);
   record::Recorder recorder(m.run->world(), s.approach, s.seed);
   recorder.add(m.run->world());
-  m.run->on_step = [&](const world::World& w) { recorder.add(w); };
+  ViewPublisher view(m.participant, record::header_of(m.run->world(), s.approach, s.seed), s.lockstep.view_hz,
+                     s.lockstep.view_heatmap_hz);
+  m.run->on_step = [&](const world::World& w) {
+    recorder.add(w);
+    view.on_step(w, w.step() / std::max(seconds_since(m.lockstep_start), 1e-9), m.run->finished());
+  };
   m.on_progress = on_progress;
   m.pointers.assign(static_cast<std::size_t>(s.agents), nullptr);
   const auto n = static_cast<std::size_t>(s.agents);

@@ -154,6 +154,8 @@ void read_lockstep(YamlSection l, LockstepParams& p) {
   l.get("progress_every_steps", p.progress_every_steps);
   require_range(l, "progress_every_steps", p.progress_every_steps, 1, 1e9);
   l.get("free_running", p.free_running);
+  read_non_negative(l, "view_hz", p.view_hz);
+  read_non_negative(l, "view_heatmap_hz", p.view_heatmap_hz);
   l.finish();
 }
 

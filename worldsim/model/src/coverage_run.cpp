@@ -46,16 +46,17 @@ void CoverageRun::advance(const std::vector<const protocol::Command*>& commands)
     }
   }
   world_.advance(commands);
-  if (on_step) on_step(world_);
   const auto& grid = world_.coverage();
-  if (!record_start_) return;
-  const std::int64_t recorded = world_.step() - *record_start_;
-  coverage_.push_back({static_cast<double>(recorded) * s_.period_s(), recorded, grid.covered_fraction()});
-  if (!cct_steps_ && grid.complete()) {
-    cct_steps_ = recorded;
-    tcu_ = total_uniformity(grid);
-    lcu_ = local_uniformity(grid, world_.arena(), s_.world.region_m);
+  if (record_start_) {
+    const std::int64_t recorded = world_.step() - *record_start_;
+    coverage_.push_back({static_cast<double>(recorded) * s_.period_s(), recorded, grid.covered_fraction()});
+    if (!cct_steps_ && grid.complete()) {
+      cct_steps_ = recorded;
+      tcu_ = total_uniformity(grid);
+      lcu_ = local_uniformity(grid, world_.arena(), s_.world.region_m);
+    }
   }
+  if (on_step) on_step(world_);
 }
 
 void CoverageRun::fail_agent(int id, const std::string& reason) {

@@ -27,6 +27,9 @@ std::string radio(int agent_id);         // agent -> every agent (real backend)
 inline constexpr const char* kProgress = "swarmsweep/progress";
 inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
+inline constexpr const char* kViewHeader = "swarmsweep/view/header";
+inline constexpr const char* kViewState = "swarmsweep/view/state";
+inline constexpr const char* kViewHeatmap = "swarmsweep/view/heatmap";
 }  // namespace topics
 
 // Lockstep data: best effort (the world re-sends a step that got no answer), volatile, shallow,

@@ -78,6 +78,8 @@ struct LockstepParams {
   double linger_s = 10;      // keep the result available for a late monitor this long
   int progress_every_steps = 50;
   bool free_running = false;  // step on the wall clock instead of waiting for every agent
+  double view_hz = 20;          // live view (monitor --http): UAV states per wall-clock second; 0 = off
+  double view_heatmap_hz = 2;   // and coverage heatmaps
 };
 
 // Where each device of a real vehicle comes from: "dds" (a perception process or the companion

@@ -1,0 +1,63 @@
+#include "live_view.hpp"
+
+#include "swarmsweep.h"
+#include "swarmsweepPubSubTypes.h"
+#include "view_json.hpp"
+
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+namespace swarmsweep::monitor {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+
+struct LiveView::Impl : fdds::DataReaderListener {
+  EventHub& hub;
+  fdds::DataReader* header = nullptr;
+  fdds::DataReader* state = nullptr;
+  fdds::DataReader* heatmap = nullptr;
+
+  Impl(dds::Participant& p, EventHub& h) : hub(h) {
+    auto reliable = dds::stream_reader_qos();
+    reliable.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    header = p.reader(p.topic<msg::ViewHeaderPubSubType>(dds::topics::kViewHeader), dds::state_reader_qos(1), this);
+    state = p.reader(p.topic<msg::ViewStatePubSubType>(dds::topics::kViewState), dds::stream_reader_qos(), this);
+    heatmap = p.reader(p.topic<msg::ViewHeatmapPubSubType>(dds::topics::kViewHeatmap), reliable, this);
+  }
+
+  void on_data_available(fdds::DataReader* reader) override {
+    fdds::SampleInfo info;
+    if (reader == header) {
+      msg::ViewHeader h;
+      while (reader->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        hub.publish("setup", nlohmann::json{{"mode", "live"}, {"header", nlohmann::json::parse(h.header_json())}}.dump());
+      }
+    } else if (reader == state) {
+      msg::ViewState s;
+      while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        StateView v{s.step(), s.time_s(), s.covered_fraction(), s.steps_per_s(), s.live_agents(), s.total_agents(), {}};
+        for (const auto& u : s.uavs()) v.uavs.push_back({u.x(), u.y(), u.z(), u.yaw(), u.flags(), u.range_dm() / 10.0, u.parent()});
+        hub.publish("state", state_json(v));
+      }
+    } else if (reader == heatmap) {
+      msg::ViewHeatmap h;
+      while (reader->take_next_sample(&h, &info) == ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) hub.publish("heatmap", heatmap_json(h.step(), h.visits()));
+      }
+    }
+  }
+};
+
+LiveView::LiveView(dds::Participant& p, EventHub& hub) : impl_(std::make_unique<Impl>(p, hub)) {}
+
+LiveView::~LiveView() {
+  // Stop callbacks before the hub goes.
+  impl_->header->set_listener(nullptr);
+  impl_->state->set_listener(nullptr);
+  impl_->heatmap->set_listener(nullptr);
+}
+
+}  // namespace swarmsweep::monitor
