@@ -9,8 +9,23 @@
 #   --config    scenario YAML (default: the paper's setup, deploy/configs/paper.yaml)
 #   --out       run folder (default runs/<date-time>-<approach>-<seed>)
 #   --domain    DDS domain (default: a free one picked at random)
+#   --http PORT the live web view's port (default 8080, or any free port if 8080 is taken)
+#   --no-http   no web view
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-case "${1:-}" in -h | --help) sed -n '2,11p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+case "${1:-}" in -h | --help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;; esac
+args=() http=yes
+for a in "$@"; do
+  case "${a}" in
+    --no-http) http=no ;;
+    --http) http=given; args+=("${a}") ;;
+    *) args+=("${a}") ;;
+  esac
+done
+if [ "${http}" = yes ]; then
+  port=8080
+  (exec 3<> /dev/tcp/127.0.0.1/8080) 2> /dev/null && port=0  # 8080 is taken: any free port
+  args+=(--http "${port}")
+fi
 "${root}/deploy/setup.sh"
-SWARMSWEEP_SCRIPT_NAME=demo.sh exec "${root}/deploy/lib/dds_run.sh" "$@"
+SWARMSWEEP_SCRIPT_NAME=demo.sh exec "${root}/deploy/lib/dds_run.sh" "${args[@]}"

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian package swarmsweep needs (idempotent) and builds it into build/.
-# Usage: deploy/setup.sh [--no-build]
+# Usage: deploy/setup.sh [--no-build] [--tests]
+#   --tests  also the packages only the tests need (headless Chromium, its driver, Selenium)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 log="${root}/build/setup.log"
@@ -11,9 +12,14 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libeigen3-dev libspdlog-dev libgtest-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libssl-dev
+  libcpp-httplib-dev zlib1g-dev
   clang libclang-rt-14-dev
   python3 python3-matplotlib python3-numpy python3-yaml procps iproute2
 )
+
+for arg in "$@"; do
+  [ "${arg}" = "--tests" ] && packages+=(chromium chromium-driver python3-selenium)
+done
 
 fail() {
   echo "setup: $1 (log: ${log})" >&2
@@ -47,7 +53,7 @@ if [ ! -f "${fake}/node_modules/.package-lock.json" ] || [ "${fake}/package-lock
   npm ci --prefix "${fake}" --no-audit --no-fund >>"${log}" 2>&1 || fail "npm ci in tests/fake_autopilot failed"
 fi
 
-[ "${1:-}" = "--no-build" ] && exit 0
+for arg in "$@"; do [ "${arg}" = "--no-build" ] && exit 0; done
 
 echo "setup: building into build/ (log: build/setup.log)"
 cmake -S "${root}" -B "${root}/build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >>"${log}" 2>&1 || fail "cmake configure failed"

@@ -13,6 +13,6 @@ if [ "${1:-}" = "--unit" ]; then
   args+=(-LE integration)
   shift
 fi
-"${root}/deploy/setup.sh"
+"${root}/deploy/setup.sh" --tests
 cd "${root}/build"
 ctest --output-on-failure --timeout 600 -j "$(nproc)" "${args[@]}" "$@"

@@ -3,7 +3,7 @@
 find_package(Threads REQUIRED)
 # Debian's cpp-httplib is a compiled library; its pkg-config flags must match the header's build.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET GLOBAL cpp-httplib)
 add_library(swarmsweep_web STATIC event_hub.cpp web_server.cpp view_json.cpp replay.cpp)
 target_include_directories(swarmsweep_web PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(swarmsweep_web PUBLIC swarmsweep_record nlohmann_json::nlohmann_json spdlog::spdlog Threads::Threads

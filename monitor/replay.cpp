@@ -41,6 +41,7 @@ Replay::Replay(record::Recording recording, nlohmann::json metrics, EventHub& hu
                             .dump());
   std::lock_guard lock(mutex_);
   show_locked(true);
+  hub_.publish("replay", status_locked());
 }
 
 std::string Replay::status_locked() const {

@@ -27,6 +27,9 @@ target_compile_definitions(config_tests PRIVATE SWARMSWEEP_SOURCE_DIR="${PROJECT
 file(GLOB record_sources CONFIGURE_DEPENDS record/*.cpp)
 swarmsweep_test(record_tests SOURCES ${record_sources} LIBS swarmsweep_record)
 
+file(GLOB monitor_sources CONFIGURE_DEPENDS monitor/*.cpp)
+swarmsweep_test(monitor_tests SOURCES ${monitor_sources} LIBS swarmsweep_web PkgConfig::HTTPLIB)
+
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
 
@@ -105,3 +108,9 @@ swarmsweep_test(autopilot_tests SOURCES ${autopilot_sources} LIBS swarmsweep_aut
 
 file(GLOB vehicle_sources CONFIGURE_DEPENDS vehicle/*.cpp)
 swarmsweep_test(vehicle_tests SOURCES ${vehicle_sources} LIBS swarmsweep_vehicle)
+
+# The web view end to end: live page and replay in headless Chromium, a stalled client.
+add_test(NAME integration.web_view COMMAND /usr/bin/python3 -m unittest -v test_web_view
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web)
+set_tests_properties(integration.web_view PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
+                     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)

@@ -3,13 +3,14 @@
 # UAV and the monitor (used by deploy/demo.sh and deploy/experiment.sh; needs a built tree).
 #
 # Usage: deploy/lib/dds_run.sh [--approach rb] [--seed 1] [--agents 25] [--config FILE] [--out DIR]
-#                              [--domain D] [--no-plots] [--quiet]
+#                              [--domain D] [--http PORT] [--no-plots] [--quiet]
 #   --approach  rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw
 #   --seed      run seed (same seed => same result, bit for bit)
 #   --agents    number of UAVs (default from the config: 25)
 #   --config    scenario YAML (default: the paper's setup, deploy/configs/paper.yaml)
 #   --out       run folder (default runs/<date-time>-<approach>-<seed>)
 #   --domain    DDS domain (default: a free one picked at random)
+#   --http      serve the live web view on this port (0 = any free port); the URL is printed
 #   --no-plots  write the data files of the run folder, not its PNGs
 #   --quiet     only the summary line, no progress
 set -euo pipefail
@@ -17,14 +18,14 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 source "${root}/deploy/lib/launch.sh"
 me="${SWARMSWEEP_SCRIPT_NAME:-dds_run.sh}"
 
-usage() { sed -n '2,14p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 approach="" seed="" agents="" config="${root}/deploy/configs/paper.yaml" out="" domain=""
 monitor_args=()
 quiet=0
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
-    --approach | --seed | --agents | --config | --out | --domain)
+    --approach | --seed | --agents | --config | --out | --domain | --http)
       (($# >= 2)) || { echo "${me}: $1 needs a value (see --help)" >&2; exit 2; } ;;&
     --approach) approach="$2"; shift 2 ;;
     --seed) seed="$2"; shift 2 ;;
@@ -32,6 +33,7 @@ while (($#)); do
     --config) config="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
+    --http) monitor_args+=(--http "$2" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}"); shift 2 ;;
     --no-plots) monitor_args+=(--no-plots); shift ;;
     --quiet) quiet=1; monitor_args+=(--every-s 1e9); shift ;;
     *) echo "${me}: unknown option '$1' (see --help)" >&2; exit 2 ;;

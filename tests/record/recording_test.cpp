@@ -1,52 +1,13 @@
 // Recordings (issue 8): a run's recording decodes to exactly the frames the world produced, its
 // last frame agrees with the run's metrics, and damaged files are refused with a clear error.
-#include "swarmsweep/config/scenario.hpp"
-#include "swarmsweep/record/world_frames.hpp"
-#include "swarmsweep/world/coverage_run.hpp"
+#include "support/short_recording.hpp"
 
 #include <gtest/gtest.h>
 
 namespace swarmsweep::record {
 namespace {
 
-// A short run on the default arena, with constant commands that make the UAVs fly, broadcast and sample.
-struct RecordedRun {
-  Recording expected;
-  std::vector<std::uint8_t> bytes;
-  double covered_fraction = 0;
-};
-
-RecordedRun short_run(int steps) {
-  config::Scenario s;
-  s.approach = "rb";
-  s.agents = 4;
-  world::CoverageRun run(s);
-  Recorder recorder(run.world(), s.approach, s.seed);
-  RecordedRun out;
-  out.expected.header = header_of(run.world(), s.approach, s.seed);
-  out.expected.frames.push_back(frame_of(run.world()));
-  recorder.add(run.world());
-  run.on_step = [&](const world::World& w) {
-    recorder.add(w);
-    out.expected.frames.push_back(frame_of(w));
-  };
-  std::vector<protocol::Command> commands(4);
-  std::vector<const protocol::Command*> pointers;
-  for (int i = 0; i < 4; ++i) {
-    commands[i].agent_id = i;
-    commands[i].body_vx = 0.3 + 0.2 * i;
-    commands[i].yaw_rate = 0.2 * (i - 1.5);
-    commands[i].altitude = 1.5;
-    commands[i].sampling = true;
-    commands[i].parent = i - 1;
-    if (i % 2) commands[i].outbox.push_back({10.0, {1, 2, 3}});
-    pointers.push_back(&commands[i]);
-  }
-  for (int k = 0; k < steps && !run.finished(); ++k) run.advance(pointers);
-  out.bytes = recorder.finish();
-  out.covered_fraction = run.world().coverage().covered_fraction();
-  return out;
-}
+using testing_support::short_run;
 
 TEST(Recording, DecodesToTheFramesTheWorldProduced) {
   const auto run = short_run(300);

@@ -1,0 +1,172 @@
+// The web view's server side (issue 8): the page and its assets are served; the event stream
+// delivers the newest state of each kind, never a backlog, and ends when the run ends; a replay
+// shows the recorded states and ends on the recorded coverage; bad controls are refused.
+#include "event_hub.hpp"
+#include "replay.hpp"
+#include "support/short_recording.hpp"
+#include "web_server.hpp"
+
+#include <gtest/gtest.h>
+#include <httplib.h>
+#include <spdlog/sinks/null_sink.h>
+
+#include <thread>
+
+namespace swarmsweep::monitor {
+namespace {
+
+using nlohmann::json;
+
+std::shared_ptr<spdlog::logger> quiet() {
+  return std::make_shared<spdlog::logger>("test", std::make_shared<spdlog::sinks::null_sink_mt>());
+}
+
+TEST(EventHub, AClientThatFallsBehindGetsOnlyTheNewestOfEachKind) {
+  EventHub hub;
+  std::uint64_t seen = 0;
+  hub.publish("setup", "{}");
+  for (int k = 0; k < 1000; ++k) hub.publish("state", "{\"step\":" + std::to_string(k) + "}");
+  const auto events = hub.wait_newer(seen, std::chrono::milliseconds(0));
+  ASSERT_EQ(events.size(), 2u);
+  EXPECT_EQ(events[0].kind, "setup");
+  EXPECT_EQ(events[1].data, "{\"step\":999}");
+  EXPECT_TRUE(hub.wait_newer(seen, std::chrono::milliseconds(10)).empty());
+  hub.publish("state", "{\"step\":1000}");
+  EXPECT_EQ(hub.wait_newer(seen, std::chrono::milliseconds(0)).size(), 1u);
+}
+
+class Served : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server = std::make_unique<WebServer>(hub, default_web_dir(), quiet());
+    port = server->start("127.0.0.1", 0);
+  }
+  httplib::Client client() {
+    httplib::Client c("127.0.0.1", port);
+    c.set_read_timeout(10, 0);
+    return c;
+  }
+  EventHub hub;
+  std::unique_ptr<WebServer> server;
+  int port = 0;
+};
+
+TEST_F(Served, ThePageAndItsAssetsAreServed) {
+  auto c = client();
+  for (const auto& [path, type, needle] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"/", "text/html", "<svg id=\"arena\""}, {"/app.js", "text/javascript", "EventSource"},
+           {"/style.css", "text/css", "#arena"}}) {
+    auto res = c.Get(path);
+    ASSERT_TRUE(res) << path;
+    EXPECT_EQ(res->status, 200) << path;
+    EXPECT_NE(res->get_header_value("Content-Type").find(type), std::string::npos) << path;
+    EXPECT_NE(res->body.find(needle), std::string::npos) << path;
+  }
+  auto missing = c.Get("/nothing-here");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+}
+
+TEST_F(Served, TheEventStreamDeliversStatesAndEndsWithTheRun) {
+  hub.publish("setup", "{\"mode\":\"live\"}");
+  std::thread run([&] {
+    for (int k = 1; k <= 20; ++k) {
+      hub.publish("state", "{\"step\":" + std::to_string(k) + "}");
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    hub.publish("end", "{\"completed\":true}");
+    hub.close();
+  });
+  std::string stream;
+  auto c = client();
+  auto res = c.Get("/events", [&](const char* data, std::size_t n) {
+    stream.append(data, n);
+    return true;
+  });
+  run.join();
+  ASSERT_TRUE(res) << "the stream did not end cleanly";
+  EXPECT_EQ(res->status, 200);
+  EXPECT_NE(stream.find("event: setup\ndata: {\"mode\":\"live\"}\n\n"), std::string::npos);
+  EXPECT_NE(stream.find("event: state\n"), std::string::npos);
+  EXPECT_NE(stream.find("event: end\ndata: {\"completed\":true}"), std::string::npos);
+  EXPECT_NE(stream.find("\"step\":20"), std::string::npos) << "the last state before the end was not delivered";
+}
+
+TEST_F(Served, AClientJoiningAfterTheEndGetsTheFinalStateThenTheStreamEnds) {
+  hub.publish("state", "{\"step\":7}");
+  hub.publish("end", "{}");
+  hub.close();
+  auto c = client();
+  auto res = c.Get("/events");
+  ASSERT_TRUE(res);
+  EXPECT_NE(res->body.find("{\"step\":7}"), std::string::npos);
+  EXPECT_NE(res->body.find("event: end"), std::string::npos);
+}
+
+TEST_F(Served, ALiveRunHasNoReplayControls) {
+  auto res = client().Post("/api/control", "{\"play\":false}", "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 404);
+}
+
+// Replay: the states shown are the recorded ones, seeking works both ways, the end shows the
+// recorded coverage, and a bad control is a 400 with a reason.
+TEST_F(Served, AReplayShowsTheRecordedStatesAndEndsOnTheRecordedCoverage) {
+  const auto recorded = testing_support::short_run(300);
+  Replay replay(record::decode(recorded.bytes), json{{"covered_fraction", recorded.covered_fraction}}, hub, 10);
+  server->on_control([&](const std::string& body) { return replay.control(body); });
+  auto c = client();
+  auto state_at = [&](std::int64_t step) {
+    auto res = c.Post("/api/control", json{{"play", false}, {"seek", step}}.dump(), "application/json");
+    EXPECT_TRUE(res && res->status == 200);
+    return json::parse(hub.snapshot().at("state"));
+  };
+  for (std::int64_t step : {300, 0, 150, 42, 299}) {
+    const auto s = state_at(step);
+    const auto& frame = recorded.expected.frames[static_cast<std::size_t>(step)];
+    ASSERT_EQ(s["step"], frame.step);
+    for (std::size_t i = 0; i < frame.uavs.size(); ++i) {
+      const auto& u = frame.uavs[i];
+      EXPECT_DOUBLE_EQ(s["uavs"][i][0].get<double>(), std::round(u.x * record::kMetresPerUnit * 1000) / 1000);
+      EXPECT_DOUBLE_EQ(s["uavs"][i][1].get<double>(), std::round(u.y * record::kMetresPerUnit * 1000) / 1000);
+      EXPECT_EQ(s["uavs"][i][4].get<int>() & ~record::kBroadcast, u.flags & ~record::kBroadcast);
+      EXPECT_EQ(s["uavs"][i][6], u.parent);
+    }
+  }
+  const auto end = state_at(1 << 30);
+  EXPECT_DOUBLE_EQ(end["covered"].get<double>(), recorded.covered_fraction);
+  // The heatmap at the end holds every counted visit.
+  const auto heat = json::parse(hub.snapshot().at("heatmap"));
+  int visits = 0;
+  for (int v : heat["visits"]) visits += std::max(v, 0);
+  std::size_t counted = 0;
+  for (const auto& f : recorded.expected.frames) counted += f.counted_cells.size();
+  EXPECT_EQ(static_cast<std::size_t>(visits), counted);
+
+  for (const auto* bad : {"not json", "[1]", "{\"speed\":0}", "{\"play\":3}", "{\"seek\":\"x\"}"}) {
+    auto res = c.Post("/api/control", bad, "application/json");
+    ASSERT_TRUE(res);
+    EXPECT_EQ(res->status, 400) << bad;
+    EXPECT_NE(res->body.find("error"), std::string::npos);
+  }
+}
+
+TEST(Replay, PlaysForwardAndStopsAtTheEnd) {
+  const auto recorded = testing_support::short_run(100);
+  EventHub hub;
+  Replay replay(record::decode(recorded.bytes), json::object(), hub, 200);  // 100 frames in 0.05 s
+  std::atomic<bool> stop{false};
+  std::thread player([&] { replay.run(stop, 50); });
+  for (int i = 0; i < 100 && json::parse(hub.snapshot().at("replay"))["playing"]; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  stop = true;
+  player.join();
+  const auto status = json::parse(hub.snapshot().at("replay"));
+  EXPECT_FALSE(status["playing"]);
+  EXPECT_EQ(status["step"], 100);
+  EXPECT_EQ(json::parse(hub.snapshot().at("state"))["step"], 100);
+}
+
+}  // namespace
+}  // namespace swarmsweep::monitor
