@@ -53,7 +53,7 @@ target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_
 # The agent process: one UAV, one controller, one backend chosen at run time.
 # The real vehicle: the autopilot session plus perception and radio over DDS, free-running.
 add_library(swarmsweep_vehicle STATIC backends/vehicle/perception_link.cpp backends/vehicle/step_log.cpp
-  backends/vehicle/vehicle_run.cpp)
+  backends/vehicle/vehicle_run.cpp backends/vehicle/vehicle_status.cpp)
 target_include_directories(swarmsweep_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/vehicle)
 target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_sim_backend swarmsweep_config
   swarmsweep_idl nlohmann_json::nlohmann_json)

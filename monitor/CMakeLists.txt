@@ -10,5 +10,5 @@ target_link_libraries(swarmsweep_web PUBLIC swarmsweep_record nlohmann_json::nlo
                       PRIVATE PkgConfig::HTTPLIB)
 target_compile_definitions(swarmsweep_web PRIVATE SWARMSWEEP_WEB_DIR="${CMAKE_CURRENT_SOURCE_DIR}/web")
 
-add_executable(monitor monitor_main.cpp run_monitor.cpp live_view.cpp)
+add_executable(monitor monitor_main.cpp run_monitor.cpp live_view.cpp vehicle_view.cpp)
 target_link_libraries(monitor PRIVATE swarmsweep_web swarmsweep_result_wire swarmsweep_config CLI11::CLI11)

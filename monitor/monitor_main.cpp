@@ -3,6 +3,7 @@
 #include "live_view.hpp"
 #include "replay.hpp"
 #include "run_monitor.hpp"
+#include "vehicle_view.hpp"
 #include "web_server.hpp"
 
 #include "swarmsweep/config/app.hpp"
@@ -72,6 +73,9 @@ int main(int argc, char** argv) {
     std::string replay_dir;
     app.add_option("--replay", replay_dir, "serve this run folder's recording instead of watching DDS (needs --http)")
         ->check(CLI::ExistingDirectory);
+    int vehicles = 0;
+    app.add_option("--vehicles", vehicles, "watch N real vehicles (agent --backend mavlink) instead of a run (needs --http)")
+        ->check(CLI::Range(1, 999));
     double replay_speed = 10;
     app.add_option("--replay-speed", replay_speed, "replay speed, times real time")->check(CLI::Range(0.01, 10000.0));
     bool no_plots = false;
@@ -91,6 +95,16 @@ int main(int argc, char** argv) {
     swarmsweep::dds::load_profiles(process.dds_profile);
     const auto& g_stop = config::install_stop_handler();
 
+    if (vehicles > 0) {
+      if (!http_port) throw config::ConfigError("--vehicles needs --http PORT");
+      monitor::RunMonitor mon(domain, log);
+      monitor::EventHub hub;
+      monitor::VehicleView view(mon.participant(), hub, vehicles);
+      auto server = serve(hub, http_host, *http_port, log);
+      log->info("watching {} vehicles on domain {} (Ctrl-C to stop)", vehicles, domain);
+      view.run(g_stop);
+      return 0;
+    }
     monitor::RunMonitor mon(domain, log);
     monitor::EventHub hub;
     std::unique_ptr<monitor::LiveView> live;

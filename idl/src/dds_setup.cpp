@@ -17,6 +17,7 @@ std::string topics::sensors(int agent_id) { return "swarmsweep/sensors/" + std::
 std::string topics::commands(int agent_id) { return "swarmsweep/commands/" + std::to_string(agent_id); }
 std::string topics::agent_status(int agent_id) { return "swarmsweep/agent_status/" + std::to_string(agent_id); }
 std::string topics::radio(int agent_id) { return "swarmsweep/radio/" + std::to_string(agent_id); }
+std::string topics::vehicle_state(int agent_id) { return "swarmsweep/vehicle_state/" + std::to_string(agent_id); }
 
 namespace {
 // Data sharing goes through /dev/shm, which network namespaces on one host share: set

@@ -32,7 +32,63 @@ function heatColour(visits, max) {
   return `rgb(${r},${g},${b})`;
 }
 
+function setupVehicles(msg) {
+  page.mode = "vehicles";
+  $("mode").textContent = "vehicles";
+  $("mode").className = "badge live";
+  $("run").textContent = `${msg.agents} real vehicles`;
+  $("arena").style.display = "none";
+  $("vehicles-view").hidden = false;
+}
+
+// The table of real vehicles and their hierarchy (a vehicle silent for 3 s is shown as such).
+function vehicles(msg) {
+  const body = $("vehicles").tBodies[0];
+  body.replaceChildren();
+  let live = 0;
+  for (const v of msg.vehicles) {
+    const tr = document.createElement("tr");
+    const silent = !v.heard || v.silent_s > 3;
+    if (!silent) live++;
+    tr.className = silent ? "silent" : "";
+    tr.dataset.id = v.id;
+    const link = !v.heard ? "never heard" : v.silent_s > 3 ? `silent ${v.silent_s.toFixed(0)} s`
+      : v.heartbeat_age_s < 0 ? "no heartbeat" : v.heartbeat_age_s > 1.5 ? `heartbeat ${v.heartbeat_age_s.toFixed(1)} s ago` : "ok";
+    const cells = v.heard ? [v.id, v.phase, `${v.autopilot} ${v.in_control_mode ? "(in control)" : `mode ${v.custom_mode}`}`,
+      v.armed ? "yes" : "no", v.altitude == null ? "–" : `${v.altitude.toFixed(2)} m`, link, v.sampling ? "on" : "off",
+      v.step, v.parent >= 0 ? v.parent : "–"] : [v.id, "–", "–", "–", "–", link, "–", "–", "–"];
+    for (const c of cells) {
+      const td = document.createElement("td");
+      td.textContent = c;
+      tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
+  $("live").textContent = `${live} / ${msg.vehicles.length}`;
+  $("uavs").dataset.live = live;
+  // Hierarchy: roots are vehicles without a heard parent.
+  const heard = msg.vehicles.filter((v) => v.heard);
+  const children = new Map();
+  for (const v of heard) {
+    const p = heard.some((w) => w.id === v.parent) ? v.parent : -1;
+    if (!children.has(p)) children.set(p, []);
+    children.get(p).push(v.id);
+  }
+  const tree = (parent, depth) => {
+    const ul = document.createElement("ul");
+    for (const id of children.get(parent) || []) {
+      const li = document.createElement("li");
+      li.textContent = `UAV ${id}`;
+      if (depth < 64) li.appendChild(tree(id, depth + 1));
+      ul.appendChild(li);
+    }
+    return ul;
+  };
+  $("hierarchy").replaceChildren(...tree(-1, 0).children);
+}
+
 function setup(msg) {
+  if (msg.mode === "vehicles") return setupVehicles(msg);
   page.mode = msg.mode;
   page.header = msg.header;
   const h = msg.header, g = h.grid;
@@ -189,6 +245,7 @@ function connect() {
   on("state", (s) => page.header && state(s));
   on("heatmap", (h) => page.header && heatmap(h));
   on("replay", replayStatus);
+  on("vehicles", vehicles);
   on("end", (m) => {
     page.finished = true;
     showMetrics(m);

@@ -3,7 +3,8 @@
 # An agent running RB on the MAVLink backend against the node-mavlink fake autopilot (PROFILE px4
 # or ardupilot), with scripted perception over DDS: it takes control (mode, arming), takes off to
 # 1.5 m, flies its setpoints, turns at a scripted boundary detection, and when the autopilot goes
-# silent it stops the controller and hovers.
+# silent it stops the controller and hovers. The web view of real vehicles (monitor --vehicles)
+# shows it flying, armed, in the control mode at 1.5 m with a healthy link, then the lost link.
 TEST_NAME="mavlink_backend.$2"
 source "$(dirname "$0")/common.sh"
 profile="$2"
@@ -26,12 +27,29 @@ fake_pid=$!
 agent_pid=$!
 AGENT_PIDS=("${agent_pid}" "${fake_pid}")
 
+"$(bin_of monitor)" --vehicles 1 --domain "${DOMAIN}" --http 0 --http-host 127.0.0.1 --log-file "${OUT}/monitor.log" \
+  > "${OUT}/monitor.out" 2>&1 &
+AGENT_PIDS+=($!)
 wait_for_log "${OUT}/agent.log" "the controller is in command" 40 || fail "the agent never took control"
+wait_for_log "${OUT}/monitor.out" "web view: " 10 || fail "the vehicle monitor gave no URL"
+url="$(sed -n 's/^web view: //p' "${OUT}/monitor.out")"
+# vehicle_field EXPR: evaluates EXPR over the web view's row for vehicle 0 (`v`).
+vehicle_field() {
+  curl -sf "${url}api/state" | "${PYTHON}" -c "import json,sys; v=json.load(sys.stdin)['vehicles']['vehicles'][0]; print($1)"
+}
+sleep 1.5
+[ "$(vehicle_field 'v["phase"], v["armed"], v["in_control_mode"]')" = "flying True True" ] \
+  || fail "the web view does not show the vehicle flying: $(vehicle_field 'v')"
+vehicle_field 'abs(v["altitude"] - 1.5) < 0.15 and 0 <= v["heartbeat_age_s"] < 1.5 and v["silent_s"] < 1' | grep -q True \
+  || fail "the web view shows a wrong altitude or link: $(vehicle_field 'v')"
+echo "ok   the web view shows vehicle 0 flying, armed, in control at $(vehicle_field 'round(v["altitude"], 2)') m, link ok"
 "$(bin_of perception_publish)" --domain "${DOMAIN}" --agent 0 --script "${OUT}/script.yaml" \
   --log-file "${OUT}/perception.log" > "${OUT}/perception.out" 2>&1 &
 AGENT_PIDS+=($!)
 wait_for_log "${OUT}/agent.log" "heartbeat lost" 40 || fail "the agent did not notice the silent autopilot"
 sleep 2
+[ "$(vehicle_field 'v["phase"]')" = "link lost" ] || fail "the web view does not show the lost link: $(vehicle_field 'v')"
+echo "ok   the web view shows the lost link"
 kill -INT "${agent_pid}"
 status=0
 wait "${agent_pid}" || status=$?

@@ -1,6 +1,7 @@
 #include "vehicle_run.hpp"
 
 #include "perception_link.hpp"
+#include "vehicle_status.hpp"
 #include "step_log.hpp"
 #include "swarmsweep/autopilot/session.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
@@ -55,10 +56,12 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
     signer.emplace(*key, 0);
     verifier.emplace(*key, v.accept_unsigned);
   }
-  autopilot::Session session(mavlink::open_link(mavlink::parse_link_url(v.mavlink)), session_options(v), log,
+  const auto options_of_session = session_options(v);
+  autopilot::Session session(mavlink::open_link(mavlink::parse_link_url(v.mavlink)), options_of_session, log,
                              std::move(signer), std::move(verifier));
   dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id));
   PerceptionLink perception(participant, options.agent_id, s.agents, v.devices, v.perception_max_age_s);
+  VehicleStatusPublisher status(participant, options.agent_id, options_of_session);
   sim::SimAgent agent(options.agent_id, s.approach, s.controllers, s.seed, log, offered_devices(v.devices), "mavlink");
   std::optional<StepLog> step_log;
   if (!options.step_log.empty()) step_log.emplace(options.step_log, options.agent_id, s.approach, s.seed);
@@ -106,6 +109,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       }
     }
     const auto phase = session.tick(command ? &*command : nullptr, now);
+    status.update(session, command ? &*command : nullptr, step, now);
     if (phase == autopilot::Phase::Failed) {
       log->error("autopilot session failed: the agent stops");
       return 1;

@@ -24,6 +24,7 @@ std::string sensors(int agent_id);       // world -> agent
 std::string commands(int agent_id);      // agent -> world
 std::string agent_status(int agent_id);  // agent -> world
 std::string radio(int agent_id);         // agent -> every agent (real backend)
+std::string vehicle_state(int agent_id); // agent -> monitors (real backend)
 inline constexpr const char* kProgress = "swarmsweep/progress";
 inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
