@@ -5,9 +5,7 @@
 const SVG = "http://www.w3.org/2000/svg";
 const $ = (id) => document.getElementById(id);
 const ALIVE = 1, SAMPLING = 2, BROADCAST = 4;
-const MAX_ALTITUDE_M = 2.0;
-
-const page = { header: null, mode: null, cells: [], series: [], replay: null, dragging: false, finished: false };
+const page = { maxAltitude: 2.0, header: null, mode: null, cells: [], series: [], replay: null, dragging: false, finished: false };
 
 function el(tag, attrs, parent) {
   const e = document.createElementNS(SVG, tag);
@@ -95,7 +93,6 @@ function setup(msg) {
   $("mode").textContent = msg.mode;
   $("mode").className = "badge " + msg.mode;
   $("run").textContent = `${h.approach}, seed ${h.seed}, ${h.agents} UAVs`;
-  $("alt-scale").textContent = `0–${MAX_ALTITUDE_M} m`;
   const xs = h.arena.map((v) => v[0]), ys = h.arena.map((v) => v[1]);
   const pad = 6;  // room for UAVs just outside the arena
   const minx = Math.min(...xs) - pad, maxx = Math.max(...xs) + pad, miny = Math.min(...ys) - pad, maxy = Math.max(...ys) + pad;
@@ -149,6 +146,10 @@ function drawUavs(uavs) {
   links.replaceChildren();
   failed.replaceChildren();
   let live = 0;
+  // The altitude scale grows to the highest UAV seen (SoNS flies its non-sampling nodes higher).
+  for (const u of uavs) if (u[4] & ALIVE) page.maxAltitude = Math.max(page.maxAltitude, u[2]);
+  $("alt-scale").textContent = `0–${page.maxAltitude.toFixed(1)} m`;
+  const top = page.maxAltitude;
   uavs.forEach((u, id) => {
     const [x, y, z, yaw, flags, range, parent] = u;
     if (!(flags & ALIVE)) {
@@ -167,8 +168,8 @@ function drawUavs(uavs) {
     }
     const g = el("g", { class: "uav" + (flags & SAMPLING ? " sampling" : ""), "data-id": id,
       transform: `translate(${x},${y}) rotate(${(yaw * 180) / Math.PI})` }, group);
-    const s = 0.35 + 0.25 * Math.min(1, z / MAX_ALTITUDE_M);
-    el("polygon", { points: `${1.6 * s},0 ${-s},${s} ${-0.5 * s},0 ${-s},${-s}`, fill: ramp(z / MAX_ALTITUDE_M) }, g);
+    const s = 0.35 + 0.25 * Math.min(1, z / top);
+    el("polygon", { points: `${1.6 * s},0 ${-s},${s} ${-0.5 * s},0 ${-s},${-s}`, fill: ramp(z / top) }, g);
   });
   group.dataset.live = live;
 }

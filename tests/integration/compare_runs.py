@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """compare_runs.py DIR_A DIR_B: exits 1 unless both run folders hold the same results
-(metrics.json without its wall-clock "timing", visits.csv and coverage.csv byte for byte)."""
+(metrics.json without its wall-clock "timing", visits.csv, coverage.csv and the recording's
+content byte for byte)."""
+import gzip
 import json
 import sys
 from pathlib import Path
@@ -16,6 +18,11 @@ if ma != mb:
 for name in ("visits.csv", "coverage.csv"):
     if (a / name).read_bytes() != (b / name).read_bytes():
         problems.append(f"{name} differs")
+ra, rb = (d / "recording.bin.gz" for d in (a, b))
+if not ra.exists() or not rb.exists():
+    problems.append("a recording.bin.gz is missing")
+elif gzip.decompress(ra.read_bytes()) != gzip.decompress(rb.read_bytes()):
+    problems.append("the recordings differ")
 if problems:
     print("\n".join(problems))
     sys.exit(1)
