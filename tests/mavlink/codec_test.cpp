@@ -273,6 +273,23 @@ TEST(Signing, RoundTripAndWrongKeyAndReplay) {
   EXPECT_EQ(fresh.stats().bad_signature, 1u);
 }
 
+// A replay dressed as a new stream (another link id) is refused when it is more than a minute
+// older than the newest accepted timestamp.
+TEST(Signing, ANewStreamMoreThanAMinuteOldIsRefused) {
+  const SecretKey key = key_from_text("swarmsweep test key");
+  const std::uint64_t minute = 60 * 100'000;
+  std::uint64_t now = 10 * minute;
+  Encoder current(1, 1, Signer(key, 1, [&] { return now; }));
+  Parser parser(Verifier(key, false));
+  ASSERT_EQ(parse(parser, current.encode(Heartbeat{})).size(), 1u);
+  std::uint64_t old = now - minute - 1;
+  Encoder stale(1, 1, Signer(key, 7, [&] { return old; }));
+  EXPECT_TRUE(parse(parser, stale.encode(Heartbeat{})).empty());
+  old = now - minute + 100;
+  Encoder recent(1, 1, Signer(key, 8, [&] { return old; }));
+  EXPECT_EQ(parse(parser, recent.encode(Heartbeat{})).size(), 1u);
+}
+
 TEST(Signing, KeysFromHexOrPassphrase) {
   const auto k = key_from_text(std::string(62, '0') + "ff");
   EXPECT_EQ(k[31], 0xFF);

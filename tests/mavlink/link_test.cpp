@@ -3,6 +3,11 @@
 #include "swarmsweep/mavlink/link.hpp"
 
 #include <gtest/gtest.h>
+#include <poll.h>
+#include <termios.h>
+
+#include <thread>
+#include <vector>
 
 #include <array>
 
@@ -47,15 +52,21 @@ TEST(LinkUrl, BadUrlsSayWhatIsWrong) {
   EXPECT_NE(message("14540").find("expected udp://"), std::string::npos);
 }
 
-TEST(UdpLink, ListenerAnswersTheLastSender) {
+TEST(UdpLink, ListenerAnswersTheConfirmedSenderOnly) {
   auto listener = open_link(parse_link_url("udp://127.0.0.1:14987"));
   auto sender = open_link(parse_link_url("udpout://127.0.0.1:14987"));
+  auto stranger = open_link(parse_link_url("udpout://127.0.0.1:14987"));
   Encoder encoder(1, 1);
   const auto hello = encoder.encode(Heartbeat{});
   sender->send(hello);
   std::array<std::uint8_t, 512> buffer{};
   const auto n = listener->receive(buffer, std::chrono::milliseconds(2000));
   ASSERT_EQ(n, hello.size());
+  listener->confirm_sender();  // the session found the autopilot's frame in it
+  // Any datagram, e.g. garbage from a stranger, does not take the link over.
+  const std::array<std::uint8_t, 3> junk{1, 2, 3};
+  stranger->send(junk);
+  ASSERT_EQ(listener->receive(buffer, std::chrono::milliseconds(2000)), junk.size());
   const auto reply = encoder.encode(Attitude{});
   listener->send(reply);
   const auto m = sender->receive(buffer, std::chrono::milliseconds(2000));
@@ -64,7 +75,19 @@ TEST(UdpLink, ListenerAnswersTheLastSender) {
   int attitudes = 0;
   parser.feed({buffer.data(), m}, [&](const Frame& f) { attitudes += as<Attitude>(f).has_value(); });
   EXPECT_EQ(attitudes, 1);
+  EXPECT_EQ(stranger->receive(buffer, std::chrono::milliseconds(100)), 0u) << "the stranger got the reply";
   EXPECT_EQ(listener->receive(buffer, std::chrono::milliseconds(10)), 0u);
+}
+
+TEST(UdpLink, ListenerSendsNothingBeforeAConfirmedSender) {
+  auto listener = open_link(parse_link_url("udp://127.0.0.1:14989"));
+  auto stranger = open_link(parse_link_url("udpout://127.0.0.1:14989"));
+  std::array<std::uint8_t, 512> buffer{};
+  const std::array<std::uint8_t, 3> junk{1, 2, 3};
+  stranger->send(junk);
+  ASSERT_EQ(listener->receive(buffer, std::chrono::milliseconds(2000)), junk.size());
+  listener->send(junk);
+  EXPECT_EQ(stranger->receive(buffer, std::chrono::milliseconds(100)), 0u);
 }
 
 TEST(UdpLink, APortInUseIsAClearError) {
@@ -82,6 +105,56 @@ TEST(UdpLink, APortInUseIsAClearError) {
 
 namespace swarmsweep::mavlink {
 namespace {
+
+// More than the terminal's buffer holds, read slowly on the other side: nothing is dropped.
+TEST(SerialLink, AFullDeviceBufferDelaysWritesWithoutDroppingBytes) {
+  int master = -1, slave = -1;
+  char name[256] = {};
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  termios raw{};
+  ::tcgetattr(master, &raw);
+  ::cfmakeraw(&raw);
+  ::tcsetattr(master, TCSANOW, &raw);
+  auto link = open_link(parse_link_url(std::string("serial://") + name + ":115200"));
+  std::vector<std::uint8_t> sent(64 * 1024);
+  for (std::size_t i = 0; i < sent.size(); ++i) sent[i] = static_cast<std::uint8_t>(i * 7 + i / 251);
+  std::vector<std::uint8_t> got;
+  std::thread reader([&] {
+    std::array<std::uint8_t, 512> chunk{};
+    while (got.size() < sent.size()) {
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 2000) <= 0) break;
+      const ssize_t n = ::read(master, chunk.data(), chunk.size());
+      if (n <= 0) break;
+      got.insert(got.end(), chunk.begin(), chunk.begin() + n);
+    }
+  });
+  for (std::size_t k = 0; k < sent.size(); k += 256) link->send({sent.data() + k, 256});
+  reader.join();
+  EXPECT_EQ(got.size(), sent.size());
+  EXPECT_TRUE(got == sent) << "bytes were lost or reordered";
+  ::close(master);
+  ::close(slave);
+}
+
+// The other end hangs up: receive waits out its timeout instead of returning at once, so the
+// agent's loop does not spin.
+TEST(SerialLink, AHungUpDeviceDoesNotMakeReceiveSpin) {
+  int master = -1, slave = -1;
+  char name[256] = {};
+  ASSERT_EQ(::openpty(&master, &slave, name, nullptr, nullptr), 0);
+  auto link = open_link(parse_link_url(std::string("serial://") + name + ":115200"));
+  ::close(slave);
+  ::close(master);
+  std::array<std::uint8_t, 64> buffer{};
+  const auto start = std::chrono::steady_clock::now();
+  int calls = 0;
+  while (std::chrono::steady_clock::now() - start < std::chrono::milliseconds(300)) {
+    EXPECT_EQ(link->receive(buffer, std::chrono::milliseconds(50)), 0u);
+    ++calls;
+  }
+  EXPECT_LE(calls, 8) << "receive returned at once " << calls << " times in 300 ms";
+}
 
 TEST(SerialLink, ReadsAndWritesAPseudoTerminal) {
   int master = -1, slave = -1;

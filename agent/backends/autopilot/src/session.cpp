@@ -63,11 +63,14 @@ void Session::receive(std::chrono::milliseconds wait) {
     const std::size_t n = link_->receive(buffer, timeout);
     if (n == 0) return;
     const auto now = SteadyClock::now();
+    bool from_autopilot = false;
     parser_.feed({buffer.data(), n}, [&](const mavlink::Frame& f) {
       telemetry_.take(f, now);
-      if (f.sysid != telemetry_.sysid || !telemetry_.heartbeat.at) return;
+      if (f.sysid != telemetry_.sysid || f.compid != telemetry_.compid || !telemetry_.heartbeat.at) return;
+      from_autopilot = true;
       if (const auto ack = mavlink::as<mavlink::CommandAck>(f)) take_ack(*ack);
     });
+    if (from_autopilot) link_->confirm_sender();
     timeout = std::chrono::milliseconds(0);  // then take whatever else is already there
   }
 }

@@ -14,6 +14,7 @@
 #include <cstring>
 #include <map>
 #include <optional>
+#include <thread>
 
 namespace swarmsweep::mavlink {
 
@@ -59,7 +60,10 @@ std::size_t wait_and_read(int fd, std::span<std::uint8_t> buffer, std::chrono::m
   } else {
     n = ::read(fd, buffer.data(), buffer.size());
   }
-  return n > 0 ? static_cast<std::size_t>(n) : 0;
+  if (n > 0) return static_cast<std::size_t>(n);
+  // A hung-up or failed device polls ready for ever: wait the timeout out instead of spinning.
+  if (n == 0 || (errno != EAGAIN && errno != EINTR)) std::this_thread::sleep_for(timeout);
+  return 0;
 }
 
 class UdpLink final : public Link {
@@ -90,8 +94,11 @@ class UdpLink final : public Link {
   std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
     sockaddr_in from{};
     const std::size_t n = wait_and_read(fd_, buffer, timeout, &from);
-    if (n > 0 && url_.kind == LinkUrl::Kind::UdpListen) peer_ = from;  // answer the last sender
+    if (n > 0) last_sender_ = from;
     return n;
+  }
+  void confirm_sender() override {
+    if (url_.kind == LinkUrl::Kind::UdpListen && last_sender_) peer_ = last_sender_;
   }
   std::string describe() const override {
     return (url_.kind == LinkUrl::Kind::UdpListen ? "udp://" : "udpout://") + url_.host + ":" + std::to_string(url_.port);
@@ -101,6 +108,7 @@ class UdpLink final : public Link {
   LinkUrl url_;
   int fd_ = -1;
   std::optional<sockaddr_in> peer_;
+  std::optional<sockaddr_in> last_sender_;
 };
 
 speed_t baud_constant(int baud) {
@@ -128,12 +136,22 @@ class SerialLink final : public Link {
     }  // not a terminal (a pipe or a pty in tests): use it as it is
   }
   ~SerialLink() override { ::close(fd_); }
+  // The device is non-blocking: when its buffer is full, wait for room (up to 100 ms per frame)
+  // rather than drop the rest of a frame.
   void send(std::span<const std::uint8_t> bytes) override {
     std::size_t done = 0;
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
     while (done < bytes.size()) {
       const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-      if (n <= 0) break;
-      done += static_cast<std::size_t>(n);
+      if (n > 0) {
+        done += static_cast<std::size_t>(n);
+        continue;
+      }
+      if (n < 0 && errno != EAGAIN && errno != EINTR) break;
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      pollfd p{fd_, POLLOUT, 0};
+      ::poll(&p, 1, static_cast<int>(left.count()));
     }
   }
   std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {

@@ -88,7 +88,10 @@ bool Verifier::verify(std::span<const std::uint8_t> frame, const SignatureBytes&
   const std::uint64_t ts = timestamp_of(t);
   const auto it = last_.find(stream);
   if (it != last_.end() && ts <= it->second) return false;  // a replay, or out of order
+  constexpr std::uint64_t kMinute = 60 * 100'000;        // timestamps count 10 us
+  if (it == last_.end() && ts + kMinute < newest_) return false;  // an old recording on a "new" link
   last_[stream] = ts;
+  newest_ = std::max(newest_, ts);
   return true;
 }
 

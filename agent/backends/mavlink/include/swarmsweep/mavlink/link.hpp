@@ -1,5 +1,6 @@
 // The byte link to an autopilot, named by a URL as MAVSDK users write it:
-//   udp://[HOST]:PORT      listen on PORT (HOST default: all interfaces); answer the last sender
+//   udp://[HOST]:PORT      listen on PORT (HOST default: all interfaces); answer the autopilot,
+//                          i.e. the sender of the last datagram that held one of its frames
 //   udpout://HOST:PORT     send to HOST:PORT, from an ephemeral port; receive the replies
 //   serial:///dev/ttyX[:BAUD]  a serial device, raw, 8N1 (BAUD default 57600)
 #pragma once
@@ -34,6 +35,9 @@ class Link {
   virtual void send(std::span<const std::uint8_t> bytes) = 0;
   // Reads what has arrived, waiting up to `timeout`; 0 bytes when nothing came.
   virtual std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) = 0;
+  // The bytes of the last receive() held a valid frame of the autopilot's: answer their sender.
+  // (Only udp:// has a choice; any datagram may come from anyone, so it waits for this.)
+  virtual void confirm_sender() {}
   virtual std::string describe() const = 0;
 };
 

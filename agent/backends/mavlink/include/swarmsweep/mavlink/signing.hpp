@@ -43,7 +43,9 @@ class Verifier {
   Verifier(const SecretKey& key, bool accept_unsigned);
   bool accept_unsigned() const { return accept_unsigned_; }
   // True if the signature matches and its timestamp is newer than the last accepted one of the
-  // same (sysid, compid, link id) stream; the frame is header..CRC, the trailer its 13 bytes.
+  // same (sysid, compid, link id) stream; a stream not seen before must be at most a minute older
+  // than the newest timestamp accepted (the signing spec). The frame is header..CRC, the trailer
+  // its 13 bytes.
   bool verify(std::span<const std::uint8_t> frame_without_signature, const SignatureBytes& trailer, std::uint8_t sysid,
               std::uint8_t compid);
 
@@ -51,6 +53,7 @@ class Verifier {
   SecretKey key_;
   bool accept_unsigned_;
   std::map<std::tuple<std::uint8_t, std::uint8_t, std::uint8_t>, std::uint64_t> last_;
+  std::uint64_t newest_ = 0;
 };
 
 }  // namespace swarmsweep::mavlink
