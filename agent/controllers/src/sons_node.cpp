@@ -164,6 +164,7 @@ void SonsNode::join_or_hand_over() {
       parent_heard_ = parent_seen_ = joined_ = now;
       sons_rank_ = h.sons_rank;
       brain_ = h.brain;
+      higher_seen_at_.reset();  // that SoNS is ours now: an orphan later must not fly back to it
     }
     return;
   }
