@@ -9,6 +9,7 @@ import json
 import os
 import shutil
 import signal
+import threading
 import subprocess
 import time
 from pathlib import Path
@@ -66,6 +67,7 @@ class Runner:
         self.timeout_s, self.revision = timeout_s, revision
         self.children = set()
         self.stopping = False
+        self.lock = threading.Lock()  # no run starts once stop() has begun
 
     def run(self, spec: RunSpec, domain: int) -> dict:
         final = spec.folder(self.results)
@@ -75,9 +77,12 @@ class Runner:
         env = dict(os.environ, BUILD_DIR=str(self.build))
         start = time.monotonic()
         with open(partial / "run.log", "w") as log:
-            child = subprocess.Popen(command(spec, self.config, self.backend, self.build, partial, domain),
-                                     stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
-            self.children.add(child)
+            with self.lock:
+                if self.stopping:
+                    raise RunFailed(f"{spec.approach} seed {spec.seed}: interrupted")
+                child = subprocess.Popen(command(spec, self.config, self.backend, self.build, partial, domain),
+                                         stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+                self.children.add(child)
             try:
                 code = child.wait(timeout=self.timeout_s)
             except subprocess.TimeoutExpired:
@@ -100,8 +105,10 @@ class Runner:
         return load_metrics(spec, self.results)
 
     def stop(self):
-        self.stopping = True
-        for child in list(self.children):
+        with self.lock:
+            self.stopping = True
+            children = list(self.children)
+        for child in children:
             self._kill(child)
 
     @staticmethod
