@@ -7,6 +7,8 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <mutex>
+
 namespace swarmsweep::monitor {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -14,6 +16,8 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 struct LiveView::Impl : fdds::DataReaderListener {
   EventHub& hub;
+  std::mutex mutex;  // held by a callback while it runs; the destructor takes it to wait one out
+  bool alive = true;
   fdds::DataReader* header = nullptr;
   fdds::DataReader* state = nullptr;
   fdds::DataReader* heatmap = nullptr;
@@ -26,7 +30,17 @@ struct LiveView::Impl : fdds::DataReaderListener {
     heatmap = p.reader(p.topic<msg::ViewHeatmapPubSubType>(dds::topics::kViewHeatmap), reliable, this);
   }
 
+  // Anything thrown here would end the process (Fast DDS's thread): a bad sample is dropped.
   void on_data_available(fdds::DataReader* reader) override {
+    std::lock_guard lock(mutex);
+    if (!alive) return;
+    try {
+      take(reader);
+    } catch (const std::exception&) {
+    }
+  }
+
+  void take(fdds::DataReader* reader) {
     fdds::SampleInfo info;
     if (reader == header) {
       msg::ViewHeader h;
@@ -58,6 +72,8 @@ LiveView::~LiveView() {
   impl_->header->set_listener(nullptr);
   impl_->state->set_listener(nullptr);
   impl_->heatmap->set_listener(nullptr);
+  std::lock_guard lock(impl_->mutex);
+  impl_->alive = false;
 }
 
 }  // namespace swarmsweep::monitor

@@ -31,6 +31,8 @@ struct VehicleView::Impl : fdds::DataReaderListener {
   std::vector<fdds::DataReader*> readers;
   std::mutex mutex;
   std::vector<std::optional<Seen>> seen;
+  std::mutex callback;  // held by a callback while it runs; the destructor takes it to wait one out
+  bool alive = true;
 
   Impl(dds::Participant& p, EventHub& h, int n) : hub(h), agents(n), seen(static_cast<std::size_t>(n)) {
     for (int id = 0; id < n; ++id) {
@@ -43,7 +45,11 @@ struct VehicleView::Impl : fdds::DataReaderListener {
   }
 
   void on_data_available(fdds::DataReader* reader) override {
-    const int id = id_of.at(reader);
+    std::lock_guard guard(callback);
+    if (!alive) return;
+    const auto it = id_of.find(reader);
+    if (it == id_of.end()) return;
+    const int id = it->second;
     msg::VehicleState s;
     fdds::SampleInfo info;
     bool fresh = false;
@@ -83,7 +89,8 @@ struct VehicleView::Impl : fdds::DataReaderListener {
                         {"parent", s.parent()}});
       }
     }
-    hub.publish("vehicles", nlohmann::json{{"vehicles", rows}}.dump());
+    // Strings came off the wire: invalid UTF-8 is replaced, not thrown on (in a DDS thread).
+    hub.publish("vehicles", nlohmann::json{{"vehicles", rows}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   }
 };
 
@@ -91,6 +98,8 @@ VehicleView::VehicleView(dds::Participant& p, EventHub& hub, int agents) : impl_
 
 VehicleView::~VehicleView() {
   for (auto* r : impl_->readers) r->set_listener(nullptr);
+  std::lock_guard guard(impl_->callback);
+  impl_->alive = false;
 }
 
 void VehicleView::run(const std::atomic<bool>& stop) {

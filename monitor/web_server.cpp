@@ -1,6 +1,7 @@
 #include "web_server.hpp"
 
 #include <httplib.h>
+#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <cstdlib>
@@ -31,6 +32,12 @@ Asset load_asset(const std::filesystem::path& file, const std::string& type) {
 }
 
 std::string sse(const Event& e) { return "event: " + e.kind + "\ndata: " + e.data + "\n\n"; }
+
+// Each event stream holds a pool thread while it is open; the rest stay for pages and controls.
+constexpr int kThreads = 32;
+constexpr int kMaxStreams = 24;
+
+std::string error_json(const std::string& what) { return nlohmann::json{{"error", what}}.dump(); }
 }  // namespace
 
 struct WebServer::Impl {
@@ -40,6 +47,7 @@ struct WebServer::Impl {
   httplib::Server server;
   std::thread thread;
   std::atomic<bool> stopping{false};
+  std::atomic<int> streams{0};
   std::function<std::string(const std::string&)> control;
 
   Impl(EventHub& h, std::shared_ptr<spdlog::logger> l) : hub(h), log(std::move(l)) {}
@@ -51,8 +59,7 @@ WebServer::WebServer(EventHub& hub, const std::filesystem::path& web_dir, std::s
   m.assets["/"] = load_asset(web_dir / "index.html", "text/html; charset=utf-8");
   m.assets["/app.js"] = load_asset(web_dir / "app.js", "text/javascript; charset=utf-8");
   m.assets["/style.css"] = load_asset(web_dir / "style.css", "text/css; charset=utf-8");
-  // Each event stream holds a thread while it is open: room for a lab's worth of browsers.
-  m.server.new_task_queue = [] { return new httplib::ThreadPool(32); };
+  m.server.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
   // A browser that stops reading is dropped after this long instead of holding its thread.
   m.server.set_write_timeout(2, 0);
   for (const auto& [path, asset] : m.assets) {
@@ -64,6 +71,13 @@ WebServer::WebServer(EventHub& hub, const std::filesystem::path& web_dir, std::s
   }
   m.server.Get("/favicon.ico", [](const httplib::Request&, httplib::Response& res) { res.status = 204; });
   m.server.Get("/events", [&m](const httplib::Request&, httplib::Response& res) {
+    if (m.streams.fetch_add(1) >= kMaxStreams) {
+      m.streams.fetch_sub(1);
+      res.status = 503;
+      res.set_content(error_json("too many viewers: at most " + std::to_string(kMaxStreams) + " event streams"),
+                      "application/json");
+      return;
+    }
     res.set_header("Cache-Control", "no-cache");
     res.set_header("X-Accel-Buffering", "no");
     res.set_chunked_content_provider("text/event-stream", [&m, seen = std::uint64_t{0}](std::size_t, httplib::DataSink& sink) mutable {
@@ -85,7 +99,7 @@ WebServer::WebServer(EventHub& hub, const std::filesystem::path& web_dir, std::s
         sink.done();
       }
       return true;
-    });
+    }, [&m](bool) { m.streams.fetch_sub(1); });
   });
   m.server.Get("/api/state", [&m](const httplib::Request&, httplib::Response& res) {
     std::string body = "{";
@@ -100,14 +114,20 @@ WebServer::WebServer(EventHub& hub, const std::filesystem::path& web_dir, std::s
   m.server.Post("/api/control", [&m](const httplib::Request& req, httplib::Response& res) {
     if (!m.control) {
       res.status = 404;
-      res.set_content("{\"error\":\"no controls: this is a live run\"}", "application/json");
+      res.set_content(error_json("no controls: this is a live run"), "application/json");
+      return;
+    }
+    // Only JSON: a cross-site form cannot send it without the browser asking this server first.
+    if (req.get_header_value("Content-Type").rfind("application/json", 0) != 0) {
+      res.status = 415;
+      res.set_content(error_json("controls are JSON (Content-Type: application/json)"), "application/json");
       return;
     }
     try {
       res.set_content(m.control(req.body), "application/json");
     } catch (const std::exception& e) {
       res.status = 400;
-      res.set_content(std::string("{\"error\":\"") + e.what() + "\"}", "application/json");
+      res.set_content(error_json(e.what()), "application/json");
     }
   });
 }
@@ -121,6 +141,15 @@ int WebServer::start(const std::string& host, int port) {
   const int bound = port == 0 ? m.server.bind_to_any_port(host) : (m.server.bind_to_port(host, port) ? port : -1);
   if (bound < 0) throw std::runtime_error("cannot serve http on " + host + ":" + std::to_string(port) + " (port in use?)");
   m.thread = std::thread([&m] { m.server.listen_after_bind(); });
+  // httplib's stop() does nothing until the server listens: wait for it, so that stop() always ends.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (!m.server.is_running()) {
+    if (std::chrono::steady_clock::now() > give_up) {
+      m.thread.detach();
+      throw std::runtime_error("the http server on " + host + ":" + std::to_string(bound) + " did not start");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   return bound;
 }
 

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
 # Makes everything DDS Security needs for one swarm (openssl from Debian):
-#   a CA; a key and certificate per participant (agent_0..agent_N-1, world, monitor);
+#   a CA; a key and certificate per participant (agent_0..agent_N-1, world, monitor, and
+#   perception_0..perception_N-1 for the real backend's perception processes);
 #   the governance document (authentication, access control and encryption on every topic);
 #   a permissions document per participant; all signed by the CA; and a Fast DDS profile per
 #   participant that turns the builtin plugins on (PKI-DH, Access-Permissions, AES-GCM-GMAC).
-# Usage: deploy/security/make_security.sh OUT_DIR --agents N [--domain-max 232] [--days 365]
+# Usage: deploy/security/make_security.sh OUT_DIR --agents N [--days 365]
 # Then run each process with --dds-profile OUT_DIR/profile_<participant>.xml (or
 # SWARMSWEEP_DDS_PROFILE). Keep OUT_DIR/ca.key off the vehicles.
 set -euo pipefail
@@ -35,7 +36,7 @@ ossl ecparam -name prime256v1 -genkey -noout -out ca.key
 ossl req -x509 -new -key ca.key -sha256 -days "${days}" -subj "/O=swarmsweep/CN=swarmsweep CA" -out ca.pem
 
 participants=(world monitor)
-for ((i = 0; i < agents; i++)); do participants+=("agent_${i}"); done
+for ((i = 0; i < agents; i++)); do participants+=("agent_${i}" "perception_${i}"); done
 
 now="$(date -u +%Y-%m-%dT%H:%M:%S)"
 until="$(date -u -d "+${days} days" +%Y-%m-%dT%H:%M:%S)"
@@ -56,6 +57,8 @@ topics() {  # topics PARTICIPANT publish|subscribe
     agent_*:subscribe)
       id="${p#agent_}"
       echo "swarmsweep/sensors/${id} swarmsweep/progress swarmsweep/radio/* swarmsweep/perception/${id}/*" ;;
+    perception_*:publish) echo "swarmsweep/perception/${p#perception_}/*" ;;
+    perception_*:subscribe) echo "swarmsweep/perception/${p#perception_}/*" ;;
   esac
 }
 topic_list() { local t; for t in $1; do printf '          <topic>%s</topic>\n' "${t}"; done; }

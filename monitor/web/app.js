@@ -131,6 +131,8 @@ function state(s) {
   if (page.mode === "live") {
     const last = page.series[page.series.length - 1];
     if (!last || s.t > last[0]) page.series.push([s.t, s.covered]);
+    // A long run: keep the chart at most 2000 points by halving its resolution.
+    if (page.series.length > 2000) page.series = page.series.filter((_, i) => i % 2 === 0 || i === page.series.length - 1);
   }
   drawUavs(s.uavs);
   drawChart(s.t);
@@ -162,7 +164,7 @@ function drawUavs(uavs) {
     if (parent >= 0 && parent < uavs.length && (uavs[parent][4] & ALIVE)) {
       el("line", { class: "link", x1: uavs[parent][0], y1: uavs[parent][1], x2: x, y2: y }, links);
     }
-    if (flags & BROADCAST && range > 0) {
+    if (flags & BROADCAST && range > 0 && rings.childElementCount < 200) {  // timers lag in hidden tabs
       const ring = el("circle", { class: "ring", cx: x, cy: y, r: range }, rings);
       setTimeout(() => ring.remove(), 500);
     }
@@ -222,7 +224,10 @@ function showMetrics(m) {
   t.replaceChildren();
   for (const [k, v] of rows) {
     const tr = document.createElement("tr");
-    tr.innerHTML = `<th>${k}</th><td>${v ?? "–"}</td>`;
+    const th = document.createElement("th"), td = document.createElement("td");
+    th.textContent = k;
+    td.textContent = v ?? "–";
+    tr.append(th, td);
     t.appendChild(tr);
   }
   if (m.covered_fraction != null) t.dataset.covered = m.covered_fraction;

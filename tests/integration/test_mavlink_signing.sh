@@ -2,7 +2,8 @@
 # test_mavlink_signing.sh BUILD_DIR
 # MAVLink 2 signing between the agent (our codec) and the fake autopilot (an independent signer
 # and verifier, itself checked against node-mavlink's): with the same key the agent takes control
-# and flies; with another key neither side accepts the other's frames.
+# and flies; with another key neither side accepts the other's frames, and neither answers a peer
+# it cannot verify (the agent dialling the listening fake, then the fake dialling the listening agent).
 source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
@@ -12,13 +13,20 @@ mkdir -p "${OUT}/logs"
 echo "swarmsweep signing test" > "${OUT}/right.key"
 echo "another key" > "${OUT}/wrong.key"
 
+# fly NAME KEY_FILE [dial]: the fake connects to the listening agent, or with `dial` the agent
+# sends to the listening fake.
 fly() {
   local name="$1" key_file="$2" port=$((14600 + (RANDOM % 400)))
+  local fake_link=(--connect "127.0.0.1:${port}") agent_url="udp://127.0.0.1:${port}"
+  if [ "${3:-}" = dial ]; then
+    fake_link=(--listen "${port}")
+    agent_url="udpout://127.0.0.1:${port}"
+  fi
   printf 'vehicle:\n  signing_key_file: %s\n' "${key_file}" > "${OUT}/${name}.yaml"
-  node "${fake_dir}/fake_autopilot.js" --profile px4 --connect "127.0.0.1:${port}" --signing-key "swarmsweep signing test" \
+  node "${fake_dir}/fake_autopilot.js" --profile px4 "${fake_link[@]}" --signing-key "swarmsweep signing test" \
     --log "${OUT}/logs/${name}.fake.log" > "${OUT}/${name}.fake.out" 2>&1 &
   AGENT_PIDS+=($!)
-  "$(bin_of agent)" --backend mavlink --config "${OUT}/${name}.yaml" --mavlink "udp://127.0.0.1:${port}" --approach rb \
+  "$(bin_of agent)" --backend mavlink --config "${OUT}/${name}.yaml" --mavlink "${agent_url}" --approach rb \
     --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
@@ -32,13 +40,20 @@ grep -q "bad signature 0" "${OUT}/logs/right.agent.log" || fail "the agent refus
 if grep -q '"bad_signature"' "${OUT}/logs/right.fake.log"; then fail "the fake refused some of the agent's signed frames"; fi
 echo "ok   the same key: signed both ways, the agent took control and flew"
 
-fly wrong "${OUT}/wrong.key"
+fly wrong "${OUT}/wrong.key" dial
 sleep 6
 grep -q "autopilot found" "${OUT}/logs/wrong.agent.log" && fail "with the wrong key the agent accepted the autopilot's frames"
 kill -INT "${agent_pid}"
 wait "${agent_pid}" || true
 grep -q '"bad_signature"' "${OUT}/logs/wrong.fake.log" || fail "the fake did not report the agent's badly signed frames"
-grep -Eq "bad signature [1-9]" "${OUT}/logs/wrong.agent.log" || fail "the agent did not count the autopilot's badly signed frames"
 if grep -q '"event":"armed"' "${OUT}/logs/wrong.fake.log"; then fail "a wrongly signed agent armed the vehicle"; fi
-echo "ok   another key: neither side accepts the other, nothing is armed"
+echo "ok   another key, the agent dialling: the fake refuses its frames (and, listening, answers no one), nothing is armed"
+
+fly silent "${OUT}/wrong.key"
+sleep 4
+kill -INT "${agent_pid}"
+wait "${agent_pid}" || true
+grep -Eq "bad signature [1-9]" "${OUT}/logs/silent.agent.log" || fail "the listening agent got no frames from the fake"
+if grep -q '"bad_signature"' "${OUT}/logs/silent.fake.log"; then fail "a listening agent sent frames to a peer it could not verify"; fi
+echo "ok   another key, the agent listening: it refuses the fake's frames and sends nothing to a peer it cannot verify"
 echo "PASS"

@@ -103,6 +103,46 @@ TEST_F(Served, AClientJoiningAfterTheEndGetsTheFinalStateThenTheStreamEnds) {
   EXPECT_NE(res->body.find("event: end"), std::string::npos);
 }
 
+TEST(WebServer, StopsEvenRightAfterStarting) {
+  EventHub hub;
+  for (int i = 0; i < 20; ++i) {
+    WebServer server(hub, default_web_dir(), quiet());
+    server.start("127.0.0.1", 0);
+    server.stop();
+  }
+  SUCCEED() << "every stop returned";
+}
+
+// Streams beyond the limit are refused at once, and the page and the controls still answer.
+TEST_F(Served, TooManyStreamsAreRefusedAndThePageStillAnswers) {
+  std::atomic<bool> release{false};
+  std::atomic<int> open{0};
+  std::vector<std::thread> viewers;
+  for (int i = 0; i < 24; ++i) {
+    viewers.emplace_back([&] {
+      auto c = client();
+      bool counted = false;
+      c.Get("/events", [&](const char*, std::size_t) {
+        if (!counted) ++open, counted = true;
+        while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        return false;
+      });
+    });
+  }
+  hub.publish("state", "{}");
+  for (int i = 0; i < 500 && open < 24; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(open, 24);
+  auto c = client();
+  auto extra = c.Get("/events");
+  ASSERT_TRUE(extra);
+  EXPECT_EQ(extra->status, 503);
+  auto page = c.Get("/");
+  ASSERT_TRUE(page);
+  EXPECT_EQ(page->status, 200);
+  release = true;
+  for (auto& v : viewers) v.join();
+}
+
 TEST_F(Served, ALiveRunHasNoReplayControls) {
   auto res = client().Post("/api/control", "{\"play\":false}", "application/json");
   ASSERT_TRUE(res);
@@ -143,6 +183,9 @@ TEST_F(Served, AReplayShowsTheRecordedStatesAndEndsOnTheRecordedCoverage) {
   for (const auto& f : recorded.expected.frames) counted += f.counted_cells.size();
   EXPECT_EQ(static_cast<std::size_t>(visits), counted);
 
+  auto form = c.Post("/api/control", "{\"play\":true}", "text/plain");  // what a cross-site form can send
+  ASSERT_TRUE(form);
+  EXPECT_EQ(form->status, 415);
   for (const auto* bad : {"not json", "[1]", "{\"speed\":0}", "{\"play\":3}", "{\"seek\":\"x\"}"}) {
     auto res = c.Post("/api/control", bad, "application/json");
     ASSERT_TRUE(res);

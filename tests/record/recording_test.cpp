@@ -2,6 +2,8 @@
 // last frame agrees with the run's metrics, and damaged files are refused with a clear error.
 #include "support/short_recording.hpp"
 
+#include <zlib.h>
+
 #include <gtest/gtest.h>
 
 namespace swarmsweep::record {
@@ -55,6 +57,50 @@ TEST(Recording, DamagedBytesAreRefusedWithAReason) {
   not_ours.header.agents = 1;
   auto other = encode(not_ours);
   EXPECT_NO_THROW(decode(other));
+}
+
+// gzip of `size` zero bytes after `prefix`, streamed (no buffer of that size).
+std::vector<std::uint8_t> gzip_zeros(const std::string& prefix, std::size_t size) {
+  z_stream z{};
+  deflateInit2(&z, 1, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY);
+  std::vector<std::uint8_t> out, chunk(1 << 20, 0), buffer(1 << 16);
+  auto pump = [&](const std::uint8_t* data, std::size_t n, int flush) {
+    z.next_in = const_cast<Bytef*>(data);
+    z.avail_in = static_cast<uInt>(n);
+    do {
+      z.next_out = buffer.data();
+      z.avail_out = static_cast<uInt>(buffer.size());
+      deflate(&z, flush);
+      out.insert(out.end(), buffer.data(), buffer.data() + (buffer.size() - z.avail_out));
+    } while (z.avail_out == 0);
+  };
+  pump(reinterpret_cast<const std::uint8_t*>(prefix.data()), prefix.size(), Z_NO_FLUSH);
+  for (std::size_t done = 0; done < size; done += chunk.size()) pump(chunk.data(), std::min(chunk.size(), size - done), Z_NO_FLUSH);
+  pump(nullptr, 0, Z_FINISH);
+  deflateEnd(&z);
+  return out;
+}
+
+TEST(Recording, AHostileFileCannotExhaustMemory) {
+  // A small file that inflates to 300 MiB is refused while inflating.
+  const auto bomb = gzip_zeros("SWREC1\n", 300u << 20);
+  EXPECT_LT(bomb.size(), 2u << 20);
+  try {
+    decode(bomb);
+    FAIL() << "a 300 MiB stream was accepted";
+  } catch (const RecordingError& e) {
+    EXPECT_NE(std::string(e.what()).find("MiB uncompressed"), std::string::npos) << e.what();
+  }
+  // A header asking for two billion UAVs is refused before anything is allocated for them.
+  Recording huge;
+  huge.header.agents = 2'000'000'000;
+  auto text = header_json(huge.header).dump();
+  std::string raw = "SWREC1\n";
+  raw.push_back(static_cast<char>(0x80 | (text.size() & 0x7F)));
+  raw.push_back(static_cast<char>(text.size() >> 7));
+  raw += text;
+  raw += std::string(16, '\0');
+  EXPECT_THROW(decode(gzip_zeros(raw, 0)), RecordingError);
 }
 
 TEST(Recording, QuantisationIsMillimetresAndTenthsOfMilliradians) {

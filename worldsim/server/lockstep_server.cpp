@@ -59,11 +59,20 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       take_status(id);
     }
     ack_reader = participant.reader(participant.topic<msg::MonitorAckPubSubType>(dds::topics::kMonitorAck),
-                                    dds::state_reader_qos(64), this);
+                                    dds::state_reader_qos(64));
+    ack_reader->set_listener(this);
     progress_writer = participant.writer(participant.topic<msg::RunProgressPubSubType>(dds::topics::kProgress),
                                          dds::stream_writer_qos());
     result_writer = participant.writer(participant.topic<msg::RunResultPubSubType>(dds::topics::kResult),
                                        dds::state_writer_qos());
+  }
+
+  // The members below `participant` go first: stop the callbacks, and wait out one in progress.
+  ~Impl() override {
+    for (auto* r : command_readers) r->set_listener(nullptr);
+    for (auto* r : status_readers) r->set_listener(nullptr);
+    if (ack_reader) ack_reader->set_listener(nullptr);
+    std::lock_guard lock(mutex);
   }
 
   void on_data_available(fdds::DataReader* reader) override {
@@ -330,6 +339,11 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     recorder.add(w);
     view.on_step(w, w.step() / std::max(seconds_since(m.lockstep_start), 1e-9), m.run->finished());
   };
+  // The hook refers to this frame's recorder and view: it must not outlive them, even on a throw.
+  struct Unhook {
+    world::CoverageRun& run;
+    ~Unhook() { run.on_step = nullptr; }
+  } unhook{*m.run};
   m.on_progress = on_progress;
   m.pointers.assign(static_cast<std::size_t>(s.agents), nullptr);
   const auto n = static_cast<std::size_t>(s.agents);
@@ -383,7 +397,6 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   timing_.resends = m.resends;
   auto record = m.run->record();
   record.recording = recorder.finish();
-  m.run->on_step = nullptr;
   lock.unlock();
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.

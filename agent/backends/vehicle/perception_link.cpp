@@ -75,6 +75,7 @@ struct PerceptionLink::Impl {
   Latest<msg::NeighbourPerception, msg::NeighbourPerceptionPubSubType> neighbours;
   std::vector<std::pair<int, fdds::DataReader*>> radio_in;  // (sender, its topic's reader), in id order
   fdds::DataWriter* radio_out = nullptr;
+  std::size_t radio_start = 0;
 };
 
 PerceptionLink::PerceptionLink(dds::Participant& p, int agent_id, int agents, const config::VehicleDevices& devices,
@@ -120,20 +121,34 @@ void PerceptionLink::fill(protocol::SensorBundle& b, double now_s) {
       b.neighbours.push_back(o);
     }
   }
+  // One frame per sender per pass, starting one sender further each step, so that a full inbox
+  // does not always drop the same senders.
   msg::RadioFrame f;
   fdds::SampleInfo info;
-  for (auto [sender, reader] : d.radio_in) {
-    while (reader->take_next_sample(&f, &info) == ReturnCode_t::RETCODE_OK) {
-      // A frame claiming another sender than its topic's is forged: DDS permissions tie the topic,
-      // not the payload, to a certificate.
-      if (!info.valid_data || f.sender() != sender || b.inbox.size() >= protocol::kMaxInbox) continue;
-      protocol::ReceivedMessage r;
-      r.sender = f.sender();
-      const std::size_t n = std::min<std::size_t>(f.length(), protocol::kRadioPayload);
-      r.payload.assign(f.payload().begin(), f.payload().begin() + static_cast<std::ptrdiff_t>(n));
-      b.inbox.push_back(std::move(r));
+  const std::size_t senders = d.radio_in.size();
+  std::vector<std::uint8_t> drained(senders, 0);
+  std::size_t left = senders;
+  for (std::size_t pass = 0; left > 0 && b.inbox.size() < protocol::kMaxInbox; ++pass) {
+    for (std::size_t k = 0; k < senders && b.inbox.size() < protocol::kMaxInbox; ++k) {
+      const std::size_t i = (d.radio_start + k) % senders;
+      if (drained[i]) continue;
+      auto [sender, reader] = d.radio_in[i];
+      bool got = false;
+      while (!got && reader->take_next_sample(&f, &info) == ReturnCode_t::RETCODE_OK) {
+        // A frame claiming another sender than its topic's is forged: DDS permissions tie the
+        // topic, not the payload, to a certificate.
+        if (!info.valid_data || f.sender() != sender) continue;
+        protocol::ReceivedMessage r;
+        r.sender = f.sender();
+        const std::size_t n = std::min<std::size_t>(f.length(), protocol::kRadioPayload);
+        r.payload.assign(f.payload().begin(), f.payload().begin() + static_cast<std::ptrdiff_t>(n));
+        b.inbox.push_back(std::move(r));
+        got = true;
+      }
+      if (!got) drained[i] = 1, --left;
     }
   }
+  if (senders) d.radio_start = (d.radio_start + 1) % senders;
 }
 
 void PerceptionLink::broadcast(const std::vector<protocol::Broadcast>& outbox, double now_s) {

@@ -13,6 +13,11 @@ namespace swarmsweep::record {
 namespace {
 constexpr char kMagic[] = "SWREC1\n";
 constexpr std::size_t kMagicSize = sizeof kMagic - 1;
+// Limits that keep a damaged or hostile file from exhausting memory: a 30,000-step run of 25 UAVs
+// is about 4 MB uncompressed, and decodes to about 4 bytes per byte.
+constexpr std::size_t kMaxRawBytes = 256u << 20;
+constexpr int kMaxAgents = 10000;
+constexpr std::size_t kMaxGridCells = 100'000'000;
 
 }  // namespace
 
@@ -58,7 +63,9 @@ class Reader {
     return static_cast<std::int64_t>(v >> 1) ^ -static_cast<std::int64_t>(v & 1);
   }
   std::int32_t int32_delta(std::int32_t previous) {
-    const std::int64_t v = previous + signed_varint();
+    const std::int64_t d = signed_varint();
+    if (d < -(std::int64_t{1} << 33) || d > (std::int64_t{1} << 33)) throw RecordingError("recording: value out of range");
+    const std::int64_t v = previous + d;
     if (v < std::numeric_limits<std::int32_t>::min() || v > std::numeric_limits<std::int32_t>::max()) {
       throw RecordingError("recording: value out of range");
     }
@@ -114,6 +121,10 @@ std::vector<std::uint8_t> gunzip(const std::vector<std::uint8_t>& packed) {
       throw RecordingError("recording: not a gzip stream, or a damaged one");
     }
     out.insert(out.end(), chunk, chunk + (sizeof chunk - z.avail_out));
+    if (out.size() > kMaxRawBytes) {
+      inflateEnd(&z);
+      throw RecordingError("recording: more than " + std::to_string(kMaxRawBytes >> 20) + " MiB uncompressed");
+    }
     if (rc == Z_OK && z.avail_in == 0 && z.avail_out != 0) {
       inflateEnd(&z);
       throw RecordingError("recording: truncated");
@@ -162,7 +173,9 @@ Header header_from_json(const nlohmann::json& j) {
     h.cell_m = g.at("cell_m");
     h.inside = g.at("inside").get<std::vector<std::uint8_t>>();
     h.arena_cells = g.at("arena_cells");
-    if (h.agents < 0 || h.nx < 0 || h.ny < 0 || h.inside.size() != static_cast<std::size_t>(h.nx) * h.ny) {
+    if (h.agents < 0 || h.agents > kMaxAgents || h.nx < 0 || h.ny < 0 ||
+        static_cast<std::size_t>(h.nx) * static_cast<std::size_t>(h.ny) > kMaxGridCells ||
+        h.inside.size() != static_cast<std::size_t>(h.nx) * static_cast<std::size_t>(h.ny)) {
       throw RecordingError("recording: inconsistent header");
     }
     return h;
@@ -235,7 +248,9 @@ Recording decode(const std::vector<std::uint8_t>& bytes) {
   std::vector<UavFrame> previous(agents);
   Frame f;
   while (!r.done()) {
-    f.step += r.signed_varint();
+    const std::int64_t step_delta = r.signed_varint();
+    if (step_delta < 0 || step_delta > (std::int64_t{1} << 40)) throw RecordingError("recording: steps out of order");
+    f.step += step_delta;
     f.covered_cells = static_cast<std::uint32_t>(r.int32_delta(static_cast<std::int32_t>(f.covered_cells)));
     f.uavs.resize(agents);
     for (std::size_t i = 0; i < agents; ++i) {
