@@ -78,6 +78,8 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 999));
     double replay_speed = 10;
     app.add_option("--replay-speed", replay_speed, "replay speed, times real time")->check(CLI::Range(0.01, 10000.0));
+    bool no_recording = false;
+    app.add_flag("--no-recording", no_recording, "do not write recording.bin.gz (the replay) into the run folder");
     bool no_plots = false;
     app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     config::ProcessOptions process;
@@ -129,13 +131,16 @@ int main(int argc, char** argv) {
     const auto dir = out_dir.empty() ? report::default_run_dir(metrics["approach"].get<std::string>(),
                                                                metrics["seed"].get<std::uint64_t>())
                                      : std::filesystem::path(out_dir);
-    report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots, result->recording);
+    report::write_run_folder(dir, metrics, result->cells, result->coverage, !no_plots,
+                             no_recording ? std::vector<std::uint8_t>{} : result->recording);
     mon.acknowledge(metrics["steps"].get<std::int64_t>());
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     if (server) {
       hub.publish("end", metrics.dump());
       hub.close();
-      std::cout << "watch it again: monitor --replay " << dir.string() << " --http " << *http_port << std::endl;
+      if (!no_recording && !result->recording.empty()) {
+        std::cout << "watch it again: monitor --replay " << dir.string() << " --http " << *http_port << std::endl;
+      }
       std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
       live.reset();
     }

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
     app.add_flag("--quiet", quiet, "no progress lines");
     bool no_plots = false;
     app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
+    bool no_recording = false;
+    app.add_flag("--no-recording", no_recording, "do not write recording.bin.gz (the replay) into the run folder");
     try {
       app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -49,7 +51,8 @@ int main(int argc, char** argv) {
     const double wall = elapsed();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};
-    report::write_run_folder(dir, metrics, record.cells, record.coverage, !no_plots, record.recording);
+    report::write_run_folder(dir, metrics, record.cells, record.coverage, !no_plots,
+                             no_recording ? std::vector<std::uint8_t>{} : record.recording);
     std::cout << report::summary_line(metrics) << '\n' << "run folder: " << dir.string() << '\n';
     return 0;
   });

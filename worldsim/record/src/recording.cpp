@@ -91,7 +91,7 @@ class Reader {
 
 std::vector<std::uint8_t> gzip(const std::vector<std::uint8_t>& raw) {
   z_stream z{};
-  if (deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY) != Z_OK) throw RecordingError("zlib: deflateInit2 failed");
+  if (deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw RecordingError("zlib: deflateInit2 failed");
   std::vector<std::uint8_t> out(deflateBound(&z, raw.size()) + 32);
   z.next_in = const_cast<Bytef*>(raw.data());
   z.avail_in = static_cast<uInt>(raw.size());
