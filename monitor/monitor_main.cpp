@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
       hub.publish("end", metrics.dump());
       hub.close();
       if (!no_recording && !result->recording.empty()) {
-        std::cout << "watch it again: monitor --replay " << dir.string() << " --http " << *http_port << std::endl;
+        std::cout << "watch it again: " << argv[0] << " --replay " << dir.string() << " --http " << *http_port << std::endl;
       }
       std::this_thread::sleep_for(std::chrono::duration<double>(linger_s));
       live.reset();

@@ -156,8 +156,8 @@ function drawUavs(uavs) {
     const [x, y, z, yaw, flags, range, parent] = u;
     if (!(flags & ALIVE)) {
       const g = el("g", { class: "failed-uav", transform: `translate(${x},${y})` }, failed);
-      el("line", { x1: -0.4, y1: -0.4, x2: 0.4, y2: 0.4 }, g);
-      el("line", { x1: -0.4, y1: 0.4, x2: 0.4, y2: -0.4 }, g);
+      el("line", { x1: -0.7, y1: -0.7, x2: 0.7, y2: 0.7 }, g);
+      el("line", { x1: -0.7, y1: 0.7, x2: 0.7, y2: -0.7 }, g);
       return;
     }
     live++;
