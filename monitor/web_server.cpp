@@ -1,6 +1,7 @@
 #include "web_server.hpp"
 
 #include <httplib.h>
+#include <sys/socket.h>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -60,6 +61,12 @@ WebServer::WebServer(EventHub& hub, const std::filesystem::path& web_dir, std::s
   m.assets["/app.js"] = load_asset(web_dir / "app.js", "text/javascript; charset=utf-8");
   m.assets["/style.css"] = load_asset(web_dir / "style.css", "text/css; charset=utf-8");
   m.server.new_task_queue = [] { return new httplib::ThreadPool(kThreads); };
+  // httplib's default also sets SO_REUSEPORT, which lets a second monitor share a port in use
+  // (and take half its requests): only SO_REUSEADDR, so that a port in use is an error.
+  m.server.set_socket_options([](int sock) {
+    int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   // A browser that stops reading is dropped after this long instead of holding its thread.
   m.server.set_write_timeout(2, 0);
   for (const auto& [path, asset] : m.assets) {

@@ -143,6 +143,16 @@ TEST_F(Served, TooManyStreamsAreRefusedAndThePageStillAnswers) {
   for (auto& v : viewers) v.join();
 }
 
+TEST_F(Served, APortInUseIsAnError) {
+  WebServer second(hub, default_web_dir(), quiet());
+  try {
+    second.start("127.0.0.1", port);
+    FAIL() << "a second server bound port " << port;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("port in use"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Served, ALiveRunHasNoReplayControls) {
   auto res = client().Post("/api/control", "{\"play\":false}", "application/json");
   ASSERT_TRUE(res);
