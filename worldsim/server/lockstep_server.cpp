@@ -46,12 +46,12 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     for (int id = 0; id < n; ++id) {
       command_readers.push_back(participant.reader(
           participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(id)), reader_qos));
+      // Room for a few status instances: a forged agent_id takes one, and must not crowd out the real one.
       status_readers.push_back(participant.reader(
           participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(id)), dds::state_reader_qos(8)));
       agent_of[command_readers.back()] = {id, true};
       agent_of[status_readers.back()] = {id, false};
     }
-    // (Room for a few instances: a forged agent_id takes one, and must not crowd out the real one.)
     // Listeners only once the map is complete; a status that came before is taken here.
     for (int id = 0; id < n; ++id) {
       command_readers[static_cast<std::size_t>(id)]->set_listener(this);
@@ -89,7 +89,6 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (forgeries_reported.insert(topic_id).second) {
       log->warn("{} on agent {}'s topic claim to be agent {}'s: dropped", what, topic_id, payload_id);
     }
-    ++forgeries;
     return true;
   }
 
@@ -317,7 +316,6 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::set<int> ready;
   std::set<int> lost;
   std::set<int> forgeries_reported;
-  std::int64_t forgeries = 0;
   bool acked = false;
 };
 

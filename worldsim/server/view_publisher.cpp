@@ -75,7 +75,7 @@ void ViewPublisher::on_step(const world::World& w, double steps_per_s, bool fina
       v.yaw(std::remainder(u.yaw, 2 * M_PI));
       const bool broadcast = u.alive && m.range_since[i] >= 0;
       v.flags((u.alive ? record::kAlive : 0) | (w.sampling(i) ? record::kSampling : 0) | (broadcast ? record::kBroadcast : 0));
-      v.range_dm(broadcast ? static_cast<std::uint8_t>(std::clamp(std::lround(m.range_since[i] * 10), 1L, 255L)) : 0);
+      v.range_dm(broadcast ? record::range_units(m.range_since[i]) : 0);
       v.parent(static_cast<std::int16_t>(u.alive ? w.parent(i) : -1));
       m.range_since[i] = -1;
     }

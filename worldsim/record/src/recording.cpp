@@ -2,6 +2,7 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -139,6 +140,10 @@ std::int32_t quantise(double value, double unit) {
   const double q = std::round(value / unit);
   if (!std::isfinite(q)) return 0;
   return static_cast<std::int32_t>(std::clamp(q, -2.0e9, 2.0e9));
+}
+
+std::uint8_t range_units(double metres) {
+  return static_cast<std::uint8_t>(std::clamp(std::lround(metres / kRangeMetresPerUnit), 1L, 255L));
 }
 
 double yaw_of(std::int32_t units) { return units * kRadiansPerUnit; }

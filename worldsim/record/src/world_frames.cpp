@@ -43,7 +43,7 @@ Frame frame_of(const world::World& w) {
     for (const auto& b : w.broadcasts(i)) range = std::max(range, b.range);
     if (s.alive && !w.broadcasts(i).empty()) {
       u.flags |= kBroadcast;
-      u.broadcast_range = static_cast<std::uint8_t>(std::clamp(std::lround(range / kRangeMetresPerUnit), 1L, 255L));
+      u.broadcast_range = range_units(range);
     }
     u.parent = s.alive ? w.parent(i) : -1;
   }

@@ -96,6 +96,8 @@ Recording read_file(const std::filesystem::path& file);
 inline constexpr const char* kFileName = "recording.bin.gz";
 
 std::int32_t quantise(double value, double unit);
+// A broadcast's range in kRangeMetresPerUnit, 1..255 (0 means no broadcast).
+std::uint8_t range_units(double metres);
 double yaw_of(std::int32_t units);  // radians
 
 }  // namespace swarmsweep::record
