@@ -99,9 +99,9 @@ int main(int argc, char** argv) {
 
     if (vehicles > 0) {
       if (!http_port) throw config::ConfigError("--vehicles needs --http PORT");
-      monitor::RunMonitor mon(domain, log);
+      swarmsweep::dds::Participant participant(domain, "swarmsweep-monitor");  // no run to wait for
       monitor::EventHub hub;
-      monitor::VehicleView view(mon.participant(), hub, vehicles);
+      monitor::VehicleView view(participant, hub, vehicles);
       auto server = serve(hub, http_host, *http_port, log);
       log->info("watching {} vehicles on domain {} (Ctrl-C to stop)", vehicles, domain);
       view.run(g_stop);
