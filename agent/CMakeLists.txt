@@ -35,6 +35,7 @@ target_link_libraries(swarmsweep_sim_backend PUBLIC swarmsweep_hal swarmsweep_pr
 # MAVLink v2 codec and links (UDP, serial): plain C++ and OpenSSL's SHA-256, no HAL.
 set(SWARMSWEEP_MAVLINK_CODEC_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/messages.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/crc_extra_table.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/frame.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/backends/mavlink/src/signing.cpp
   CACHE INTERNAL "the parser's sources, also built into the fuzz target")
@@ -46,7 +47,8 @@ target_link_libraries(swarmsweep_mavlink PUBLIC OpenSSL::Crypto)
 # turns controller commands into setpoints (no controller code here, and no DDS).
 add_library(swarmsweep_autopilot STATIC
   backends/autopilot/src/telemetry.cpp backends/autopilot/src/setpoint.cpp
-  backends/autopilot/src/profile.cpp backends/autopilot/src/session.cpp)
+  backends/autopilot/src/profile.cpp backends/autopilot/src/session.cpp
+  backends/autopilot/src/streams.cpp backends/autopilot/src/readiness.cpp)
 target_include_directories(swarmsweep_autopilot PUBLIC backends/autopilot/include)
 target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_hal swarmsweep_protocol spdlog::spdlog)
 

@@ -89,9 +89,24 @@ vehicle:                # the real backend: agent --backend mavlink flies a PX4 
   heartbeat_timeout_s: 1.5   # autopilot unheard this long: controller stopped, hover or land
   telemetry_max_age_s: 0.5
   stream_before_mode_s: 1.0  # PX4: setpoints streamed this long before asking for OFFBOARD
-  command_timeout_s: 1.0     # an unanswered command is resent after this
-  command_attempts: 3        # refused or unanswered this often: the agent gives up
+  command_timeout_s: 1.0     # a refused or unanswered command is resent after this
+  max_accel_m_s2: 1.0        # horizontal setpoint changes are ramped at this rate (no overshoot)
+  connect_timeout_s: 60      # no autopilot heartbeat this long after start: exit 1
+  ready_timeout_s: 120       # from the first heartbeat until armed in OFFBOARD/GUIDED: exit 1
+  mode_timeout_s: 30         # each phase's own limit; refused commands are retried until then
+  arm_timeout_s: 30
+  takeoff_timeout_s: 30      # not at takeoff_altitude_m by then: land, exit 1
+  land_timeout_s: 60         # still armed this long after asking to land: exit 1
   on_link_lost: hover   # hover | land
+  on_stop: land         # Ctrl-C or the end of a run in flight: land and disarm | hover (the autopilot's failsafe takes over)
+  streams:              # telemetry asked of the autopilot (SET_MESSAGE_INTERVAL), Hz; 0 = not asked
+    attitude_hz: 50
+    local_position_hz: 30
+    distance_sensor_hz: 10
+    altitude_hz: 10
+    sys_status_hz: 2
+    extended_sys_state_hz: 5
+    ekf_status_hz: 2    # ArduPilot's EKF_STATUS_REPORT (PX4 refuses it)
   signing_key_file: ""  # MAVLink 2 signing key (64 hex digits or a passphrase); empty = unsigned
   accept_unsigned: false
   perception_max_age_s: 0.5  # perception older than this counts as nothing seen

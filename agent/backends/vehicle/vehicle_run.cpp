@@ -6,6 +6,8 @@
 #include "swarmsweep/autopilot/session.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -18,14 +20,29 @@ namespace {
 autopilot::SessionOptions session_options(const config::VehicleParams& v) {
   autopilot::SessionOptions o;
   o.profile = autopilot::profile_named(v.autopilot);
-  o.limits = {v.max_speed_m_s, v.max_climb_m_s, v.max_yaw_rate_deg_s, v.altitude_gain, v.min_altitude_m, v.max_altitude_m};
+  o.limits = {v.max_speed_m_s, v.max_climb_m_s,  v.max_yaw_rate_deg_s, v.altitude_gain,
+              v.min_altitude_m, v.max_altitude_m, v.max_accel_m_s2};
+  const auto& r = v.streams;
+  o.streams = {{mavlink::Attitude::kId, "ATTITUDE", r.attitude_hz},
+               {mavlink::LocalPositionNed::kId, "LOCAL_POSITION_NED", r.local_position_hz},
+               {mavlink::DistanceSensor::kId, "DISTANCE_SENSOR", r.distance_sensor_hz},
+               {mavlink::Altitude::kId, "ALTITUDE", r.altitude_hz},
+               {mavlink::SysStatus::kId, "SYS_STATUS", r.sys_status_hz},
+               {mavlink::ExtendedSysState::kId, "EXTENDED_SYS_STATE", r.extended_sys_state_hz},
+               {mavlink::EkfStatusReport::kId, "EKF_STATUS_REPORT", r.ekf_status_hz}};
   o.takeoff_altitude_m = v.takeoff_altitude_m;
   o.heartbeat_timeout_s = v.heartbeat_timeout_s;
   o.telemetry_max_age_s = v.telemetry_max_age_s;
   o.stream_before_mode_s = v.stream_before_mode_s;
   o.command_timeout_s = v.command_timeout_s;
-  o.command_attempts = v.command_attempts;
+  o.connect_timeout_s = v.connect_timeout_s;
+  o.ready_timeout_s = v.ready_timeout_s;
+  o.mode_timeout_s = v.mode_timeout_s;
+  o.arm_timeout_s = v.arm_timeout_s;
+  o.takeoff_timeout_s = v.takeoff_timeout_s;
+  o.land_timeout_s = v.land_timeout_s;
   o.on_link_lost = v.on_link_lost == "land" ? autopilot::OnLinkLost::Land : autopilot::OnLinkLost::Hover;
+  o.on_stop = v.on_stop == "hover" ? autopilot::OnStop::Hover : autopilot::OnStop::Land;
   return o;
 }
 
@@ -72,7 +89,13 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
   auto next = autopilot::SteadyClock::now();
   std::int64_t step = 0;
   bool controller_failed = false;
-  while (!stop) {
+  bool stopping = false;
+  while (!session.finished()) {
+    if (stop && !stopping) {
+      stopping = true;
+      log->info("stop requested while {}", autopilot::to_string(session.phase()));
+      session.request_stop();
+    }
     next += period;
     for (auto now = autopilot::SteadyClock::now(); now < next; now = autopilot::SteadyClock::now()) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - now);
@@ -99,8 +122,8 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       try {
         command = agent.step(bundle);
       } catch (const std::exception& e) {
-        log->error("controller failed at step {}: {}; hovering", step, e.what());
         controller_failed = true;
+        session.abort(fmt::format("controller failed at step {}: {}", step, e.what()), now);
       }
       if (command) {
         perception.broadcast(command->outbox, wall_clock_s());
@@ -108,18 +131,18 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
         ++step;
       }
     }
-    const auto phase = session.tick(command ? &*command : nullptr, now);
+    session.tick(command ? &*command : nullptr, now);
     status.update(session, command ? &*command : nullptr, step, now);
-    if (phase == autopilot::Phase::Failed) {
-      log->error("autopilot session failed: the agent stops");
-      return 1;
-    }
   }
-  log->info("stopped after {} controller steps ({}); MAVLink frames {} (bad CRC {}, bad signature {})", step,
-            autopilot::to_string(session.phase()), session.parser_stats().frames, session.parser_stats().bad_crc,
-            session.parser_stats().bad_signature);
+  const auto& ps = session.parser_stats();
+  log->info("stopped after {} controller steps ({}); MAVLink frames {} (bad CRC {}, bad signature {}, unknown ids {})",
+            step, autopilot::to_string(session.phase()), ps.frames, ps.bad_crc, ps.bad_signature, ps.unknown_message);
+  if (!session.failure().empty()) {
+    log->error("the agent stops: {}", session.failure());
+    return 1;
+  }
   if (controller_failed) return 1;
-  return session.faulted() || session.phase() == autopilot::Phase::Flying ? 130 : 0;
+  return session.faulted() || session.was_airborne() ? 130 : 0;
 }
 
 }  // namespace swarmsweep::vehicle

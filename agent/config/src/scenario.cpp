@@ -175,14 +175,26 @@ void read_vehicle(YamlSection v, VehicleParams& p) {
                             {"max_climb_m_s", &p.max_climb_m_s}, {"max_yaw_rate_deg_s", &p.max_yaw_rate_deg_s},
                             {"altitude_gain", &p.altitude_gain}, {"max_altitude_m", &p.max_altitude_m},
                             {"heartbeat_timeout_s", &p.heartbeat_timeout_s}, {"telemetry_max_age_s", &p.telemetry_max_age_s},
-                            {"command_timeout_s", &p.command_timeout_s}, {"perception_max_age_s", &p.perception_max_age_s}}) {
+                            {"command_timeout_s", &p.command_timeout_s}, {"perception_max_age_s", &p.perception_max_age_s},
+                            {"connect_timeout_s", &p.connect_timeout_s}, {"ready_timeout_s", &p.ready_timeout_s},
+                            {"mode_timeout_s", &p.mode_timeout_s}, {"arm_timeout_s", &p.arm_timeout_s},
+                            {"takeoff_timeout_s", &p.takeoff_timeout_s}, {"land_timeout_s", &p.land_timeout_s},
+                            {"max_accel_m_s2", &p.max_accel_m_s2}}) {
     read_positive(v, key, *value);
   }
   read_non_negative(v, "min_altitude_m", p.min_altitude_m);
   read_non_negative(v, "stream_before_mode_s", p.stream_before_mode_s);
-  v.get("command_attempts", p.command_attempts);
-  require_range(v, "command_attempts", p.command_attempts, 1, 100);
   read_choice(v, "on_link_lost", p.on_link_lost, {"hover", "land"});
+  read_choice(v, "on_stop", p.on_stop, {"land", "hover"});
+  auto st = v.section("streams");
+  auto& r = p.streams;
+  for (auto [key, value] : {std::pair{"attitude_hz", &r.attitude_hz}, {"local_position_hz", &r.local_position_hz},
+                            {"distance_sensor_hz", &r.distance_sensor_hz}, {"altitude_hz", &r.altitude_hz},
+                            {"sys_status_hz", &r.sys_status_hz}, {"extended_sys_state_hz", &r.extended_sys_state_hz},
+                            {"ekf_status_hz", &r.ekf_status_hz}}) {
+    read_non_negative(st, key, *value);
+  }
+  st.finish();
   v.get("signing_key_file", p.signing_key_file);
   v.get("accept_unsigned", p.accept_unsigned);
   if (p.min_altitude_m >= p.max_altitude_m) v.fail("min_altitude_m", "must be below max_altitude_m");

@@ -21,6 +21,7 @@ AutopilotProfile ardupilot_profile() {
   p.mode_param2 = 4;
   p.stream_before_mode = false;
   p.takeoff_by_command = true;
+  p.needs_ekf_position = true;
   p.control_mode_of = [](std::uint32_t custom) { return custom; };
   p.control_mode = 4;
   return p;

@@ -1,5 +1,9 @@
 #include "swarmsweep/autopilot/session.hpp"
 
+#include "swarmsweep/autopilot/readiness.hpp"
+
+#include <spdlog/fmt/fmt.h>
+
 #include <array>
 #include <cmath>
 
@@ -14,6 +18,7 @@ const char* command_name(std::uint16_t id) {
     case mavlink::command::kComponentArmDisarm: return "COMPONENT_ARM_DISARM";
     case mavlink::command::kNavTakeoff: return "NAV_TAKEOFF";
     case mavlink::command::kNavLand: return "NAV_LAND";
+    case mavlink::command::kSetMessageInterval: return "SET_MESSAGE_INTERVAL";
     default: return "command";
   }
 }
@@ -29,16 +34,22 @@ const char* result_name(std::uint8_t r) {
     default: return "unknown result";
   }
 }
+
+constexpr double kDisarmAfterTouchdownS = 2.0;  // the autopilot disarms by itself; ask if it has not
 }  // namespace
 
 const char* to_string(Phase p) {
   switch (p) {
     case Phase::WaitingForAutopilot: return "waiting for the autopilot";
+    case Phase::WaitingForReady: return "waiting until ready";
     case Phase::Streaming: return "streaming setpoints";
     case Phase::SwitchingMode: return "switching mode";
     case Phase::Arming: return "arming";
     case Phase::TakingOff: return "taking off";
     case Phase::Flying: return "flying";
+    case Phase::Landing: return "landing";
+    case Phase::Landed: return "landed";
+    case Phase::Stopped: return "stopped";
     case Phase::LinkLost: return "link lost";
     case Phase::PilotTookOver: return "pilot took over";
     case Phase::Failed: return "failed";
@@ -52,7 +63,9 @@ Session::Session(std::unique_ptr<mavlink::Link> link, SessionOptions options, st
       o_(std::move(options)),
       log_(std::move(log)),
       encoder_(o_.own_sysid, o_.own_compid, std::move(signer)),
-      parser_(std::move(verifier)) {
+      parser_(std::move(verifier)),
+      streams_(o_.streams, o_.command_timeout_s, log_),
+      ramp_(o_.limits.max_accel_m_s2) {
   phase_since_ = started_;
 }
 
@@ -68,8 +81,10 @@ void Session::receive(std::chrono::milliseconds wait) {
       telemetry_.take(f, now);
       if (f.sysid != telemetry_.sysid || f.compid != telemetry_.compid || !telemetry_.heartbeat.at) return;
       from_autopilot = true;
-      if (const auto ack = mavlink::as<mavlink::CommandAck>(f)) take_ack(*ack);
+      if (const auto ack = mavlink::as<mavlink::CommandAck>(f)) take_ack(*ack, now);
+      else if (const auto text = mavlink::as<mavlink::StatusText>(f)) take_status_text(*text);
     });
+    if (link_->datagrams()) parser_.discard_partial();
     if (from_autopilot) link_->confirm_sender();
     timeout = std::chrono::milliseconds(0);  // then take whatever else is already there
   }
@@ -83,10 +98,22 @@ hal::FlightState Session::flight_state(SteadyClock::time_point now) const {
   return autopilot::flight_state(telemetry_, now, o_.telemetry_max_age_s);
 }
 
+bool Session::finished() const {
+  switch (phase_) {
+    case Phase::Failed:
+    case Phase::Landed:
+    case Phase::Stopped: return true;
+    case Phase::LinkLost:
+    case Phase::PilotTookOver: return stop_requested_;
+    default: return false;
+  }
+}
+
 void Session::enter(Phase next, SteadyClock::time_point now) {
   log_->info("autopilot session: {} -> {}", to_string(phase_), to_string(next));
   phase_ = next;
   phase_since_ = now;
+  last_report_ = now;
   pending_.reset();
 }
 
@@ -106,6 +133,7 @@ void Session::send_setpoint(const Setpoint& sp, SteadyClock::time_point now) {
   m.target_system = telemetry_.sysid;
   m.target_component = telemetry_.compid;
   send(m);
+  last_setpoint_ = now;
 }
 
 void Session::hover(SteadyClock::time_point now) {
@@ -125,23 +153,24 @@ void Session::command(std::uint16_t id, std::array<float, 7> params, SteadyClock
   pending_ = p;
 }
 
-bool Session::drive_command(SteadyClock::time_point now) {
-  if (!pending_ || pending_->accepted || seconds(now - pending_->sent_at) < o_.command_timeout_s) return true;
-  const char* name = command_name(pending_->command.command);
-  if (pending_->attempts >= o_.command_attempts) {
-    log_->error("autopilot: {} not accepted after {} attempts{}: giving up", name, pending_->attempts,
-                pending_->refused_last ? " (refused)" : " (no answer)");
-    return false;
+void Session::keep_asking(std::uint16_t id, std::array<float, 7> params, SteadyClock::time_point now) {
+  if (!pending_ || pending_->command.command != id || pending_->command.param != params) {
+    command(id, params, now);
+    return;
   }
+  if (pending_->accepted || seconds(now - pending_->sent_at) < o_.command_timeout_s) return;
   ++pending_->attempts;
   pending_->sent_at = now;
-  pending_->command.confirmation = static_cast<std::uint8_t>(pending_->attempts - 1);
-  log_->info("autopilot: {} again (attempt {} of {})", name, pending_->attempts, o_.command_attempts);
+  pending_->command.confirmation = static_cast<std::uint8_t>(std::min(pending_->attempts - 1, 255));
+  if (!pending_->refused_last) log_->info("autopilot: no answer to {}: sending it again", command_name(id));
   send(pending_->command);
-  return true;
 }
 
-void Session::take_ack(const mavlink::CommandAck& ack) {
+void Session::take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point now) {
+  if (ack.command == mavlink::command::kSetMessageInterval) {
+    streams_.take_ack(ack.result, now);
+    return;
+  }
   if (!pending_ || ack.command != pending_->command.command) return;
   if (ack.result == mavlink::kResultAccepted || ack.result == mavlink::kResultInProgress) {
     pending_->refused_last = false;
@@ -149,8 +178,85 @@ void Session::take_ack(const mavlink::CommandAck& ack) {
     return;  // the state the command asks for shows in the telemetry; until then it may be resent
   }
   pending_->refused_last = true;
-  log_->warn("autopilot refused {} ({}, result {}), attempt {} of {}", command_name(ack.command), result_name(ack.result),
-             ack.result, pending_->attempts, o_.command_attempts);
+  // Refusals repeat while the autopilot is not ready: say the first and then every tenth.
+  if (pending_->attempts == 1 || pending_->attempts % 10 == 0) {
+    log_->warn("autopilot refused {} ({}, result {}), attempt {}: asking again every {:.1f} s", command_name(ack.command),
+               result_name(ack.result), ack.result, pending_->attempts, o_.command_timeout_s);
+  }
+}
+
+void Session::take_status_text(const mavlink::StatusText& m) {
+  const std::string text = mavlink::text_of(m);
+  last_status_text_ = text;
+  // MAV_SEVERITY 0-4 are emergency .. warning.
+  log_->log(m.severity <= 4 ? spdlog::level::warn : spdlog::level::info, "autopilot says: {}", text);
+}
+
+void Session::report_wait(const std::string& what, SteadyClock::time_point now) {
+  if (seconds(now - last_report_) < o_.status_every_s) return;
+  last_report_ = now;
+  log_->info("autopilot session: {} for {:.0f} s: {}{}", to_string(phase_), seconds(now - phase_since_), what,
+             last_status_text_.empty() ? "" : " (autopilot's last message: \"" + last_status_text_ + "\")");
+}
+
+bool Session::out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what,
+                          SteadyClock::time_point now) {
+  if (seconds(now - since) <= limit_s) return false;
+  give_up(what + (last_status_text_.empty() ? "" : " (autopilot's last message: \"" + last_status_text_ + "\")"), now);
+  return true;
+}
+
+void Session::give_up(const std::string& reason, SteadyClock::time_point now) {
+  failure_ = reason;
+  if (telemetry_.armed()) {
+    log_->error("autopilot session: {}: landing", reason);
+    start_landing(now);
+    return;
+  }
+  log_->error("autopilot session: {}", reason);
+  enter(Phase::Failed, now);
+}
+
+void Session::start_landing(SteadyClock::time_point now) {
+  enter(Phase::Landing, now);
+  on_ground_since_ = now;
+  command(mavlink::command::kNavLand, {}, now);
+}
+
+void Session::request_stop(SteadyClock::time_point now) {
+  if (stop_requested_) return;
+  stop_requested_ = true;
+  switch (phase_) {
+    case Phase::WaitingForAutopilot:
+    case Phase::WaitingForReady:
+    case Phase::Streaming:
+    case Phase::SwitchingMode:
+    case Phase::Arming:
+      if (telemetry_.armed()) start_landing(now);
+      else enter(Phase::Stopped, now);
+      break;
+    case Phase::TakingOff:
+    case Phase::Flying:
+      if (o_.on_stop == OnStop::Land) {
+        log_->info("stopped in flight: landing");
+        start_landing(now);
+      } else {
+        hover_altitude_ = std::isfinite(last_altitude_) ? last_altitude_ : o_.takeoff_altitude_m;
+        hover(now);
+        log_->warn("stopped in flight with on_stop: hover: no more setpoints, the autopilot's own failsafe takes over");
+        enter(Phase::Stopped, now);
+      }
+      break;
+    default: break;  // landing goes on; after a fault or a takeover there is nothing to command
+  }
+}
+
+void Session::drive_streams(SteadyClock::time_point now) {
+  if (auto request = streams_.due(telemetry_, now)) {
+    request->target_system = telemetry_.sysid;
+    request->target_component = telemetry_.compid;
+    send(*request);
+  }
 }
 
 Phase Session::tick(const protocol::Command* controller_command, SteadyClock::time_point now) {
@@ -158,9 +264,9 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
   if (const double alt = altitude(now); std::isfinite(alt)) last_altitude_ = alt;
   const auto& hb = telemetry_.heartbeat;
   const bool found = hb.at.has_value();
-  // After a takeover or a failure we no longer command: a silent link then changes nothing.
-  const bool commanding = phase_ != Phase::LinkLost && phase_ != Phase::PilotTookOver && phase_ != Phase::Failed;
-  if (found && commanding && seconds(now - *hb.at) > o_.heartbeat_timeout_s) {
+  if (telemetry_.armed()) was_airborne_ = true;
+  const bool commanding = found && !finished() && phase_ != Phase::LinkLost && phase_ != Phase::PilotTookOver;
+  if (commanding && seconds(now - *hb.at) > o_.heartbeat_timeout_s) {
     // Hold the last altitude we knew (telemetry is stale by now), never climb to the take-off height.
     hover_altitude_ = std::isfinite(last_altitude_) ? last_altitude_ : 0.0;
     log_->error("autopilot heartbeat lost for {:.1f} s while {}: controller stopped, {}", seconds(now - *hb.at),
@@ -168,38 +274,81 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
     enter(Phase::LinkLost, now);
     if (o_.on_link_lost == OnLinkLost::Land) command(mavlink::command::kNavLand, {}, now);
   }
+  if (found && !finished()) drive_streams(now);
   const bool in_control = found && o_.profile.in_control_mode(hb.message.custom_mode);
   const auto control_lost = [&] {
-    log_->warn("autopilot left {} (custom mode {:#x}) while {}: a pilot took over, no more setpoints",
-               o_.profile.name == "px4" ? "OFFBOARD" : "GUIDED", hb.message.custom_mode, to_string(phase_));
+    log_->warn("autopilot left {} (custom mode {:#x}) while {}: a pilot took over, no more setpoints", control_mode_name(),
+               hb.message.custom_mode, to_string(phase_));
     enter(Phase::PilotTookOver, now);
   };
-  const auto fail_if = [&](bool ok) {
-    if (!ok) enter(Phase::Failed, now);
+  // Readiness, the mode change and arming together must end within ready_timeout_s.
+  const auto past_ready_deadline = [&] {
+    return out_of_time(found_at_, o_.ready_timeout_s,
+                       "not armed in " + std::string(control_mode_name()) + " within vehicle.ready_timeout_s = " +
+                           fmt::format("{:g}", o_.ready_timeout_s) + " s of finding the autopilot",
+                       now);
   };
   switch (phase_) {
     case Phase::WaitingForAutopilot:
       if (found) {
-        log_->info("autopilot found: system {} component {} ({} profile)", telemetry_.sysid, telemetry_.compid, o_.profile.name);
-        enter(o_.profile.stream_before_mode ? Phase::Streaming : Phase::SwitchingMode, now);
+        found_at_ = now;
+        log_->info("autopilot found: system {} component {} ({} profile) after {:.1f} s", telemetry_.sysid,
+                   telemetry_.compid, o_.profile.name, seconds(now - started_));
+        enter(Phase::WaitingForReady, now);
+      } else if (!out_of_time(started_, o_.connect_timeout_s,
+                              fmt::format("no autopilot heartbeat on {} within vehicle.connect_timeout_s = {:g} s",
+                                          link_->describe(), o_.connect_timeout_s),
+                              now)) {
+        report_wait("no heartbeat yet on " + link_->describe(), now);
       }
       break;
+    case Phase::WaitingForReady: {
+      const auto r = assess_readiness(telemetry_, o_.profile, now, o_.telemetry_max_age_s);
+      if (r.ready) {
+        log_->info("autopilot ready after {:.1f} s (telemetry: {})", seconds(now - found_at_), streams_.summary());
+        enter(o_.profile.stream_before_mode ? Phase::Streaming : Phase::SwitchingMode, now);
+      } else if (!out_of_time(found_at_, o_.ready_timeout_s,
+                              fmt::format("the autopilot was not ready to arm within vehicle.ready_timeout_s = {:g} s: "
+                                          "no {}",
+                                          o_.ready_timeout_s, r.waiting_for),
+                              now)) {
+        report_wait("waiting for " + r.waiting_for, now);
+      }
+      break;
+    }
     case Phase::Streaming:
       send_setpoint(still_setpoint(), now);
       if (seconds(now - phase_since_) >= o_.stream_before_mode_s) enter(Phase::SwitchingMode, now);
       break;
     case Phase::SwitchingMode:
       if (o_.profile.stream_before_mode) send_setpoint(still_setpoint(), now);
-      if (in_control) enter(Phase::Arming, now);
-      else if (!pending_) command(mavlink::command::kDoSetMode, {1, o_.profile.mode_param2, 0, 0, 0, 0, 0}, now);
-      else fail_if(drive_command(now));
+      if (in_control) {
+        enter(Phase::Arming, now);
+      } else if (!past_ready_deadline() &&
+                 !out_of_time(phase_since_, o_.mode_timeout_s,
+                              fmt::format("the autopilot did not enter {} within vehicle.mode_timeout_s = {:g} s",
+                                          control_mode_name(), o_.mode_timeout_s),
+                              now)) {
+        keep_asking(mavlink::command::kDoSetMode, {1, o_.profile.mode_param2, 0, 0, 0, 0, 0}, now);
+        report_wait(fmt::format("asking for {}; the heartbeat shows custom mode {:#x}", control_mode_name(),
+                                hb.message.custom_mode),
+                    now);
+      }
       break;
     case Phase::Arming:
       if (o_.profile.stream_before_mode) send_setpoint(still_setpoint(), now);
-      if (!in_control) control_lost();
-      else if (telemetry_.armed()) enter(Phase::TakingOff, now);
-      else if (!pending_) command(mavlink::command::kComponentArmDisarm, {1, 0, 0, 0, 0, 0, 0}, now);
-      else fail_if(drive_command(now));
+      if (!in_control) {
+        control_lost();
+      } else if (telemetry_.armed()) {
+        log_->info("autopilot armed {:.1f} s after it was found", seconds(now - found_at_));
+        enter(Phase::TakingOff, now);
+      } else if (!past_ready_deadline() &&
+                 !out_of_time(phase_since_, o_.arm_timeout_s,
+                              fmt::format("the autopilot did not arm within vehicle.arm_timeout_s = {:g} s", o_.arm_timeout_s),
+                              now)) {
+        keep_asking(mavlink::command::kComponentArmDisarm, {1, 0, 0, 0, 0, 0, 0}, now);
+        report_wait("asking to arm", now);
+      }
       break;
     case Phase::TakingOff: {
       const double alt = altitude(now);
@@ -208,17 +357,22 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         break;
       }
       if (o_.profile.takeoff_by_command) {
-        const float target = static_cast<float>(o_.takeoff_altitude_m);
-        if (!pending_) command(mavlink::command::kNavTakeoff, {0, 0, 0, 0, 0, 0, target}, now);
-        else fail_if(drive_command(now));  // resent only while refused or unanswered
+        keep_asking(mavlink::command::kNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(o_.takeoff_altitude_m)}, now);
       } else if (std::isfinite(alt)) {
         send_setpoint(hover_setpoint(alt, o_.takeoff_altitude_m, o_.limits), now);
       } else {
         send_setpoint(still_setpoint(), now);
       }
       if (std::isfinite(alt) && std::abs(alt - o_.takeoff_altitude_m) <= o_.takeoff_tolerance_m) {
-        log_->info("autopilot: at {:.2f} m, the controller is in command", alt);
+        log_->info("autopilot: at {:.2f} m {:.1f} s after arming, the controller is in command", alt,
+                   seconds(now - phase_since_));
+        ramp_.reset();
         enter(Phase::Flying, now);
+      } else {
+        out_of_time(phase_since_, o_.takeoff_timeout_s,
+                    fmt::format("take-off did not reach {:.2f} m within vehicle.takeoff_timeout_s = {:g} s (at {:.2f} m)",
+                                o_.takeoff_altitude_m, o_.takeoff_timeout_s, alt),
+                    now);
       }
       break;
     }
@@ -228,22 +382,51 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         break;
       }
       const double alt = altitude(now);
+      const double dt = seconds(now - last_setpoint_);
       if (!controller_command) {
         hover_altitude_ = std::isfinite(alt) ? alt : o_.takeoff_altitude_m;
-        hover(now);
+        Setpoint sp = std::isfinite(alt) ? hover_setpoint(alt, hover_altitude_, o_.limits) : still_setpoint();
+        ramp_.apply(sp, dt);
+        send_setpoint(sp, now);
         break;
       }
-      const Setpoint sp = velocity_setpoint(*controller_command, std::isfinite(alt) ? alt : NAN, o_.limits);
+      Setpoint sp = velocity_setpoint(*controller_command, std::isfinite(alt) ? alt : NAN, o_.limits);
       if (sp.was_invalid && invalid_commands_++ % 50 == 0) {
         log_->error("controller command at step {} is not finite (or no altitude): hovering instead", controller_command->step);
       }
+      ramp_.apply(sp, dt);
       send_setpoint(sp, now);
       break;
     }
+    case Phase::Landing:
+      if (!telemetry_.armed()) {
+        log_->info("autopilot: landed and disarmed {:.1f} s after landing was asked", seconds(now - phase_since_));
+        const bool gave_up = !failure_.empty();
+        enter(Phase::Landed, now);
+        if (gave_up) enter(Phase::Failed, now);
+        break;
+      }
+      if (!telemetry_.extended_state.fresh(now, 3.0) || !telemetry_.on_ground()) on_ground_since_ = now;
+      if (seconds(now - on_ground_since_) > kDisarmAfterTouchdownS) {
+        keep_asking(mavlink::command::kComponentArmDisarm, {0, 0, 0, 0, 0, 0, 0}, now);
+      } else {
+        keep_asking(mavlink::command::kNavLand, {}, now);
+      }
+      if (seconds(now - phase_since_) > o_.land_timeout_s) {
+        failure_ = fmt::format("still armed {:g} s (vehicle.land_timeout_s) after landing was asked, at {:.2f} m",
+                               o_.land_timeout_s, altitude(now));
+        log_->error("autopilot session: {}", failure_);
+        enter(Phase::Failed, now);
+      } else {
+        report_wait(fmt::format("at {:.2f} m", altitude(now)), now);
+      }
+      break;
     case Phase::LinkLost:
       if (o_.on_link_lost == OnLinkLost::Hover) hover(now);
-      else if (pending_) drive_command(now);  // resend NAV_LAND until acknowledged or out of attempts
+      else keep_asking(mavlink::command::kNavLand, {}, now);  // until acknowledged
       break;
+    case Phase::Landed:
+    case Phase::Stopped:
     case Phase::PilotTookOver:
     case Phase::Failed:
       break;

@@ -63,4 +63,15 @@ Setpoint velocity_setpoint(const protocol::Command& c, double current_altitude, 
   return make(c.body_vx, c.body_vy, c.yaw_rate, current_altitude, c.altitude, limits);
 }
 
+void AccelerationLimiter::apply(Setpoint& sp, double dt_s) {
+  const double step = max_accel_ * std::clamp(dt_s, 0.0, 0.5);
+  const double dx = sp.message.vx - vx_, dy = sp.message.vy - vy_;
+  const double change = std::hypot(dx, dy);
+  const double k = change > step && change > 0 ? step / change : 1.0;
+  vx_ += dx * k;
+  vy_ += dy * k;
+  sp.message.vx = static_cast<float>(vx_);
+  sp.message.vy = static_cast<float>(vy_);
+}
+
 }  // namespace swarmsweep::autopilot

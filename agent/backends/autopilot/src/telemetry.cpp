@@ -21,6 +21,7 @@ bool Telemetry::take(const mavlink::Frame& f, SteadyClock::time_point now) {
     return true;
   }
   if (!heartbeat.at || f.sysid != sysid) return false;
+  last_seen[f.msgid] = now;
   if (const auto m = mavlink::as<mavlink::Attitude>(f)) attitude = {*m, now};
   else if (const auto m = mavlink::as<mavlink::LocalPositionNed>(f)) local_position = {*m, now};
   else if (const auto m = mavlink::as<mavlink::DistanceSensor>(f)) {
@@ -30,6 +31,8 @@ bool Telemetry::take(const mavlink::Frame& f, SteadyClock::time_point now) {
     if (m->orientation == kOrientationDownward && in_range) distance = {*m, now};
   } else if (const auto m = mavlink::as<mavlink::Altitude>(f)) altitude = {*m, now};
   else if (const auto m = mavlink::as<mavlink::ExtendedSysState>(f)) extended_state = {*m, now};
+  else if (const auto m = mavlink::as<mavlink::SysStatus>(f)) sys_status = {*m, now};
+  else if (const auto m = mavlink::as<mavlink::EkfStatusReport>(f)) ekf_status = {*m, now};
   return false;
 }
 

@@ -30,6 +30,11 @@ std::vector<std::uint8_t> serialize(Frame f, std::uint8_t crc_extra, Signer* sig
   return out;
 }
 
+void Parser::discard_partial() {
+  stats_.skipped_bytes += buffer_.size();
+  buffer_.clear();
+}
+
 void Parser::feed(std::span<const std::uint8_t> bytes, const Handler& on_frame) {
   buffer_.insert(buffer_.end(), bytes.begin(), bytes.end());
   std::size_t at = 0;
@@ -70,7 +75,9 @@ std::size_t Parser::take_one(const Handler& on_frame) {
   f.sysid = buffer_[5];
   f.compid = buffer_[6];
   f.msgid = buffer_[7] | (buffer_[8] << 8) | (static_cast<std::uint32_t>(buffer_[9]) << 16);
-  const auto extra = crc_extra(f.msgid);
+  // Frames of messages we do not decode are still checked against their dialect's CRC_EXTRA and
+  // passed on whole: skipping them byte by byte would find false start bytes in their payloads.
+  const auto extra = crc_extra(f.msgid) ? crc_extra(f.msgid) : dialect_crc_extra(f.msgid);
   if (!extra) return reject(stats_.unknown_message);
   std::uint16_t crc = crc_calculate(buffer_.data() + 1, kHeaderBytes - 1 + len);
   crc = crc_accumulate(*extra, crc);

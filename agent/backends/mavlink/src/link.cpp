@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <netdb.h>
 #include <netinet/in.h>
+#include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <termios.h>
@@ -66,6 +67,27 @@ std::size_t wait_and_read(int fd, std::span<std::uint8_t> buffer, std::chrono::m
   return 0;
 }
 
+// Writes all of `bytes` to a non-blocking descriptor, waiting for room up to 100 ms in all rather
+// than dropping the rest of a frame; false if the descriptor failed.
+bool write_all(int fd, std::span<const std::uint8_t> bytes) {
+  std::size_t done = 0;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+  while (done < bytes.size()) {
+    const ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
+    const ssize_t m = n < 0 && errno == ENOTSOCK ? ::write(fd, bytes.data() + done, bytes.size() - done) : n;
+    if (m > 0) {
+      done += static_cast<std::size_t>(m);
+      continue;
+    }
+    if (m < 0 && errno != EAGAIN && errno != EINTR) return false;
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return true;
+    pollfd p{fd, POLLOUT, 0};
+    ::poll(&p, 1, static_cast<int>(left.count()));
+  }
+  return true;
+}
+
 class UdpLink final : public Link {
  public:
   explicit UdpLink(const LinkUrl& url) : url_(url) {
@@ -100,6 +122,7 @@ class UdpLink final : public Link {
   void confirm_sender() override {
     if (url_.kind == LinkUrl::Kind::UdpListen && last_sender_) peer_ = last_sender_;
   }
+  bool datagrams() const override { return true; }
   std::string describe() const override {
     return (url_.kind == LinkUrl::Kind::UdpListen ? "udp://" : "udpout://") + url_.host + ":" + std::to_string(url_.port);
   }
@@ -136,24 +159,7 @@ class SerialLink final : public Link {
     }  // not a terminal (a pipe or a pty in tests): use it as it is
   }
   ~SerialLink() override { ::close(fd_); }
-  // The device is non-blocking: when its buffer is full, wait for room (up to 100 ms per frame)
-  // rather than drop the rest of a frame.
-  void send(std::span<const std::uint8_t> bytes) override {
-    std::size_t done = 0;
-    const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
-    while (done < bytes.size()) {
-      const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
-      if (n > 0) {
-        done += static_cast<std::size_t>(n);
-        continue;
-      }
-      if (n < 0 && errno != EAGAIN && errno != EINTR) break;
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(give_up - std::chrono::steady_clock::now());
-      if (left.count() <= 0) break;
-      pollfd p{fd_, POLLOUT, 0};
-      ::poll(&p, 1, static_cast<int>(left.count()));
-    }
-  }
+  void send(std::span<const std::uint8_t> bytes) override { write_all(fd_, bytes); }
   std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
     return wait_and_read(fd_, buffer, timeout, nullptr);
   }
@@ -164,22 +170,88 @@ class SerialLink final : public Link {
   int fd_ = -1;
 };
 
+// A TCP client that connects without blocking the control loop: it tries again at most once a
+// second until the server answers, and after the server closes the connection.
+class TcpLink final : public Link {
+ public:
+  explicit TcpLink(const LinkUrl& url) : url_(url), peer_(resolve(url.host, url.port)) {}
+  ~TcpLink() override { disconnect(); }
+
+  void send(std::span<const std::uint8_t> bytes) override {
+    if (connected_ && !write_all(fd_, bytes)) disconnect();
+  }
+  std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
+    if (!connected_ && !try_connect(timeout)) return 0;
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return 0;
+    const ssize_t n = ::recv(fd_, buffer.data(), buffer.size(), 0);
+    if (n > 0) return static_cast<std::size_t>(n);
+    if (n == 0 || (errno != EAGAIN && errno != EINTR)) disconnect();
+    return 0;
+  }
+  std::string describe() const override { return "tcp://" + url_.host + ":" + std::to_string(url_.port); }
+
+ private:
+  bool try_connect(std::chrono::milliseconds timeout) {
+    const auto now = std::chrono::steady_clock::now();
+    if (fd_ < 0) {
+      if (now < next_attempt_) {
+        std::this_thread::sleep_for(std::min(timeout, std::chrono::duration_cast<std::chrono::milliseconds>(next_attempt_ - now)));
+        return false;
+      }
+      next_attempt_ = now + std::chrono::seconds(1);
+      fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK, 0);
+      if (fd_ < 0) return false;
+      const int one = 1;
+      ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+      if (::connect(fd_, reinterpret_cast<const sockaddr*>(&peer_), sizeof(peer_)) == 0) return connected_ = true;
+      if (errno != EINPROGRESS) {
+        disconnect();
+        return false;
+      }
+    }
+    pollfd p{fd_, POLLOUT, 0};
+    if (::poll(&p, 1, static_cast<int>(timeout.count())) <= 0) return false;
+    int error = 0;
+    socklen_t len = sizeof(error);
+    ::getsockopt(fd_, SOL_SOCKET, SO_ERROR, &error, &len);
+    if (error != 0) {
+      disconnect();
+      return false;
+    }
+    return connected_ = true;
+  }
+  void disconnect() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    connected_ = false;
+  }
+
+  LinkUrl url_;
+  sockaddr_in peer_;
+  int fd_ = -1;
+  bool connected_ = false;
+  std::chrono::steady_clock::time_point next_attempt_{};
+};
+
 }  // namespace
 
 LinkUrl parse_link_url(const std::string& url) {
   LinkUrl out;
   const auto scheme_end = url.find("://");
   if (scheme_end == std::string::npos) {
-    throw LinkError("MAVLink URL '" + url + "': expected udp://[HOST]:PORT, udpout://HOST:PORT or serial:///dev/X[:BAUD]");
+    throw LinkError("MAVLink URL '" + url + "': expected udp://[HOST]:PORT, udpout://HOST:PORT, tcp://HOST:PORT or serial:///dev/X[:BAUD]");
   }
   const std::string scheme = url.substr(0, scheme_end), rest = url.substr(scheme_end + 3);
-  if (scheme == "udp" || scheme == "udpout") {
+  if (scheme == "udp" || scheme == "udpout" || scheme == "tcp") {
     const auto colon = rest.rfind(':');
     if (colon == std::string::npos) throw LinkError("MAVLink URL '" + url + "': no port");
-    out.kind = scheme == "udp" ? LinkUrl::Kind::UdpListen : LinkUrl::Kind::UdpOut;
+    out.kind = scheme == "udp" ? LinkUrl::Kind::UdpListen : scheme == "tcp" ? LinkUrl::Kind::Tcp : LinkUrl::Kind::UdpOut;
     out.host = rest.substr(0, colon);
     out.port = port_of(url, rest.substr(colon + 1));
-    if (out.kind == LinkUrl::Kind::UdpOut && out.host.empty()) throw LinkError("MAVLink URL '" + url + "': udpout needs a host");
+    if (out.kind != LinkUrl::Kind::UdpListen && out.host.empty()) {
+      throw LinkError("MAVLink URL '" + url + "': " + scheme + " needs a host");
+    }
     return out;
   }
   if (scheme == "serial") {
@@ -195,11 +267,12 @@ LinkUrl parse_link_url(const std::string& url) {
     if (out.device.empty() || out.device[0] != '/') throw LinkError("MAVLink URL '" + url + "': expected serial:///dev/NAME[:BAUD]");
     return out;
   }
-  throw LinkError("MAVLink URL '" + url + "': unknown scheme '" + scheme + "' (udp, udpout or serial)");
+  throw LinkError("MAVLink URL '" + url + "': unknown scheme '" + scheme + "' (udp, udpout, tcp or serial)");
 }
 
 std::unique_ptr<Link> open_link(const LinkUrl& url) {
   if (url.kind == LinkUrl::Kind::Serial) return std::make_unique<SerialLink>(url);
+  if (url.kind == LinkUrl::Kind::Tcp) return std::make_unique<TcpLink>(url);
   return std::make_unique<UdpLink>(url);
 }
 

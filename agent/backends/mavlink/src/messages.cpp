@@ -21,6 +21,33 @@ Heartbeat unpack(const Payload& p) {
   return m;
 }
 
+Payload pack(const SysStatus& m) {
+  return WireWriter{}.put(m.sensors_present).put(m.sensors_enabled).put(m.sensors_health).put(m.load)
+      .put(m.voltage_battery).put(m.current_battery).put(m.drop_rate_comm).put(m.errors_comm).put(m.errors_count1)
+      .put(m.errors_count2).put(m.errors_count3).put(m.errors_count4).put(m.battery_remaining)
+      .put(m.sensors_present_extended).put(m.sensors_enabled_extended).put(m.sensors_health_extended).take();
+}
+template <>
+SysStatus unpack(const Payload& p) {
+  WireReader r(p);
+  SysStatus m;
+  m.sensors_present = r.get<std::uint32_t>();
+  m.sensors_enabled = r.get<std::uint32_t>();
+  m.sensors_health = r.get<std::uint32_t>();
+  m.load = r.get<std::uint16_t>();
+  m.voltage_battery = r.get<std::uint16_t>();
+  m.current_battery = r.get<std::int16_t>();
+  for (std::uint16_t* f : {&m.drop_rate_comm, &m.errors_comm, &m.errors_count1, &m.errors_count2, &m.errors_count3,
+                           &m.errors_count4}) {
+    *f = r.get<std::uint16_t>();
+  }
+  m.battery_remaining = r.get<std::int8_t>();
+  m.sensors_present_extended = r.get<std::uint32_t>();
+  m.sensors_enabled_extended = r.get<std::uint32_t>();
+  m.sensors_health_extended = r.get<std::uint32_t>();
+  return m;
+}
+
 Payload pack(const SetMode& m) { return WireWriter{}.put(m.custom_mode).put(m.target_system).put(m.base_mode).take(); }
 template <>
 SetMode unpack(const Payload& p) {
@@ -172,6 +199,43 @@ Altitude unpack(const Payload& p) {
   return m;
 }
 
+Payload pack(const EkfStatusReport& m) {
+  return WireWriter{}.put(m.velocity_variance).put(m.pos_horiz_variance).put(m.pos_vert_variance).put(m.compass_variance)
+      .put(m.terrain_alt_variance).put(m.flags).put(m.airspeed_variance).take();
+}
+template <>
+EkfStatusReport unpack(const Payload& p) {
+  WireReader r(p);
+  EkfStatusReport m;
+  for (float* f : {&m.velocity_variance, &m.pos_horiz_variance, &m.pos_vert_variance, &m.compass_variance,
+                   &m.terrain_alt_variance}) {
+    *f = r.get<float>();
+  }
+  m.flags = r.get<std::uint16_t>();
+  m.airspeed_variance = r.get<float>();
+  return m;
+}
+
+Payload pack(const StatusText& m) {
+  return WireWriter{}.put(m.severity).put(m.text).put(m.id).put(m.chunk_seq).take();
+}
+template <>
+StatusText unpack(const Payload& p) {
+  WireReader r(p);
+  StatusText m;
+  m.severity = r.get<std::uint8_t>();
+  m.text = r.get_array<char, 50>();
+  m.id = r.get<std::uint16_t>();
+  m.chunk_seq = r.get<std::uint8_t>();
+  return m;
+}
+
+std::string text_of(const StatusText& m) {
+  std::string s(m.text.data(), m.text.size());
+  if (const auto end = s.find('\0'); end != std::string::npos) s.resize(end);
+  return s;
+}
+
 Payload pack(const ExtendedSysState& m) { return WireWriter{}.put(m.vtol_state).put(m.landed_state).take(); }
 template <>
 ExtendedSysState unpack(const Payload& p) {
@@ -185,6 +249,9 @@ ExtendedSysState unpack(const Payload& p) {
 std::optional<std::uint8_t> crc_extra(std::uint32_t msgid) {
   switch (msgid) {
     case Heartbeat::kId: return Heartbeat::kCrcExtra;
+    case SysStatus::kId: return SysStatus::kCrcExtra;
+    case EkfStatusReport::kId: return EkfStatusReport::kCrcExtra;
+    case StatusText::kId: return StatusText::kCrcExtra;
     case SetMode::kId: return SetMode::kCrcExtra;
     case Attitude::kId: return Attitude::kCrcExtra;
     case LocalPositionNed::kId: return LocalPositionNed::kCrcExtra;

@@ -92,6 +92,17 @@ struct VehicleDevices {
 };
 
 // The real backend: agent --backend mavlink flies a PX4 or ArduPilot vehicle.
+// Telemetry rates asked of the autopilot (MAV_CMD_SET_MESSAGE_INTERVAL); 0 = not asked for.
+struct VehicleStreams {
+  double attitude_hz = 50;
+  double local_position_hz = 30;
+  double distance_sensor_hz = 10;
+  double altitude_hz = 10;
+  double sys_status_hz = 2;
+  double extended_sys_state_hz = 5;
+  double ekf_status_hz = 2;  // ArduPilot's EKF_STATUS_REPORT
+};
+
 struct VehicleParams {
   std::string autopilot = "px4";       // px4 | ardupilot
   std::string mavlink = "udp://:14540";
@@ -105,9 +116,17 @@ struct VehicleParams {
   double heartbeat_timeout_s = 1.5;
   double telemetry_max_age_s = 0.5;
   double stream_before_mode_s = 1.0;
-  double command_timeout_s = 1.0;
-  int command_attempts = 3;
+  double command_timeout_s = 1.0;      // a refused or unanswered command is resent after this
+  double connect_timeout_s = 60;
+  double ready_timeout_s = 120;
+  double mode_timeout_s = 30;
+  double arm_timeout_s = 30;
+  double takeoff_timeout_s = 30;
+  double land_timeout_s = 60;
+  double max_accel_m_s2 = 1.0;
   std::string on_link_lost = "hover";  // hover | land
+  std::string on_stop = "land";        // land | hover
+  VehicleStreams streams;
   std::string signing_key_file;        // 64 hex digits or a passphrase; empty = unsigned
   bool accept_unsigned = false;        // with a key: also take unsigned frames
   double perception_max_age_s = 0.5;   // older perception counts as nothing seen

@@ -11,6 +11,7 @@ struct AutopilotProfile {
   float mode_param2 = 0;           // DO_SET_MODE param2: the custom mode to ask for
   bool stream_before_mode = false;  // PX4: offboard is accepted only after a setpoint stream
   bool takeoff_by_command = false;  // ArduPilot: NAV_TAKEOFF; PX4: climb through the setpoints
+  bool needs_ekf_position = false;  // ArduPilot: GUIDED and arming wait for the EKF's absolute position
   std::uint32_t (*control_mode_of)(std::uint32_t custom_mode) = nullptr;
   std::uint32_t control_mode = 0;   // the value control_mode_of() gives in offboard / guided
 

@@ -1,10 +1,13 @@
-// One companion computer's session with its autopilot over MAVLink: find it, take control
-// (setpoint stream, offboard/guided, arm, take off), pass the controller's commands on as
-// setpoints, and handle the faults: a silent autopilot, a pilot taking over, a refused command.
+// One companion computer's session with its autopilot over MAVLink: find it, ask for its
+// telemetry, wait until it is ready, take control (setpoint stream, offboard/guided, arm, take
+// off), pass the controller's commands on as setpoints, land when stopped, and handle the faults:
+// a silent autopilot, a pilot taking over, a phase that does not end in time. Once the vehicle is
+// armed, every way of giving up lands it.
 #pragma once
 
 #include "swarmsweep/autopilot/profile.hpp"
 #include "swarmsweep/autopilot/setpoint.hpp"
+#include "swarmsweep/autopilot/streams.hpp"
 #include "swarmsweep/autopilot/telemetry.hpp"
 #include "swarmsweep/mavlink/link.hpp"
 
@@ -13,35 +16,50 @@
 #include <cmath>
 #include <memory>
 #include <optional>
+#include <string>
+#include <vector>
 
 namespace swarmsweep::autopilot {
 
 enum class Phase {
   WaitingForAutopilot,
-  Streaming,      // PX4: hover setpoints before asking for offboard
+  WaitingForReady,  // telemetry asked for; pre-arm checks, position estimate
+  Streaming,        // PX4: still setpoints before asking for offboard
   SwitchingMode,
   Arming,
   TakingOff,
   Flying,         // the controller is in command
+  Landing,        // stopped or given up in the air: landing, then disarmed
+  Landed,         // disarmed on the ground after our landing
+  Stopped,        // stopped with the vehicle left as it was (on the ground, or hovering by on_stop)
   LinkLost,       // fault: heartbeat lost; hovering or landing, controller stopped
-  PilotTookOver,  // fault: the autopilot left offboard/guided; we no longer command
-  Failed,         // a command was refused too often
+  PilotTookOver,  // fault: the autopilot left offboard/guided after we had it; we no longer command
+  Failed,         // a phase did not end in time (the reason is failure())
 };
 const char* to_string(Phase p);
 
 enum class OnLinkLost { Hover, Land };
+enum class OnStop { Land, Hover };
 
 struct SessionOptions {
   AutopilotProfile profile;
   SetpointLimits limits;
+  std::vector<StreamRate> streams;  // telemetry asked for with SET_MESSAGE_INTERVAL
   double takeoff_altitude_m = 1.5;
   double takeoff_tolerance_m = 0.1;
   double heartbeat_timeout_s = 1.5;  // autopilot heartbeat unheard this long: LinkLost
   double telemetry_max_age_s = 0.5;
   double stream_before_mode_s = 1.0;
-  double command_timeout_s = 1.0;    // resend an unanswered command after this
-  int command_attempts = 3;          // a command refused or unanswered this often: Failed
+  double command_timeout_s = 1.0;  // a refused or unanswered command is resent after this
+  double connect_timeout_s = 60;   // no heartbeat this long after start: Failed
+  double ready_timeout_s = 120;    // from the first heartbeat until armed in the control mode
+  double mode_timeout_s = 30;      // each phase's own limit
+  double arm_timeout_s = 30;
+  double takeoff_timeout_s = 30;
+  double land_timeout_s = 60;
+  double status_every_s = 5;       // how often a wait says what it waits for
   OnLinkLost on_link_lost = OnLinkLost::Hover;
+  OnStop on_stop = OnStop::Land;
   std::uint8_t own_sysid = 1, own_compid = 191;  // MAV_COMP_ID_ONBOARD_COMPUTER
 };
 
@@ -55,10 +73,19 @@ class Session {
   // One control step: advances the state machine and sends this step's messages. `command` is
   // the controller's output when it ran this step (only while Flying).
   Phase tick(const protocol::Command* command, SteadyClock::time_point now = SteadyClock::now());
+  // The run is over (Ctrl-C, or the end): land (or hover, by on_stop) if airborne, else stop.
+  void request_stop(SteadyClock::time_point now = SteadyClock::now());
+  // Gives up (e.g. the controller failed): lands first if armed; then Failed with `reason`.
+  void abort(const std::string& reason, SteadyClock::time_point now = SteadyClock::now()) { give_up(reason, now); }
 
   Phase phase() const { return phase_; }
   bool controller_may_run() const { return phase_ == Phase::Flying; }
   bool faulted() const { return phase_ == Phase::LinkLost || phase_ == Phase::PilotTookOver || phase_ == Phase::Failed; }
+  // Nothing more to do: the session failed, or a stop has been carried out.
+  bool finished() const;
+  // Why the session failed (set with Failed, and while landing after giving up); empty otherwise.
+  const std::string& failure() const { return failure_; }
+  bool was_airborne() const { return was_airborne_; }
   hal::FlightState flight_state(SteadyClock::time_point now = SteadyClock::now()) const;
   const Telemetry& telemetry() const { return telemetry_; }
   const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }
@@ -81,10 +108,19 @@ class Session {
   void send_setpoint(const Setpoint& sp, SteadyClock::time_point now);
   void hover(SteadyClock::time_point now);
   void command(std::uint16_t id, std::array<float, 7> params, SteadyClock::time_point now);
-  // Resends the pending command when due; false once it has failed for good.
-  bool drive_command(SteadyClock::time_point now);
-  void take_ack(const mavlink::CommandAck& ack);
+  // Sends the command, or resends it when it was refused or unanswered for command_timeout_s.
+  void keep_asking(std::uint16_t id, std::array<float, 7> params, SteadyClock::time_point now);
+  void take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point now);
+  void take_status_text(const mavlink::StatusText& text);
+  // Gives up with a one-line reason: lands first if the vehicle is armed.
+  void give_up(const std::string& reason, SteadyClock::time_point now);
+  void start_landing(SteadyClock::time_point now);
+  // A wait that lasted `limit_s`: gives up with `what`. Says every status_every_s what it waits for.
+  bool out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what, SteadyClock::time_point now);
+  void report_wait(const std::string& what, SteadyClock::time_point now);
+  void drive_streams(SteadyClock::time_point now);
   double altitude(SteadyClock::time_point now) const;
+  const char* control_mode_name() const { return o_.profile.name == "px4" ? "OFFBOARD" : "GUIDED"; }
 
   std::unique_ptr<mavlink::Link> link_;
   SessionOptions o_;
@@ -92,10 +128,17 @@ class Session {
   mavlink::Encoder encoder_;
   mavlink::Parser parser_;
   Telemetry telemetry_;
+  StreamRequests streams_;
+  AccelerationLimiter ramp_;
   Phase phase_ = Phase::WaitingForAutopilot;
-  SteadyClock::time_point started_ = SteadyClock::now(), phase_since_{}, last_heartbeat_sent_{};
+  SteadyClock::time_point started_ = SteadyClock::now(), phase_since_{}, last_heartbeat_sent_{}, found_at_{};
+  SteadyClock::time_point last_report_{}, last_setpoint_{}, on_ground_since_{};
   std::optional<PendingCommand> pending_;
-  double hover_altitude_ = 0;  // altitude held after a fault
+  std::string failure_;
+  std::string last_status_text_;
+  bool stop_requested_ = false;
+  bool was_airborne_ = false;  // armed at some point of this session
+  double hover_altitude_ = 0;   // altitude held after a fault
   double last_altitude_ = NAN;  // the last fresh altitude, however old now
   std::uint64_t invalid_commands_ = 0;
 };

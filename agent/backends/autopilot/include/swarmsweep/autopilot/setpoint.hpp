@@ -15,6 +15,7 @@ struct SetpointLimits {
   double altitude_gain = 1.0;       // 1/s: vz = gain * altitude error
   double min_altitude_m = 0.5;      // commanded altitudes are clamped into this band
   double max_altitude_m = 10;
+  double max_accel_m_s2 = 1.0;      // horizontal setpoint changes are ramped at this rate
 };
 
 struct Setpoint {
@@ -30,5 +31,21 @@ Setpoint still_setpoint();
 Setpoint hover_setpoint(double current_altitude, double target_altitude, const SetpointLimits& limits);
 
 Setpoint velocity_setpoint(const protocol::Command& command, double current_altitude, const SetpointLimits& limits);
+
+// Ramps the horizontal velocity setpoint towards its target at max_accel_m_s2, so that the
+// autopilot sees no step it would overshoot (a real vehicle's velocity loop overshoots a step; the
+// sampling rule allows 1 % over the sampling speed). The ramp is in the body frame, where the
+// controllers command: they turn on the spot, so the frame does not turn under a moving setpoint.
+class AccelerationLimiter {
+ public:
+  explicit AccelerationLimiter(double max_accel_m_s2) : max_accel_(max_accel_m_s2) {}
+  // Limits `sp` in place; `dt_s` is the time since the previous setpoint.
+  void apply(Setpoint& sp, double dt_s);
+  void reset() { vx_ = vy_ = 0; }
+
+ private:
+  double max_accel_;
+  double vx_ = 0, vy_ = 0;
+};
 
 }  // namespace swarmsweep::autopilot

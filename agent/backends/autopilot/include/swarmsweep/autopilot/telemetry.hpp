@@ -6,6 +6,7 @@
 #include "swarmsweep/mavlink/frame.hpp"
 
 #include <chrono>
+#include <map>
 #include <optional>
 
 namespace swarmsweep::autopilot {
@@ -29,10 +30,16 @@ struct Telemetry {
   Stamped<mavlink::DistanceSensor> distance;  // downward rangefinder only
   Stamped<mavlink::Altitude> altitude;
   Stamped<mavlink::ExtendedSysState> extended_state;
+  Stamped<mavlink::SysStatus> sys_status;
+  Stamped<mavlink::EkfStatusReport> ekf_status;
+  // When each message id of the autopilot's last arrived (to see a stream stop).
+  std::map<std::uint32_t, SteadyClock::time_point> last_seen;
 
   // Takes one frame from the autopilot (others are ignored). Returns true if it was a heartbeat.
   bool take(const mavlink::Frame& frame, SteadyClock::time_point now);
   bool armed() const { return heartbeat.at && (heartbeat.message.base_mode & 0x80); }
+  // EXTENDED_SYS_STATE says the vehicle is on the ground (MAV_LANDED_STATE_ON_GROUND).
+  bool on_ground() const { return extended_state.at && extended_state.message.landed_state == 1; }
 };
 
 // Altitude above ground: the downward rangefinder if fresh, else ALTITUDE's bottom clearance or

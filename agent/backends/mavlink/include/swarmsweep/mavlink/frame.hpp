@@ -1,6 +1,7 @@
 // MAVLink v2 framing: building frames (sequence numbers, payload truncation, CRC with CRC_EXTRA,
 // optional signing) and a streaming parser that resynchronises after garbage and drops frames with
-// a bad CRC, unknown incompatibility flags, an unknown message id or a bad signature.
+// a bad CRC, unknown incompatibility flags, an unknown message id or a bad signature. Frames of
+// dialect messages the codec does not decode are checked and handed on too (as<M>() gives nothing).
 #pragma once
 
 #include "swarmsweep/mavlink/messages.hpp"
@@ -70,6 +71,9 @@ class Parser {
   // With a verifier, signed frames must verify and unsigned ones are dropped unless it accepts them.
   explicit Parser(std::optional<Verifier> verifier = std::nullopt) : verifier_(std::move(verifier)) {}
   void feed(std::span<const std::uint8_t> bytes, const Handler& on_frame);
+  // Drops an incomplete frame at the end of what was fed: a datagram holds whole frames, so what
+  // is left of one after it is a false start, not the beginning of the next datagram's frame.
+  void discard_partial();
   const ParserStats& stats() const { return stats_; }
 
  private:

@@ -2,6 +2,8 @@
 //   udp://[HOST]:PORT      listen on PORT (HOST default: all interfaces); answer the autopilot,
 //                          i.e. the sender of the last datagram that held one of its frames
 //   udpout://HOST:PORT     send to HOST:PORT, from an ephemeral port; receive the replies
+//   tcp://HOST:PORT        connect to a TCP server (ArduPilot SITL's SERIAL0 is tcp 5760);
+//                          reconnects when the server is not up yet or closes the connection
 //   serial:///dev/ttyX[:BAUD]  a serial device, raw, 8N1 (BAUD default 57600)
 #pragma once
 
@@ -15,8 +17,8 @@
 namespace swarmsweep::mavlink {
 
 struct LinkUrl {
-  enum class Kind { UdpListen, UdpOut, Serial } kind = Kind::UdpListen;
-  std::string host;  // udp: address to bind (empty = any); udpout: destination
+  enum class Kind { UdpListen, UdpOut, Tcp, Serial } kind = Kind::UdpListen;
+  std::string host;  // udp: address to bind (empty = any); udpout, tcp: destination
   std::uint16_t port = 0;
   std::string device;  // serial
   int baud = 57600;
@@ -38,6 +40,8 @@ class Link {
   // The bytes of the last receive() held a valid frame of the autopilot's: answer their sender.
   // (Only udp:// has a choice; any datagram may come from anyone, so it waits for this.)
   virtual void confirm_sender() {}
+  // Each receive() returns whole datagrams, so a frame never continues in the next one.
+  virtual bool datagrams() const { return false; }
   virtual std::string describe() const = 0;
 };
 

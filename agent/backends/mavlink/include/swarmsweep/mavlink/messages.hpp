@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace swarmsweep::mavlink {
@@ -19,6 +20,20 @@ struct Heartbeat {
   std::uint32_t custom_mode = 0;
   std::uint8_t type = 0, autopilot = 0, base_mode = 0, system_status = 0, mavlink_version = 3;
 };
+
+struct SysStatus {
+  static constexpr std::uint32_t kId = 1;
+  static constexpr std::uint8_t kCrcExtra = 124;
+  static constexpr std::size_t kLength = 43;  // 31 + extensions
+  std::uint32_t sensors_present = 0, sensors_enabled = 0, sensors_health = 0;
+  std::uint16_t load = 0, voltage_battery = 0;
+  std::int16_t current_battery = 0;
+  std::uint16_t drop_rate_comm = 0, errors_comm = 0, errors_count1 = 0, errors_count2 = 0, errors_count3 = 0,
+                errors_count4 = 0;
+  std::int8_t battery_remaining = 0;
+  std::uint32_t sensors_present_extended = 0, sensors_enabled_extended = 0, sensors_health_extended = 0;  // extensions
+};
+constexpr std::uint32_t kSensorPrearmCheck = 0x10000000;  // MAV_SYS_STATUS_PREARM_CHECK
 
 struct SetMode {
   static constexpr std::uint32_t kId = 11;
@@ -105,6 +120,19 @@ struct Altitude {
         bottom_clearance = 0;
 };
 
+struct EkfStatusReport {  // ardupilotmega dialect
+  static constexpr std::uint32_t kId = 193;
+  static constexpr std::uint8_t kCrcExtra = 71;
+  static constexpr std::size_t kLength = 26;  // 22 + extensions
+  float velocity_variance = 0, pos_horiz_variance = 0, pos_vert_variance = 0, compass_variance = 0,
+        terrain_alt_variance = 0;
+  std::uint16_t flags = 0;
+  float airspeed_variance = 0;  // extensions
+};
+namespace ekf {
+constexpr std::uint16_t kPosHorizAbs = 0x10, kConstPosMode = 0x80, kPredPosHorizAbs = 0x200;
+}
+
 struct ExtendedSysState {
   static constexpr std::uint32_t kId = 245;
   static constexpr std::uint8_t kCrcExtra = 130;
@@ -112,8 +140,20 @@ struct ExtendedSysState {
   std::uint8_t vtol_state = 0, landed_state = 0;
 };
 
+struct StatusText {
+  static constexpr std::uint32_t kId = 253;
+  static constexpr std::uint8_t kCrcExtra = 83;
+  static constexpr std::size_t kLength = 54;  // 51 + extensions
+  std::uint8_t severity = 0;
+  std::array<char, 50> text{};  // not terminated when all 50 are used
+  std::uint16_t id = 0;         // extensions
+  std::uint8_t chunk_seq = 0;
+};
+std::string text_of(const StatusText& m);
+
 // Full payloads, before the trailing zeros are stripped (that is the frame's job).
 Payload pack(const Heartbeat& m);
+Payload pack(const SysStatus& m);
 Payload pack(const SetMode& m);
 Payload pack(const Attitude& m);
 Payload pack(const LocalPositionNed& m);
@@ -123,13 +163,18 @@ Payload pack(const SetPositionTargetLocalNed& m);
 Payload pack(const PositionTargetLocalNed& m);
 Payload pack(const DistanceSensor& m);
 Payload pack(const Altitude& m);
+Payload pack(const EkfStatusReport& m);
 Payload pack(const ExtendedSysState& m);
+Payload pack(const StatusText& m);
 
 template <typename M>
 M unpack(const Payload& payload);
 
-// CRC_EXTRA of a message id this codec knows, or nothing.
+// CRC_EXTRA of a message id this codec decodes, or nothing.
 std::optional<std::uint8_t> crc_extra(std::uint32_t msgid);
+// CRC_EXTRA of any message of the common and ardupilotmega dialects (crc_extra_table.cpp), so that
+// frames the backend does not decode are still checked and skipped whole; or nothing.
+std::optional<std::uint8_t> dialect_crc_extra(std::uint32_t msgid);
 
 // Commands, frames and masks used by the backend.
 namespace command {
