@@ -85,8 +85,11 @@ if first_edge is not None:
     check(all(abs(s["command"]["yaw_rate"]) < 1e-9 and abs(s["command"]["body_vx"] - 1.0) < 1e-6 for s in before[5:]),
           "before the boundary RB flew straight ahead at 1 m/s")
     check(any(abs(s["command"]["yaw_rate"]) > 0.5 for s in steps[first_edge:first_edge + 30]), "at the boundary RB turned")
-    speeds = [math.hypot(s["vx"], s["vy"]) for s in flying[5:25]]
-    check(speeds and abs(sorted(speeds)[len(speeds) // 2] - 1.0) < 0.1, "the vehicle flew the 1 m/s setpoints")
+    speeds = [math.hypot(s["vx"], s["vy"]) for s in flying]
+    check(speeds and 0.95 <= max(speeds) <= 1.001,
+          f"the vehicle flew the 1 m/s setpoints, never faster (top speed {max(speeds) if speeds else 'n/a'})")
+    ramp = [b - a for a, b in zip(speeds, speeds[1:])]
+    check(max(ramp) <= 0.1 * 1.0 * 1.5, f"speed changes ramped at about 1 m/s^2 (largest step in 0.1 s: {max(ramp):.3f} m/s)")
     yaws = [s["yaw"] for s in states if s["armed"]]
     check(max(abs(y) for y in yaws) > 0.5, "the vehicle turned (yaw changed by more than 0.5 rad)")
 check("heartbeat lost" in agent_log and "controller stopped" in agent_log, "the agent reported the lost autopilot")

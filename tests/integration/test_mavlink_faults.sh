@@ -1,10 +1,17 @@
 #!/usr/bin/env bash
 # test_mavlink_faults.sh BUILD_DIR
-# The MAVLink backend's fault handling against the fake autopilot:
-#  - a refused arm command is retried, and the flight goes on once it is accepted (PX4);
-#  - an arm refused more often than vehicle.command_attempts ends the agent with a clear error;
+# The MAVLink backend's start-up and fault handling against the fake autopilot, which behaves as
+# ArduCopter SITL and PX4 SITL did (tests/fake_autopilot/README.md):
+#  - the agent asks for its telemetry (nothing streams unasked), waits until the autopilot is
+#    ready, and never asks to arm before then (both profiles; ArduPilot's pre-arm bit turns
+#    healthy before its position estimate does);
+#  - a stream that stops is asked for again;
+#  - a refused arm is retried until it is accepted (PX4), or until vehicle.arm_timeout_s, then a
+#    one-line error and exit 1;
+#  - a pre-arm check that never passes: one clear error within vehicle.ready_timeout_s, exit 1;
 #  - a pilot taking over (the autopilot leaves GUIDED) stops the agent commanding (ArduPilot);
-#  - with vehicle.on_link_lost: land, a silent autopilot is told to land (ArduPilot).
+#  - with vehicle.on_link_lost: land, a silent autopilot is told to land (ArduPilot);
+#  - Ctrl-C in flight lands and disarms the vehicle, and the agent exits 130 (both, one over tcp://).
 source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
@@ -13,60 +20,136 @@ RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
 mkdir -p "${OUT}/logs"
 
 # fly NAME PROFILE FAKE_ARGS...: starts the fake and the agent; the agent's pid is in $agent_pid.
+# LINK=tcp makes the fake a TCP server and the agent its client.
 fly() {
   local name="$1" profile="$2"
   shift 2
   local port=$((14600 + (RANDOM % 400)))
-  node "${fake_dir}/fake_autopilot.js" --profile "${profile}" --connect "127.0.0.1:${port}" --log "${OUT}/logs/${name}.fake.log" "$@" \
+  local fake_link=(--connect "127.0.0.1:${port}") url="udp://127.0.0.1:${port}"
+  if [ "${LINK:-udp}" = tcp ]; then
+    fake_link=(--tcp-listen "${port}")
+    url="tcp://127.0.0.1:${port}"
+  fi
+  node "${fake_dir}/fake_autopilot.js" --profile "${profile}" "${fake_link[@]}" --log "${OUT}/logs/${name}.fake.log" "$@" \
     > "${OUT}/${name}.fake.out" 2>&1 &
   AGENT_PIDS+=($!)
-  "$(bin_of agent)" --backend mavlink ${AGENT_CONFIG:+--config "${AGENT_CONFIG}"} --mavlink "udp://127.0.0.1:${port}" --autopilot "${profile}" --approach rb \
-    --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
+  "$(bin_of agent)" --backend mavlink ${AGENT_CONFIG:+--config "${AGENT_CONFIG}"} --mavlink "${url}" --autopilot "${profile}" \
+    --approach rb --agents 1 --id 0 --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
 }
 
+# expect_exit CODE WITHIN_S WHAT: waits for the agent to exit by itself with CODE.
+expect_exit() {
+  local status=0
+  timeout "$2" tail --pid="${agent_pid}" -f /dev/null || fail "$3: the agent did not exit within $2 s"
+  wait "${agent_pid}" || status=$?
+  [ "${status}" = "$1" ] || fail "$3: the agent exited with ${status}, expected $1"
+}
+
+# stop_in_flight NAME: Ctrl-C while flying; the fake must see the vehicle land and disarm, and the
+# agent must exit 130 once it has.
+stop_in_flight() {
+  kill -INT "${agent_pid}"
+  expect_exit 130 40 "$1: Ctrl-C in flight"
+  "${PYTHON}" - "${OUT}/logs/$1.fake.log" <<'PY' || fail "$1: the vehicle did not land and disarm after Ctrl-C"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+events = [r for r in rows if r["kind"] == "event"]
+modes = [e["to"] for e in events if e["event"] == "mode"]
+disarmed = [e for e in events if e["event"] == "disarmed"]
+last = [r for r in rows if r["kind"] == "state"][-1]
+print(f"modes {modes}, disarmed {[d['reason'] for d in disarmed]}, last state armed={last['armed']} alt={last['alt']:.2f}")
+sys.exit(0 if "LAND" in modes and disarmed and not last["armed"] and last["alt"] < 0.05 else 1)
+PY
+}
+
+# Readiness and streams, both profiles. The fake refuses arming for 5 s (px4) / 8 s (ardupilot).
+for profile in px4 ardupilot; do
+  name="ready_${profile}"
+  LINK=$([ "${profile}" = ardupilot ] && echo tcp || echo udp) fly "${name}" "${profile}" --stop-streams-after-s 8
+  wait_for_log "${OUT}/logs/${name}.agent.log" "the controller is in command" 60 || fail "${profile}: the agent never took control"
+  wait_for_log "${OUT}/logs/${name}.agent.log" "stopped (.* without it): asking again" 20 \
+    || fail "${profile}: the agent did not ask again for a stream that stopped"
+  sleep 2
+  "${PYTHON}" - "${OUT}/logs/${name}.fake.log" "${profile}" <<'PY' || fail "${profile}: readiness or streams wrong (see above)"
+import json, sys
+rows = [json.loads(l) for l in open(sys.argv[1])]
+profile = sys.argv[2]
+events = [r for r in rows if r["kind"] == "event"]
+problems = []
+def check(ok, what):
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok: problems.append(what)
+ready = next(e["t"] for e in events if e["event"] == "ready" and e["what"] == "position")
+accepted = {e["msgid"] for e in events if e["event"] == "stream" and e["result"] == 0}
+check({30, 32, 1, 245} <= accepted, f"the agent asked for ATTITUDE, LOCAL_POSITION_NED, SYS_STATUS, EXTENDED_SYS_STATE (accepted: {sorted(accepted)})")
+arm_refusals = [e for e in events if e["event"] == "refused" and e["command"] == 400]
+mode_refusals = [e for e in events if e["event"] == "refused" and e["command"] in (176, 11)]
+check(not arm_refusals, f"the agent never asked to arm before the autopilot was ready ({len(arm_refusals)} refusals)")
+check(not mode_refusals or profile == "px4", f"no GUIDED request before the position estimate ({len(mode_refusals)} refusals)")
+armed = next(e["t"] for e in events if e["event"] == "armed")
+check(armed >= ready, f"armed at {armed:.1f} s, after ready at {ready:.1f} s")
+stopped = next((e["t"] for e in events if e["event"] == "streams_stopped"), None)
+check(stopped is not None, "the fake stopped its streams")
+if stopped is not None:
+    again = {e["msgid"] for e in events if e["event"] == "stream" and e["result"] == 0 and e["t"] > stopped}
+    check({30, 32} <= again, f"after that the agent asked again for ATTITUDE and LOCAL_POSITION_NED ({sorted(again)})")
+sys.exit(1 if problems else 0)
+PY
+  stop_in_flight "${name}"
+  echo "ok   ${profile}: waited until ready, asked for its streams and again after they stopped, landed on Ctrl-C"
+done
+
 fly retried px4 --deny-arm 2
 wait_for_log "${OUT}/logs/retried.agent.log" "the controller is in command" 40 || fail "after two refused arm commands the agent never flew"
-[ "$(grep -c "refused COMPONENT_ARM_DISARM (temporarily rejected" "${OUT}/logs/retried.agent.log")" = 2 ] \
-  || fail "expected two logged arm refusals"
-grep -q "COMPONENT_ARM_DISARM again (attempt 3 of 3)" "${OUT}/logs/retried.agent.log" || fail "no third arm attempt logged"
-kill -INT "${agent_pid}"
-wait "${agent_pid}" || true
+grep -q "refused COMPONENT_ARM_DISARM (temporarily rejected, result 1), attempt 1" "${OUT}/logs/retried.agent.log" \
+  || fail "the first arm refusal was not logged"
+[ "$(grep -c '"event":"armed"' "${OUT}/logs/retried.fake.log")" = 1 ] || fail "the vehicle was not armed once"
+stop_in_flight retried
 echo "ok   a refused arm is retried and the flight goes on"
 
-fly refused px4 --deny-arm 10
-status=0
-timeout 60 tail --pid="${agent_pid}" -f /dev/null || fail "the agent did not give up on the refused arm"
-wait "${agent_pid}" || status=$?
-[ "${status}" = 1 ] || fail "an agent whose arm command is always refused exited with ${status}, expected 1"
-grep -q "COMPONENT_ARM_DISARM not accepted after 3 attempts (refused): giving up" "${OUT}/logs/refused.agent.log" \
+printf 'vehicle:\n  arm_timeout_s: 4\n' > "${OUT}/arm4.yaml"
+AGENT_CONFIG="${OUT}/arm4.yaml" fly refused px4 --deny-arm 1000 --ready-after-s 1
+expect_exit 1 40 "an arm that is always refused"
+grep -q "the autopilot did not arm within vehicle.arm_timeout_s = 4 s" "${OUT}/logs/refused.agent.log" \
   || fail "the agent did not say why it gave up"
-echo "ok   an arm refused three times ends the agent with exit 1 and a clear error"
+refusals="$(grep -c '"event":"refused","command":400' "${OUT}/logs/refused.fake.log" || true)"
+[ "${refusals}" -ge 3 ] || fail "the arm was asked only ${refusals} times in 4 s"
+echo "ok   an arm refused for vehicle.arm_timeout_s ends the agent with exit 1 and a clear error (${refusals} attempts)"
 
-fly takeover ardupilot --takeover-after-s 3
+printf 'vehicle:\n  ready_timeout_s: 6\n' > "${OUT}/ready6.yaml"
+AGENT_CONFIG="${OUT}/ready6.yaml" fly prearm ardupilot --prearm-fail "Battery 1 below minimum arming voltage" --ready-after-s 2
+expect_exit 1 30 "a pre-arm check that never passes"
+[ "$(grep -c "error" "${OUT}/logs/prearm.agent.log")" -le 2 ] || fail "more than one error for a failed pre-arm check"
+grep -q "not ready to arm within vehicle.ready_timeout_s = 6 s: no pre-arm checks to pass" "${OUT}/logs/prearm.agent.log" \
+  || fail "the agent did not say that the pre-arm checks failed"
+grep -q "PreArm: Battery 1 below minimum arming voltage" "${OUT}/logs/prearm.agent.log" || fail "the autopilot's reason was not logged"
+! grep -q '"event":"armed"' "${OUT}/logs/prearm.fake.log" || fail "the vehicle was armed"
+echo "ok   a failing pre-arm check: $(grep -o 'not ready to arm.*' "${OUT}/logs/prearm.agent.log" | head -1)"
+
+fly takeover ardupilot --takeover-after-s 3 --ready-after-s 1
 wait_for_log "${OUT}/logs/takeover.agent.log" "a pilot took over" 40 || fail "the agent did not notice the pilot taking over"
 sleep 1.5
 kill -INT "${agent_pid}"
-status=0
-wait "${agent_pid}" || status=$?
-[ "${status}" = 130 ] || fail "after a takeover the agent exited with ${status}, expected 130"
-"${PYTHON}" - "${OUT}/logs/takeover.fake.log" <<'PY' || fail "setpoints kept coming after the takeover"
+expect_exit 130 10 "after a takeover"
+"${PYTHON}" - "${OUT}/logs/takeover.fake.log" <<'PY' || fail "setpoints or commands kept coming after the takeover"
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 t_over = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "takeover")
 counts = [r["setpoints"] for r in rows if r["kind"] == "state" and r["t"] > t_over + 0.5]
-print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {len(counts) / 10:.1f} s")
-sys.exit(0 if counts and counts[-1] == counts[0] else 1)
+modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["t"] >= t_over]
+print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {len(counts) / 10:.1f} s; modes after: {modes}")
+sys.exit(0 if counts and counts[-1] == counts[0] and modes == ["LOITER"] else 1)
 PY
-echo "ok   after a takeover the agent sends no more setpoints"
+echo "ok   after a takeover the agent sends no more setpoints, and does not land a vehicle the pilot has"
 
 printf 'vehicle:\n  on_link_lost: land\n' > "${OUT}/land.yaml"
-AGENT_CONFIG="${OUT}/land.yaml" fly land ardupilot --silent-after-s 6
+AGENT_CONFIG="${OUT}/land.yaml" fly land ardupilot --silent-after-s 6 --ready-after-s 1
 wait_for_log "${OUT}/logs/land.agent.log" "controller stopped, landing" 40 || fail "the agent did not react to the silent autopilot"
 wait_for_log "${OUT}/logs/land.fake.log" '"event":"disarmed"' 20 || fail "the vehicle did not land and disarm"
 grep -q '"to":"LAND"' "${OUT}/logs/land.fake.log" || fail "the autopilot was not switched to LAND"
 kill -INT "${agent_pid}"
-wait "${agent_pid}" || true
+expect_exit 130 10 "after a lost link"
 echo "ok   with on_link_lost: land, the silent autopilot is told to land, and lands"
 echo "PASS"

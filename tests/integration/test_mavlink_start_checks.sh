@@ -22,7 +22,8 @@ refused "has no boundary camera, which RB needs" --approach rb --config "${OUT}/
 refused "has no radio" --approach sons-rw --config "${OUT}/no_radio.yaml"
 refused "no pheromone sensor" --approach pm
 refused "cannot tell a sender's relative position" --approach ldr-repulsive
-refused "unknown scheme 'tcp'" --approach rb --mavlink tcp://127.0.0.1:5760
+refused "unknown scheme 'tcpin'" --approach rb --mavlink tcpin://127.0.0.1:5760
+refused "tcp needs a host" --approach rb --mavlink tcp://:5760
 refused "not 1-65535" --approach rb --mavlink udp://:99999
 printf 'vehicle:\n  on_link_lost: crash\n' > "${OUT}/bad_fault.yaml"
 refused "vehicle.on_link_lost: expected hover or land" --approach rb --config "${OUT}/bad_fault.yaml"

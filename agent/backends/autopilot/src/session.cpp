@@ -367,6 +367,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         log_->info("autopilot: at {:.2f} m {:.1f} s after arming, the controller is in command", alt,
                    seconds(now - phase_since_));
         ramp_.reset();
+        last_setpoint_ = now;  // the ramp starts from rest now, not from the last take-off setpoint
         enter(Phase::Flying, now);
       } else {
         out_of_time(phase_since_, o_.takeoff_timeout_s,
