@@ -63,6 +63,17 @@ foreach(profile px4 ardupilot)
   set_tests_properties(integration.mavlink_backend.${profile} PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
   math(EXPR domain "${domain} + 1")
 endforeach()
+# Real flight stacks (ArduCopter SITL, PX4 SITL with SIH; deploy/sitl.sh finds them): skipped,
+# with the reason, where they are not installed. Label sitl: `ctest -L sitl` runs them alone.
+foreach(profile ardupilot px4)
+  add_test(NAME integration.sitl_${profile}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_flight.sh ${CMAKE_BINARY_DIR} ${profile})
+  set_tests_properties(integration.sitl_${profile} PROPERTIES LABELS "integration;sitl" TIMEOUT 300 RUN_SERIAL TRUE
+                       SKIP_RETURN_CODE 77)
+endforeach()
+add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(integration.sitl_faults PROPERTIES LABELS "integration;sitl" TIMEOUT 600 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
 foreach(module test_summary test_experiment_run test_launch_manifest_errors)

@@ -144,5 +144,109 @@ TEST(Scenario, RepulsiveSectionHasNoRandomTurnKeys) {
             "config: unknown key 'controllers.ldr_repulsive.turn_min_deg'");
 }
 
+TEST(Scenario, VehicleTimeoutsRampAndStopHaveTheirDefaults) {
+  const VehicleParams v = parse_scenario("").vehicle;
+  EXPECT_DOUBLE_EQ(v.connect_timeout_s, 60);
+  EXPECT_DOUBLE_EQ(v.ready_timeout_s, 120);
+  EXPECT_DOUBLE_EQ(v.mode_timeout_s, 30);
+  EXPECT_DOUBLE_EQ(v.arm_timeout_s, 30);
+  EXPECT_DOUBLE_EQ(v.takeoff_timeout_s, 30);
+  EXPECT_DOUBLE_EQ(v.land_timeout_s, 60);
+  EXPECT_DOUBLE_EQ(v.max_accel_m_s2, 1.0);
+  EXPECT_DOUBLE_EQ(v.command_timeout_s, 1.0);
+  EXPECT_EQ(v.on_stop, "land");
+}
+
+TEST(Scenario, VehicleStreamRatesHaveTheirDefaults) {
+  const VehicleStreams r = parse_scenario("").vehicle.streams;
+  EXPECT_DOUBLE_EQ(r.attitude_hz, 50);
+  EXPECT_DOUBLE_EQ(r.local_position_hz, 30);
+  EXPECT_DOUBLE_EQ(r.distance_sensor_hz, 10);
+  EXPECT_DOUBLE_EQ(r.altitude_hz, 10);
+  EXPECT_DOUBLE_EQ(r.sys_status_hz, 2);
+  EXPECT_DOUBLE_EQ(r.extended_sys_state_hz, 5);
+  EXPECT_DOUBLE_EQ(r.ekf_status_hz, 2);
+}
+
+TEST(Scenario, VehicleKeysAreRead) {
+  const VehicleParams v = parse_scenario(
+                              "vehicle:\n  connect_timeout_s: 5\n  ready_timeout_s: 7.5\n  mode_timeout_s: 3\n"
+                              "  arm_timeout_s: 4\n  takeoff_timeout_s: 20\n  land_timeout_s: 90\n  max_accel_m_s2: 0.5\n"
+                              "  on_stop: hover\n  streams:\n    attitude_hz: 100\n    local_position_hz: 0\n"
+                              "    distance_sensor_hz: 0\n    altitude_hz: 1\n    sys_status_hz: 0.5\n"
+                              "    extended_sys_state_hz: 4\n    ekf_status_hz: 0\n")
+                              .vehicle;
+  EXPECT_DOUBLE_EQ(v.connect_timeout_s, 5);
+  EXPECT_DOUBLE_EQ(v.ready_timeout_s, 7.5);
+  EXPECT_DOUBLE_EQ(v.mode_timeout_s, 3);
+  EXPECT_DOUBLE_EQ(v.arm_timeout_s, 4);
+  EXPECT_DOUBLE_EQ(v.takeoff_timeout_s, 20);
+  EXPECT_DOUBLE_EQ(v.land_timeout_s, 90);
+  EXPECT_DOUBLE_EQ(v.max_accel_m_s2, 0.5);
+  EXPECT_EQ(v.on_stop, "hover");
+  EXPECT_DOUBLE_EQ(v.streams.attitude_hz, 100);
+  EXPECT_DOUBLE_EQ(v.streams.local_position_hz, 0);  // 0: not asked for
+  EXPECT_DOUBLE_EQ(v.streams.distance_sensor_hz, 0);
+  EXPECT_DOUBLE_EQ(v.streams.altitude_hz, 1);
+  EXPECT_DOUBLE_EQ(v.streams.sys_status_hz, 0.5);
+  EXPECT_DOUBLE_EQ(v.streams.extended_sys_state_hz, 4);
+  EXPECT_DOUBLE_EQ(v.streams.ekf_status_hz, 0);
+}
+
+TEST(Scenario, OnStopIsLandOrHover) {
+  EXPECT_EQ(error_of("vehicle:\n  on_stop: fly\n"), "config: vehicle.on_stop: expected land or hover, got 'fly'");
+}
+
+TEST(Scenario, ANegativeStreamRateIsRefusedWithItsKey) {
+  EXPECT_NE(error_of("vehicle:\n  streams:\n    attitude_hz: -1\n").find("config: vehicle.streams.attitude_hz: must not be negative"),
+            std::string::npos)
+      << error_of("vehicle:\n  streams:\n    attitude_hz: -1\n");
+  EXPECT_NE(error_of("vehicle:\n  streams:\n    ekf_status_hz: -0.5\n").find("vehicle.streams.ekf_status_hz"),
+            std::string::npos);
+  EXPECT_EQ(error_of("vehicle:\n  streams:\n    attitude_hz: fast\n"),
+            "config: vehicle.streams.attitude_hz: expected a number, got 'fast'");
+}
+
+TEST(Scenario, StreamsIsASectionOfKnownRates) {
+  EXPECT_EQ(error_of("vehicle:\n  streams:\n    gps_raw_hz: 5\n"), "config: unknown key 'vehicle.streams.gps_raw_hz'");
+  EXPECT_NE(error_of("vehicle:\n  streams: 10\n").find("vehicle.streams: expected a mapping of keys"), std::string::npos);
+}
+
+TEST(Scenario, VehicleTimeoutsMustBePositive) {
+  for (const char* key : {"connect_timeout_s", "ready_timeout_s", "mode_timeout_s", "arm_timeout_s", "takeoff_timeout_s",
+                          "land_timeout_s", "max_accel_m_s2"}) {
+    for (const char* value : {"0", "-1"}) {
+      const std::string e = error_of(std::string("vehicle:\n  ") + key + ": " + value + "\n");
+      EXPECT_NE(e.find(std::string("config: vehicle.") + key + ": must be positive"), std::string::npos)
+          << key << " = " << value << ": " << e;
+    }
+  }
+}
+
+TEST(Scenario, CommandAttemptsIsNoLongerAKey) {
+  EXPECT_EQ(error_of("vehicle:\n  command_attempts: 3\n"), "config: unknown key 'vehicle.command_attempts'");
+}
+
+TEST(Scenario, ShippedPaperConfigVehicleEqualsTheDefaults) {
+  const auto path = std::filesystem::path(SWARMSWEEP_SOURCE_DIR) / "deploy/configs/paper.yaml";
+  const VehicleParams file = load_scenario(path.string()).vehicle;
+  const VehicleParams d;
+  EXPECT_DOUBLE_EQ(file.connect_timeout_s, d.connect_timeout_s);
+  EXPECT_DOUBLE_EQ(file.ready_timeout_s, d.ready_timeout_s);
+  EXPECT_DOUBLE_EQ(file.mode_timeout_s, d.mode_timeout_s);
+  EXPECT_DOUBLE_EQ(file.arm_timeout_s, d.arm_timeout_s);
+  EXPECT_DOUBLE_EQ(file.takeoff_timeout_s, d.takeoff_timeout_s);
+  EXPECT_DOUBLE_EQ(file.land_timeout_s, d.land_timeout_s);
+  EXPECT_DOUBLE_EQ(file.max_accel_m_s2, d.max_accel_m_s2);
+  EXPECT_EQ(file.on_stop, d.on_stop);
+  EXPECT_DOUBLE_EQ(file.streams.attitude_hz, d.streams.attitude_hz);
+  EXPECT_DOUBLE_EQ(file.streams.local_position_hz, d.streams.local_position_hz);
+  EXPECT_DOUBLE_EQ(file.streams.distance_sensor_hz, d.streams.distance_sensor_hz);
+  EXPECT_DOUBLE_EQ(file.streams.altitude_hz, d.streams.altitude_hz);
+  EXPECT_DOUBLE_EQ(file.streams.sys_status_hz, d.streams.sys_status_hz);
+  EXPECT_DOUBLE_EQ(file.streams.extended_sys_state_hz, d.streams.extended_sys_state_hz);
+  EXPECT_DOUBLE_EQ(file.streams.ekf_status_hz, d.streams.ekf_status_hz);
+}
+
 }  // namespace
 }  // namespace swarmsweep::config

@@ -653,6 +653,7 @@ function commandHandler(c) {
   }
 }
 
+const Z_HOLD_GAIN = 2.0; // 1/s: the fake's altitude hold for z position setpoints
 const addressedToUs = ts => ts === 0 || ts === cfg.sysid;
 
 function handleSetpoint(m) {
@@ -681,6 +682,8 @@ function handleSetpoint(m) {
     vx, vy,
     vz: Math.max(-MAX_V, Math.min(MAX_V, vz)),
     yawRate: Math.max(-MAX_YAW_RATE, Math.min(MAX_YAW_RATE, yr)),
+    // Like PX4, each axis on its own: a z position (frame 1, bit 4 clear) is held by the fake's own loop.
+    zTarget: frame === 1 && !(mask & 4) && Number.isFinite(m.z) ? m.z : null,
   };
 }
 
@@ -769,6 +772,9 @@ function tick() {
       else if (st.airborne) v = { ...st.cmd };
     }
   } else if (alt() > 0) v.vz = MAX_V; // disarmed in the air: drops
+  if (v.zTarget !== undefined && v.zTarget !== null) {
+    v.vz = Math.max(-MAX_V, Math.min(MAX_V, Z_HOLD_GAIN * (v.zTarget - st.z)));
+  }
   const onGround = alt() <= 1e-6;
   if (onGround && !(st.armed && v.vz < 0)) v = { vx: 0, vy: 0, vz: 0, yawRate: 0 };
 

@@ -34,6 +34,17 @@ TEST(LinkUrl, TheThreeForms) {
   EXPECT_EQ(parse_link_url("serial:///dev/ttyACM0").baud, 57600);
 }
 
+TEST(LinkUrl, TcpNamesAServer) {
+  const auto tcp = parse_link_url("tcp://127.0.0.1:5760");
+  EXPECT_EQ(tcp.kind, LinkUrl::Kind::Tcp);
+  EXPECT_EQ(tcp.host, "127.0.0.1");
+  EXPECT_EQ(tcp.port, 5760);
+  const auto named = parse_link_url("tcp://sitl.local:5762");
+  EXPECT_EQ(named.kind, LinkUrl::Kind::Tcp);
+  EXPECT_EQ(named.host, "sitl.local");
+  EXPECT_EQ(named.port, 5762);
+}
+
 TEST(LinkUrl, BadUrlsSayWhatIsWrong) {
   const auto message = [](const std::string& url) {
     try {
@@ -43,13 +54,19 @@ TEST(LinkUrl, BadUrlsSayWhatIsWrong) {
     }
     return std::string("accepted");
   };
-  EXPECT_NE(message("tcp://:5760").find("unknown scheme 'tcp'"), std::string::npos);
+  EXPECT_NE(message("tcp://:5760").find("tcp needs a host"), std::string::npos) << message("tcp://:5760");
+  EXPECT_NE(message("tcp://localhost").find("no port"), std::string::npos);
+  EXPECT_NE(message("tcp://localhost:99999").find("not 1-65535"), std::string::npos);
+  EXPECT_NE(message("tcpout://localhost:5760").find("unknown scheme 'tcpout' (udp, udpout, tcp or serial)"),
+            std::string::npos)
+      << message("tcpout://localhost:5760");
   EXPECT_NE(message("udp://:0").find("not 1-65535"), std::string::npos);
   EXPECT_NE(message("udp://:abc").find("not 1-65535"), std::string::npos);
   EXPECT_NE(message("udpout://:14550").find("needs a host"), std::string::npos);
   EXPECT_NE(message("serial://ttyUSB0").find("expected serial:///dev/NAME"), std::string::npos);
   EXPECT_NE(message("serial:///dev/ttyUSB0:fast").find("not a number"), std::string::npos);
   EXPECT_NE(message("14540").find("expected udp://"), std::string::npos);
+  EXPECT_NE(message("14540").find("tcp://HOST:PORT"), std::string::npos) << message("14540");
 }
 
 TEST(UdpLink, ListenerAnswersTheConfirmedSenderOnly) {

@@ -37,8 +37,7 @@ void VehicleStatusPublisher::update(const autopilot::Session& session, const pro
   s.in_control_mode(t.heartbeat.at && profile_.in_control_mode(t.heartbeat.message.custom_mode));
   s.armed(t.armed());
   s.sampling(session.controller_may_run() && sampling_);
-  const auto altitude = autopilot::altitude_above_ground(t, now, max_age_s_);
-  s.altitude(altitude ? *altitude : std::numeric_limits<double>::quiet_NaN());
+  s.altitude(session.altitude(now));
   s.heartbeat_age_s(t.heartbeat.at ? std::chrono::duration<double>(now - *t.heartbeat.at).count() : -1.0);
   s.parent(session.controller_may_run() ? parent_ : -1);
   writer_->write(&s);

@@ -193,6 +193,7 @@ void read_vehicle(YamlSection v, VehicleParams& p) {
                             {"sys_status_hz", &r.sys_status_hz}, {"extended_sys_state_hz", &r.extended_sys_state_hz},
                             {"ekf_status_hz", &r.ekf_status_hz}}) {
     read_non_negative(st, key, *value);
+    if (*value > 1000) st.fail(key, "must be at most 1000 Hz (0 = not asked for)");
   }
   st.finish();
   v.get("signing_key_file", p.signing_key_file);

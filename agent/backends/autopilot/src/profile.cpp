@@ -10,6 +10,7 @@ AutopilotProfile px4_profile() {
   p.mode_param2 = 6;
   p.stream_before_mode = true;
   p.takeoff_by_command = false;
+  p.holds_altitude = true;
   p.control_mode_of = [](std::uint32_t custom) { return (custom >> 16) & 0xFFu; };
   p.control_mode = 6;
   return p;

@@ -4,6 +4,7 @@
 
 #include <spdlog/fmt/fmt.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -91,11 +92,23 @@ void Session::receive(std::chrono::milliseconds wait) {
 }
 
 double Session::altitude(SteadyClock::time_point now) const {
-  return altitude_above_ground(telemetry_, now, o_.telemetry_max_age_s).value_or(NAN);
+  return altitude_above_ground(telemetry_, now, o_.telemetry_max_age_s, ground_z_).value_or(NAN);
 }
 
 hal::FlightState Session::flight_state(SteadyClock::time_point now) const {
-  return autopilot::flight_state(telemetry_, now, o_.telemetry_max_age_s);
+  return autopilot::flight_state(telemetry_, now, o_.telemetry_max_age_s, ground_z_);
+}
+
+void Session::send_motion(Setpoint sp, double target_altitude, bool ramp, SteadyClock::time_point now) {
+  const double dt = std::clamp(seconds(now - last_setpoint_), 0.0, 0.5);
+  if (ramp) ramp_.apply(sp, dt);
+  if (ground_z_ && telemetry_.attitude.fresh(now, o_.telemetry_max_age_s)) {
+    const double target_z = *ground_z_ - std::clamp(target_altitude, o_.limits.min_altitude_m, o_.limits.max_altitude_m);
+    const double step = o_.limits.max_climb_m_s * dt;
+    z_setpoint_ += std::clamp(target_z - z_setpoint_, -step, step);
+    hold_altitude_in_local_frame(sp, telemetry_.attitude.message.yaw, z_setpoint_);
+  }
+  send_setpoint(sp, now);
 }
 
 bool Session::finished() const {
@@ -167,6 +180,11 @@ void Session::keep_asking(std::uint16_t id, std::array<float, 7> params, SteadyC
 }
 
 void Session::take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point now) {
+  // On a link shared with a ground station, answers to its commands are not ours (0: anyone's).
+  if ((ack.target_system != 0 && ack.target_system != o_.own_sysid) ||
+      (ack.target_component != 0 && ack.target_component != o_.own_compid)) {
+    return;
+  }
   if (ack.command == mavlink::command::kSetMessageInterval) {
     streams_.take_ack(ack.result, now);
     return;
@@ -341,6 +359,10 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         control_lost();
       } else if (telemetry_.armed()) {
         log_->info("autopilot armed {:.1f} s after it was found", seconds(now - found_at_));
+        if (o_.profile.holds_altitude && telemetry_.local_position.fresh(now, o_.telemetry_max_age_s)) {
+          ground_z_ = telemetry_.local_position.message.z;
+          z_setpoint_ = *ground_z_;
+        }
         enter(Phase::TakingOff, now);
       } else if (!past_ready_deadline() &&
                  !out_of_time(phase_since_, o_.arm_timeout_s,
@@ -359,7 +381,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
       if (o_.profile.takeoff_by_command) {
         keep_asking(mavlink::command::kNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(o_.takeoff_altitude_m)}, now);
       } else if (std::isfinite(alt)) {
-        send_setpoint(hover_setpoint(alt, o_.takeoff_altitude_m, o_.limits), now);
+        send_motion(hover_setpoint(alt, o_.takeoff_altitude_m, o_.limits), o_.takeoff_altitude_m, false, now);
       } else {
         send_setpoint(still_setpoint(), now);
       }
@@ -383,20 +405,18 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         break;
       }
       const double alt = altitude(now);
-      const double dt = seconds(now - last_setpoint_);
       if (!controller_command) {
         hover_altitude_ = std::isfinite(alt) ? alt : o_.takeoff_altitude_m;
-        Setpoint sp = std::isfinite(alt) ? hover_setpoint(alt, hover_altitude_, o_.limits) : still_setpoint();
-        ramp_.apply(sp, dt);
-        send_setpoint(sp, now);
+        send_motion(std::isfinite(alt) ? hover_setpoint(alt, hover_altitude_, o_.limits) : still_setpoint(),
+                    hover_altitude_, true, now);
         break;
       }
       Setpoint sp = velocity_setpoint(*controller_command, std::isfinite(alt) ? alt : NAN, o_.limits);
       if (sp.was_invalid && invalid_commands_++ % 50 == 0) {
         log_->error("controller command at step {} is not finite (or no altitude): hovering instead", controller_command->step);
       }
-      ramp_.apply(sp, dt);
-      send_setpoint(sp, now);
+      const double target = sp.was_invalid ? (std::isfinite(alt) ? alt : o_.takeoff_altitude_m) : controller_command->altitude;
+      send_motion(sp, target, true, now);
       break;
     }
     case Phase::Landing:

@@ -63,6 +63,18 @@ Setpoint velocity_setpoint(const protocol::Command& c, double current_altitude, 
   return make(c.body_vx, c.body_vy, c.yaw_rate, current_altitude, c.altitude, limits);
 }
 
+void hold_altitude_in_local_frame(Setpoint& sp, double yaw_ned, double z_ned) {
+  auto& m = sp.message;
+  const double forward = m.vx, right = m.vy;
+  m.coordinate_frame = mavlink::frame::kLocalNed;
+  m.type_mask = mavlink::kMaskVelocityXyPositionZYawRate;
+  m.vx = static_cast<float>(forward * std::cos(yaw_ned) - right * std::sin(yaw_ned));
+  m.vy = static_cast<float>(forward * std::sin(yaw_ned) + right * std::cos(yaw_ned));
+  m.vz = 0;
+  m.x = m.y = 0;
+  m.z = static_cast<float>(z_ned);
+}
+
 void AccelerationLimiter::apply(Setpoint& sp, double dt_s) {
   const double step = max_accel_ * std::clamp(dt_s, 0.0, 0.5);
   const double dx = sp.message.vx - vx_, dy = sp.message.vy - vy_;

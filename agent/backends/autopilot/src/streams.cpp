@@ -1,5 +1,7 @@
 #include "swarmsweep/autopilot/streams.hpp"
 
+#include <spdlog/fmt/fmt.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -39,6 +41,7 @@ std::optional<mavlink::CommandLong> StreamRequests::due(const Telemetry& t, Stea
       if (arrived_since && !s.seen) {
         s.seen = true;
         s.backoff_s = 0;
+        s.next_ask = now;  // from now on it counts as stopped after stale_after_s, not after a backoff
       }
       const auto last_at = arrived_since ? last->second : s.since;
       if (seconds(now - last_at) < stale_after_s(s) || now < s.next_ask) continue;
@@ -70,6 +73,7 @@ void StreamRequests::take_ack(std::uint8_t result, SteadyClock::time_point now) 
   if (!outstanding_) return;
   auto& s = streams_[*outstanding_];
   outstanding_.reset();
+  if (result != mavlink::kResultInProgress && result != mavlink::kResultTemporarilyRejected) s.answered = true;
   if (result == mavlink::kResultAccepted) {
     s.state = State::Accepted;
     s.since = now;
@@ -87,9 +91,7 @@ void StreamRequests::take_ack(std::uint8_t result, SteadyClock::time_point now) 
 }
 
 bool StreamRequests::all_answered() const {
-  return std::all_of(streams_.begin(), streams_.end(), [](const Stream& s) {
-    return s.state == State::Accepted || s.state == State::Refused;
-  });
+  return std::all_of(streams_.begin(), streams_.end(), [](const Stream& s) { return s.answered; });
 }
 
 std::string StreamRequests::summary() const {
@@ -98,7 +100,7 @@ std::string StreamRequests::summary() const {
     if (!out.empty()) out += ", ";
     out += s.rate.name + " ";
     switch (s.state) {
-      case State::Accepted: out += std::to_string(static_cast<int>(s.rate.rate_hz)) + " Hz"; break;
+      case State::Accepted: out += fmt::format("{:g} Hz", s.rate.rate_hz); break;
       case State::Refused: out += "refused (" + std::to_string(s.refusal) + ")"; break;
       default: out += "unanswered";
     }

@@ -36,7 +36,12 @@ bool Telemetry::take(const mavlink::Frame& f, SteadyClock::time_point now) {
   return false;
 }
 
-std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s) {
+std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s,
+                                            std::optional<double> ground_z) {
+  if (ground_z) {
+    if (!t.local_position.fresh(now, max_age_s)) return std::nullopt;
+    return *ground_z - t.local_position.message.z;
+  }
   if (t.distance.fresh(now, max_age_s)) return t.distance.message.current_distance / 100.0;
   if (t.altitude.fresh(now, max_age_s)) {
     const auto& a = t.altitude.message;
@@ -46,9 +51,10 @@ std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::tim
   return std::nullopt;
 }
 
-hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s) {
+hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s,
+                              std::optional<double> ground_z) {
   hal::FlightState s;
-  s.altitude = altitude_above_ground(t, now, max_age_s).value_or(0.0);
+  s.altitude = altitude_above_ground(t, now, max_age_s, ground_z).value_or(0.0);
   const double yaw_ned = t.attitude.message.yaw;  // clockwise from north
   s.yaw = -yaw_ned;
   s.yaw_rate = -t.attitude.message.yawspeed;

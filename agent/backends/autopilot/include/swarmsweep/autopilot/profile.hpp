@@ -11,7 +11,10 @@ struct AutopilotProfile {
   float mode_param2 = 0;           // DO_SET_MODE param2: the custom mode to ask for
   bool stream_before_mode = false;  // PX4: offboard is accepted only after a setpoint stream
   bool takeoff_by_command = false;  // ArduPilot: NAV_TAKEOFF; PX4: climb through the setpoints
-  bool needs_ekf_position = false;  // ArduPilot: GUIDED and arming wait for the EKF's absolute position
+  bool needs_ekf_position = false;
+  // PX4: z is sent as a local-frame position setpoint and held by the autopilot's own loop (mixed
+  // position / velocity axes); ArduPilot takes position and velocity only together, so it gets vz.
+  bool holds_altitude = false;  // ArduPilot: GUIDED and arming wait for the EKF's absolute position
   std::uint32_t (*control_mode_of)(std::uint32_t custom_mode) = nullptr;
   std::uint32_t control_mode = 0;   // the value control_mode_of() gives in offboard / guided
 

@@ -87,6 +87,8 @@ class Session {
   const std::string& failure() const { return failure_; }
   bool was_airborne() const { return was_airborne_; }
   hal::FlightState flight_state(SteadyClock::time_point now = SteadyClock::now()) const;
+  // Altitude above ground as the controller sees it (NaN without fresh telemetry).
+  double altitude(SteadyClock::time_point now) const;
   const Telemetry& telemetry() const { return telemetry_; }
   const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }
 
@@ -119,7 +121,9 @@ class Session {
   bool out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what, SteadyClock::time_point now);
   void report_wait(const std::string& what, SteadyClock::time_point now);
   void drive_streams(SteadyClock::time_point now);
-  double altitude(SteadyClock::time_point now) const;
+  // Ramps `sp` (when flying) and, for an autopilot that holds the altitude, turns it into a local
+  // frame setpoint whose z moves towards `target_altitude` at the climb limit; then sends it.
+  void send_motion(Setpoint sp, double target_altitude, bool ramp, SteadyClock::time_point now);
   const char* control_mode_name() const { return o_.profile.name == "px4" ? "OFFBOARD" : "GUIDED"; }
 
   std::unique_ptr<mavlink::Link> link_;
@@ -138,6 +142,8 @@ class Session {
   std::string last_status_text_;
   bool stop_requested_ = false;
   bool was_airborne_ = false;  // armed at some point of this session
+  std::optional<double> ground_z_;  // local z on the ground, for an autopilot that holds altitude
+  double z_setpoint_ = 0;           // the local z sent to such an autopilot, ramped
   double hover_altitude_ = 0;   // altitude held after a fault
   double last_altitude_ = NAN;  // the last fresh altitude, however old now
   std::uint64_t invalid_commands_ = 0;

@@ -32,6 +32,11 @@ Setpoint hover_setpoint(double current_altitude, double target_altitude, const S
 
 Setpoint velocity_setpoint(const protocol::Command& command, double current_altitude, const SetpointLimits& limits);
 
+// The same motion for an autopilot that holds the altitude itself: the body-frame velocity of `sp`
+// turned into LOCAL_NED by the vehicle's yaw (clockwise from north), z as a position setpoint in
+// the local frame (mask 0x05E3: x, y position, vz and accelerations ignored), the yaw rate kept.
+void hold_altitude_in_local_frame(Setpoint& sp, double yaw_ned, double z_ned);
+
 // Ramps the horizontal velocity setpoint towards its target at max_accel_m_s2, so that the
 // autopilot sees no step it would overshoot (a real vehicle's velocity loop overshoots a step; the
 // sampling rule allows 1 % over the sampling speed). The ramp is in the body frame, where the

@@ -32,7 +32,7 @@ class StreamRequests {
   void take_ack(std::uint8_t result, SteadyClock::time_point now);
   // Every stream asked for has been answered (accepted or refused) at least once.
   bool all_answered() const;
-  // "ATTITUDE 50 Hz accepted, ALTITUDE refused (2), ..." for the log.
+  // "ATTITUDE 50 Hz, ALTITUDE refused (2), ..." for the log.
   std::string summary() const;
 
  private:
@@ -46,6 +46,7 @@ class StreamRequests {
     int attempts = 0;
     std::uint8_t refusal = 0;
     bool seen = false;                  // has arrived since it was accepted
+    bool answered = false;              // accepted or refused at least once
   };
   double stale_after_s(const Stream& s) const;
 

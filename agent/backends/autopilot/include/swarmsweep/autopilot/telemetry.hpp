@@ -42,11 +42,15 @@ struct Telemetry {
   bool on_ground() const { return extended_state.at && extended_state.message.landed_state == 1; }
 };
 
-// Altitude above ground: the downward rangefinder if fresh, else ALTITUDE's bottom clearance or
-// relative altitude, else -z of the local position; nothing if none is fresh.
-std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s);
+// Altitude above ground. With `ground_z` (the local position's z on the ground, for an autopilot
+// that holds the altitude itself in its local frame): ground_z - z. Otherwise the downward
+// rangefinder if fresh, else ALTITUDE's bottom clearance or relative altitude, else -z of the
+// local position. Nothing if none is fresh.
+std::optional<double> altitude_above_ground(const Telemetry& t, SteadyClock::time_point now, double max_age_s,
+                                            std::optional<double> ground_z = std::nullopt);
 
 // The HAL's view of the vehicle (NED and clockwise yaw turned into body FLU and counter-clockwise).
-hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s);
+hal::FlightState flight_state(const Telemetry& t, SteadyClock::time_point now, double max_age_s,
+                              std::optional<double> ground_z = std::nullopt);
 
 }  // namespace swarmsweep::autopilot

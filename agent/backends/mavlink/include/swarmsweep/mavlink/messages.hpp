@@ -188,6 +188,7 @@ namespace frame {
 constexpr std::uint8_t kLocalNed = 1, kBodyNed = 8, kBodyOffsetNed = 9, kBodyFrd = 12;
 }
 constexpr std::uint16_t kMaskVelocityAndYawRate = 0x05C7;  // ignore position, acceleration, yaw
+constexpr std::uint16_t kMaskVelocityXyPositionZYawRate = 0x05E3;  // ignore x, y, vz, acceleration, yaw
 constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultDenied = 2,
                        kResultUnsupported = 3, kResultFailed = 4, kResultInProgress = 5;
 

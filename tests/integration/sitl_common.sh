@@ -1,0 +1,78 @@
+# Shared set-up of the SITL scenarios (sourced after common.sh): finding the flight stacks, starting
+# one SITL instance with deploy/sitl.sh, the test ground station (tests/sitl/gcs.js) and an agent.
+# A test whose flight stack is missing exits 77, which ctest reports as skipped.
+SITL_SCRIPT="${here}/../../deploy/sitl.sh"
+GCS_JS="${here}/../sitl/gcs.js"
+SHARED_SITL="${here}/../../../shared/sitl"
+
+# sitl_available PROFILE: the binary deploy/sitl.sh would use exists; else says why and returns 1.
+sitl_available() {
+  if [ "$1" = ardupilot ]; then
+    local bin="${ARDUPILOT_SITL:-${SHARED_SITL}/arducopter}"
+    [ -x "${bin}" ] && return 0
+    echo "SKIPPED: no ArduCopter SITL binary (ARDUPILOT_SITL unset and ${SHARED_SITL}/arducopter missing)"
+  else
+    local dir="${PX4_SITL_DIR:-${SHARED_SITL}/px4}"
+    [ -x "${dir}/bin/px4" ] && return 0
+    echo "SKIPPED: no PX4 SITL (PX4_SITL_DIR unset and ${SHARED_SITL}/px4/bin/px4 missing)"
+  fi
+  return 1
+}
+
+# stop_sitl: stops every SITL this test started (deploy/sitl.sh stops its flight stacks on
+# SIGTERM; whatever is left of its process group after 5 s is killed).
+declare -a SITL_PIDS=()
+stop_sitl() {
+  local p
+  for p in "${SITL_PIDS[@]}"; do kill -TERM "$p" 2>/dev/null || true; done
+  for p in "${SITL_PIDS[@]}"; do timeout 5 tail --pid="$p" -f /dev/null 2>/dev/null || true; done
+  for p in "${SITL_PIDS[@]}"; do kill -KILL -- "-$p" 2>/dev/null || true; done
+  SITL_PIDS=()
+}
+trap 'stop_sitl; stop_all' EXIT
+
+# start_sitl PROFILE INSTANCE [sitl.sh args...]: sets SITL_URL (the agent's) and GCS_URL.
+start_sitl() {
+  local profile="$1" instance="$2"
+  shift 2
+  rm -rf "${OUT}/sitl-${instance}"
+  # In a process group of its own, so that stop_sitl can end the flight stack with it.
+  setsid "${SITL_SCRIPT}" --autopilot "${profile}" --count 1 --first-instance "${instance}" --out "${OUT}/sitl-${instance}" "$@" \
+    > "${OUT}/logs/sitl-${instance}.log" 2>&1 &
+  SITL_PIDS+=($!)
+  wait_for_log "${OUT}/sitl-${instance}/urls.txt" "^${instance} " 10 || fail "deploy/sitl.sh did not start ${profile}"
+  SITL_URL="$(awk -v i="${instance}" '$1 == i {print $2}' "${OUT}/sitl-${instance}/urls.txt")"
+  if [ "${profile}" = ardupilot ]; then GCS_URL="tcp://127.0.0.1:$((5762 + 10 * instance))"
+  else GCS_URL="udpout://127.0.0.1:$((18570 + instance))"; fi
+}
+
+# start_gcs NAME [gcs.js args...]: the judge, logging to ${OUT}/NAME.gcs.jsonl; commands in ${OUT}/NAME.cmd.
+start_gcs() {
+  local name="$1"
+  shift
+  : > "${OUT}/${name}.cmd"
+  node "${GCS_JS}" --connect "${GCS_URL}" --log "${OUT}/${name}.gcs.jsonl" --commands "${OUT}/${name}.cmd" "$@" \
+    > "${OUT}/logs/${name}.gcs.log" 2>&1 &
+  AGENT_PIDS+=($!)
+}
+
+# start_agent NAME PROFILE [agent args...]: an RB agent on the SITL; its pid in $agent_pid.
+start_agent() {
+  local name="$1" profile="$2"
+  shift 2
+  "$(bin_of agent)" --backend mavlink --mavlink "${SITL_URL}" --autopilot "${profile}" --approach rb --agents 1 --id 0 \
+    --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" "$@" > "${OUT}/${name}.agent.out" 2>&1 &
+  agent_pid=$!
+  AGENT_PIDS+=("${agent_pid}")
+}
+
+# expect_exit CODE WITHIN_S WHAT: waits for the agent to exit by itself with CODE.
+expect_exit() {
+  local status=0
+  timeout "$2" tail --pid="${agent_pid}" -f /dev/null || fail "$3: the agent did not exit within $2 s"
+  wait "${agent_pid}" || status=$?
+  [ "${status}" = "$1" ] || fail "$3: the agent exited with ${status}, expected $1"
+}
+
+# The profile's control mode as the heartbeat shows it (custom_mode), and a hold mode for a takeover.
+control_mode_of() { [ "$1" = ardupilot ] && echo 4 || echo $((6 << 16)); }
