@@ -22,3 +22,11 @@ fail() {
 json_field() {
   "${PYTHON}" -c "import json,sys; m=json.load(open(sys.argv[1])); print($2)" "$1"
 }
+
+# expect_exit CODE WITHIN_S WHAT: waits for the agent ($agent_pid) to exit by itself with CODE.
+expect_exit() {
+  local status=0
+  timeout "$2" tail --pid="${agent_pid}" -f /dev/null || fail "$3: the agent did not exit within $2 s"
+  wait "${agent_pid}" || status=$?
+  [ "${status}" = "$1" ] || fail "$3: the agent exited with ${status}, expected $1"
+}

@@ -35,13 +35,13 @@ trap 'stop_sitl; stop_all' EXIT
 start_sitl() {
   local profile="$1" instance="$2"
   shift 2
-  rm -rf "${OUT}/sitl-${instance}"
+  rm -rf "${OUT}/sitl-${profile}-${instance}"
   # In a process group of its own, so that stop_sitl can end the flight stack with it.
-  setsid "${SITL_SCRIPT}" --autopilot "${profile}" --count 1 --first-instance "${instance}" --out "${OUT}/sitl-${instance}" "$@" \
-    > "${OUT}/logs/sitl-${instance}.log" 2>&1 &
+  setsid "${SITL_SCRIPT}" --autopilot "${profile}" --count 1 --first-instance "${instance}" --out "${OUT}/sitl-${profile}-${instance}" "$@" \
+    > "${OUT}/logs/sitl-${profile}-${instance}.log" 2>&1 &
   SITL_PIDS+=($!)
-  wait_for_log "${OUT}/sitl-${instance}/urls.txt" "^${instance} " 10 || fail "deploy/sitl.sh did not start ${profile}"
-  SITL_URL="$(awk -v i="${instance}" '$1 == i {print $2}' "${OUT}/sitl-${instance}/urls.txt")"
+  wait_for_log "${OUT}/sitl-${profile}-${instance}/urls.txt" "^${instance} " 10 || fail "deploy/sitl.sh did not start ${profile}"
+  SITL_URL="$(awk -v i="${instance}" '$1 == i {print $2}' "${OUT}/sitl-${profile}-${instance}/urls.txt")"
   if [ "${profile}" = ardupilot ]; then GCS_URL="tcp://127.0.0.1:$((5762 + 10 * instance))"
   else GCS_URL="udpout://127.0.0.1:$((18570 + instance))"; fi
 }
@@ -64,14 +64,6 @@ start_agent() {
     --domain "${DOMAIN}" --log-file "${OUT}/logs/${name}.agent.log" "$@" > "${OUT}/${name}.agent.out" 2>&1 &
   agent_pid=$!
   AGENT_PIDS+=("${agent_pid}")
-}
-
-# expect_exit CODE WITHIN_S WHAT: waits for the agent to exit by itself with CODE.
-expect_exit() {
-  local status=0
-  timeout "$2" tail --pid="${agent_pid}" -f /dev/null || fail "$3: the agent did not exit within $2 s"
-  wait "${agent_pid}" || status=$?
-  [ "${status}" = "$1" ] || fail "$3: the agent exited with ${status}, expected $1"
 }
 
 # The profile's control mode as the heartbeat shows it (custom_mode), and a hold mode for a takeover.

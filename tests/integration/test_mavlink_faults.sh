@@ -39,14 +39,6 @@ fly() {
   AGENT_PIDS+=("${agent_pid}")
 }
 
-# expect_exit CODE WITHIN_S WHAT: waits for the agent to exit by itself with CODE.
-expect_exit() {
-  local status=0
-  timeout "$2" tail --pid="${agent_pid}" -f /dev/null || fail "$3: the agent did not exit within $2 s"
-  wait "${agent_pid}" || status=$?
-  [ "${status}" = "$1" ] || fail "$3: the agent exited with ${status}, expected $1"
-}
-
 # stop_in_flight NAME: Ctrl-C while flying; the fake must see the vehicle land and disarm, and the
 # agent must exit 130 once it has.
 stop_in_flight() {

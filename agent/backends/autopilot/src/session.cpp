@@ -205,22 +205,30 @@ void Session::take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point n
 
 void Session::take_status_text(const mavlink::StatusText& m) {
   const std::string text = mavlink::text_of(m);
-  last_status_text_ = text;
-  // MAV_SEVERITY 0-4 are emergency .. warning.
-  log_->log(m.severity <= 4 ? spdlog::level::warn : spdlog::level::info, "autopilot says: {}", text);
+  // MAV_SEVERITY 0-4 are emergency .. warning: such a text says why the autopilot refuses, and is
+  // quoted in a time-out's error rather than the start-up news that may follow it.
+  const bool warning = m.severity <= 4;
+  if (warning || !last_text_was_warning_) last_status_text_ = text;
+  last_text_was_warning_ = last_text_was_warning_ || warning;
+  log_->log(warning ? spdlog::level::warn : spdlog::level::info, "autopilot says: {}", text);
+}
+
+std::string Session::autopilot_said() const {
+  if (last_status_text_.empty()) return "";
+  return fmt::format(" (autopilot's last {}: \"{}\")", last_text_was_warning_ ? "warning" : "message", last_status_text_);
 }
 
 void Session::report_wait(const std::string& what, SteadyClock::time_point now) {
   if (seconds(now - last_report_) < o_.status_every_s) return;
   last_report_ = now;
   log_->info("autopilot session: {} for {:.0f} s: {}{}", to_string(phase_), seconds(now - phase_since_), what,
-             last_status_text_.empty() ? "" : " (autopilot's last message: \"" + last_status_text_ + "\")");
+             autopilot_said());
 }
 
 bool Session::out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what,
                           SteadyClock::time_point now) {
   if (seconds(now - since) <= limit_s) return false;
-  give_up(what + (last_status_text_.empty() ? "" : " (autopilot's last message: \"" + last_status_text_ + "\")"), now);
+  give_up(what + autopilot_said(), now);
   return true;
 }
 

@@ -120,6 +120,7 @@ class Session {
   // A wait that lasted `limit_s`: gives up with `what`. Says every status_every_s what it waits for.
   bool out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what, SteadyClock::time_point now);
   void report_wait(const std::string& what, SteadyClock::time_point now);
+  std::string autopilot_said() const;  // " (autopilot's last warning: "...")", or nothing
   void drive_streams(SteadyClock::time_point now);
   // Ramps `sp` (when flying) and, for an autopilot that holds the altitude, turns it into a local
   // frame setpoint whose z moves towards `target_altitude` at the climb limit; then sends it.
@@ -139,7 +140,8 @@ class Session {
   SteadyClock::time_point last_report_{}, last_setpoint_{}, on_ground_since_{};
   std::optional<PendingCommand> pending_;
   std::string failure_;
-  std::string last_status_text_;
+  std::string last_status_text_;  // the last warning, or the last text while there was none
+  bool last_text_was_warning_ = false;
   bool stop_requested_ = false;
   bool was_airborne_ = false;  // armed at some point of this session
   std::optional<double> ground_z_;  // local z on the ground, for an autopilot that holds altitude
