@@ -3,8 +3,8 @@
 # An RB agent on the MAVLink backend flies a real flight stack (PROFILE ardupilot: ArduCopter SITL
 # over tcp://; px4: PX4 SITL with SIH over udp://), started with it, with scripted perception:
 #  - it waits until the autopilot is ready, takes control and takes off, with no refused arm;
-#  - it flies at least 30 s in GUIDED / OFFBOARD at 1.5 +- 0.2 m (PX4 SIH: 0.4 m), never faster
-#    than 1.05 m/s;
+#  - it flies at least 30 s in GUIDED / OFFBOARD at 1.5 +- 0.2 m (PX4 SIH: 0.8 m, median 0.25 m),
+#    never faster than 1.05 m/s;
 #  - it turns at a scripted boundary detection;
 #  - on Ctrl-C it lands and disarms, then exits 130.
 # Everything about the flight is judged on the autopilot's own telemetry, read by a ground station
@@ -73,16 +73,19 @@ flight = [s for s in states if t_command <= s["wall"] <= t_stop]
 check(t_stop - t_command >= 30, f"the controller was in command for {t_stop - t_command:.1f} s")
 in_mode = [s for s in flight if s["mode"] == control_mode and s["armed"]]
 check(len(in_mode) == len(flight) and len(flight) > 250, f"all {len(flight)} samples of the flight in the control mode, armed")
-# Altitude above the take-off point: the estimate's z on the ground (the second before arming) is
-# its zero (PX4's local z starts off the ground by up to 0.3 m and drifts before take-off).
+# Altitude above the take-off point: the estimate's z on the ground (the 2 s before arming) is its
+# zero (PX4's local z starts off the ground by up to 0.3 m and jitters before take-off).
 t_arm_gcs = next(e["wall"] for e in events if e["event"] == "armed")
-ground = statistics.median([s["alt"] for s in states if t_arm_gcs - 1 <= s["wall"] <= t_arm_gcs] or [0.0])
+ground = statistics.median([s["alt"] for s in states if t_arm_gcs - 2 <= s["wall"] <= t_arm_gcs] or [0.0])
 alt_err = [abs(s["alt"] - ground - 1.5) for s in flight]
-# PX4 SIH holds its own altitude estimate only to about +-0.4 m and converges slowly to the
-# commanded speed (README, "Real flight stacks"): its bounds are wider, and say so.
-alt_tol, speed_min = (0.2, 0.9) if profile == "ardupilot" else (0.4, 0.75)
+# PX4 SIH does not hold its own altitude estimate to +-0.2 m (its vertical velocity and position
+# estimates disagree by up to 0.4 m/s in flight) and converges slowly to the commanded speed
+# (README, "Real flight stacks"): its bounds are wider, and the median is bounded too.
+alt_tol, alt_median_tol, speed_min = (0.2, 0.1, 0.9) if profile == "ardupilot" else (0.8, 0.25, 0.75)
 speeds = [s["speed"] for s in flight]
-check(max(alt_err) <= alt_tol, f"altitude within 1.5 +- {alt_tol} m throughout (worst error {max(alt_err):.3f} m)")
+check(max(alt_err) <= alt_tol and statistics.median(alt_err) <= alt_median_tol,
+      f"altitude within 1.5 +- {alt_tol} m throughout, median error at most {alt_median_tol} m "
+      f"(worst {max(alt_err):.3f} m, median {statistics.median(alt_err):.3f} m)")
 check(max(speeds) <= 1.05, f"never faster than 1.05 m/s horizontally (top {max(speeds):.3f} m/s)")
 t_edge = t_command + 12  # the perception publisher started about when the controller took command
 yaw_before = [s["yaw"] for s in flight if s["wall"] < t_edge - 1]
@@ -93,9 +96,12 @@ straight = [s["speed"] for s in flight if t_command + 3 <= s["wall"] <= t_edge -
 check(straight and statistics.median(straight) > speed_min, f"it flew the 1 m/s setpoints (median {statistics.median(straight) if straight else 0:.3f} m/s before the boundary)")
 after = [s for s in states if s["wall"] > t_stop]
 modes_after = [e["to"] for e in events if e["event"] == "mode" and e["wall"] > t_stop]
-landed = after and not after[-1]["armed"] and after[-1]["alt"] < 0.3 and after[-1]["landed"] in (1, None)
+# On the ground by the autopilot's landing detector (EXTENDED_SYS_STATE ON_GROUND): PX4's height
+# estimate drifts by tenths of a metre once landed.
+landed = after and not after[-1]["armed"] and after[-1]["landed"] == 1
 check(any(e["event"] == "disarmed" and e["wall"] > t_stop for e in events) and landed,
-      f"it landed and disarmed after Ctrl-C (modes after the stop: {modes_after}; last alt {after[-1]['alt'] if after else 'n/a'})")
+      f"it landed and disarmed after Ctrl-C (modes after the stop: {modes_after}; landed state "
+      f"{after[-1]['landed'] if after else 'n/a'}, altitude estimate {after[-1]['alt'] - ground if after else float('nan'):.2f} m)")
 t_disarmed = next((e["wall"] for e in events if e["event"] == "disarmed" and e["wall"] > t_stop), None)
 q = lambda xs, f: sorted(xs)[min(len(xs) - 1, int(f * len(xs)))]
 print(f"measure {profile}: found {t_found - started:.1f} s, ready {t_ready - started:.1f} s, armed {t_armed - started:.1f} s, "

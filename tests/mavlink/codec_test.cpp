@@ -196,9 +196,12 @@ TEST(Rejection, BadCrcUnknownIncompatFlagsAndUnknownMessages) {
   bad_flags[bad_flags.size() - 2] = static_cast<std::uint8_t>(crc);
   bad_flags[bad_flags.size() - 1] = static_cast<std::uint8_t>(crc >> 8);
 
+  // Each where a frame is due (as datagrams: the parser is in step again after each).
   Parser parser;
   EXPECT_TRUE(parse(parser, bad_crc).empty());
+  parser.discard_partial();
   EXPECT_TRUE(parse(parser, bad_flags).empty());
+  parser.discard_partial();
   EXPECT_TRUE(parse(parser, unknown_bytes).empty());
   EXPECT_EQ(parser.stats().bad_crc, 1u);
   EXPECT_EQ(parser.stats().unknown_incompat_flags, 1u);
@@ -206,6 +209,30 @@ TEST(Rejection, BadCrcUnknownIncompatFlagsAndUnknownMessages) {
   EXPECT_EQ(parser.stats().frames, 0u);
   // The parser is not stuck: a good frame after them is taken.
   EXPECT_EQ(parse(parser, encoder.encode(Heartbeat{})).size(), 1u);
+}
+
+// While resynchronising after garbage, start bytes that begin no frame are expected, not faults
+// of the link: they are not counted as bad CRCs. A frame of an unknown id met in step is skipped
+// whole, so a start byte inside its payload is never taken for a frame.
+TEST(Rejection, FalseStartsWhileResynchronisingAreNotBadCrcs) {
+  Encoder encoder(1, 1);
+  const auto good = encoder.encode(Heartbeat{});
+  auto bad = encoder.encode(Heartbeat{});
+  bad.back() ^= 0x01;
+  std::vector<std::uint8_t> stream = {0x11, 0x22};  // garbage: out of step
+  stream.insert(stream.end(), bad.begin(), bad.end());
+  stream.insert(stream.end(), good.begin(), good.end());
+  Frame unknown;  // an unknown id whose payload holds what looks like the start of a HEARTBEAT
+  unknown.msgid = 9999;
+  unknown.payload = {0xFD, 0x09, 0x00, 0x00, 0x00, 0x01, 0x01, 0x00, 0x00, 0x00, 1, 2, 3, 4, 5, 6, 7, 8, 9, 0xAA, 0xBB};
+  const auto unknown_bytes = serialize(unknown, 0);
+  stream.insert(stream.end(), unknown_bytes.begin(), unknown_bytes.end());
+  stream.insert(stream.end(), good.begin(), good.end());
+  Parser parser;
+  EXPECT_EQ(parse(parser, stream).size(), 2u);
+  EXPECT_EQ(parser.stats().bad_crc, 0u);
+  EXPECT_EQ(parser.stats().resync_rejects, 1u);
+  EXPECT_EQ(parser.stats().unknown_message, 1u);
 }
 
 TEST(Resync, GarbageBetweenAndInsidePacketsIsSkipped) {

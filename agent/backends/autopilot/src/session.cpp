@@ -301,6 +301,12 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
     if (o_.on_link_lost == OnLinkLost::Land) command(mavlink::command::kNavLand, {}, now);
   }
   if (found && !finished()) drive_streams(now);
+  // The local z on the ground, averaged over about a second (PX4's jitters by tenths of a metre):
+  // the zero of the altitude for an autopilot that holds the altitude itself.
+  if (!telemetry_.armed() && !was_airborne_ && telemetry_.local_position.fresh(now, o_.telemetry_max_age_s)) {
+    const double z = telemetry_.local_position.message.z;
+    ground_z_average_ = ground_z_average_ ? *ground_z_average_ + 0.1 * (z - *ground_z_average_) : z;
+  }
   const bool in_control = found && o_.profile.in_control_mode(hb.message.custom_mode);
   const auto control_lost = [&] {
     log_->warn("autopilot left {} (custom mode {:#x}) while {}: a pilot took over, no more setpoints", control_mode_name(),
@@ -367,8 +373,8 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         control_lost();
       } else if (telemetry_.armed()) {
         log_->info("autopilot armed {:.1f} s after it was found", seconds(now - found_at_));
-        if (o_.profile.holds_altitude && telemetry_.local_position.fresh(now, o_.telemetry_max_age_s)) {
-          ground_z_ = telemetry_.local_position.message.z;
+        if (o_.profile.holds_altitude && ground_z_average_) {
+          ground_z_ = ground_z_average_;
           z_setpoint_ = *ground_z_;
         }
         enter(Phase::TakingOff, now);

@@ -33,6 +33,7 @@ std::vector<std::uint8_t> serialize(Frame f, std::uint8_t crc_extra, Signer* sig
 void Parser::discard_partial() {
   stats_.skipped_bytes += buffer_.size();
   buffer_.clear();
+  aligned_ = true;  // the next datagram starts with a frame
 }
 
 void Parser::feed(std::span<const std::uint8_t> bytes, const Handler& on_frame) {
@@ -43,6 +44,7 @@ void Parser::feed(std::span<const std::uint8_t> bytes, const Handler& on_frame) 
     const auto start = std::find(buffer_.begin() + static_cast<std::ptrdiff_t>(at), buffer_.end(), kMagicV2);
     const auto skipped = static_cast<std::size_t>(start - buffer_.begin()) - at;
     stats_.skipped_bytes += skipped;
+    if (skipped > 0) aligned_ = false;
     at += skipped;
     if (start == buffer_.end()) break;
     buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(at));
@@ -58,8 +60,12 @@ std::size_t Parser::take_one(const Handler& on_frame) {
   if (buffer_.size() < kHeaderBytes) return 0;
   const std::uint8_t len = buffer_[1], incompat = buffer_[2];
   // A start byte that begins no valid frame is skipped alone, so that a frame inside it is found.
+  // Only where a frame was due (right after a valid one) is that a fault of the link; while
+  // resynchronising, start bytes inside other frames' payloads fail as a matter of course.
   const auto reject = [&](std::uint64_t& counter) {
-    ++counter;
+    if (aligned_) ++counter;
+    else ++stats_.resync_rejects;
+    aligned_ = false;
     ++stats_.skipped_bytes;
     return std::size_t{1};
   };
@@ -78,6 +84,13 @@ std::size_t Parser::take_one(const Handler& on_frame) {
   // Frames of messages we do not decode are still checked against their dialect's CRC_EXTRA and
   // passed on whole: skipping them byte by byte would find false start bytes in their payloads.
   const auto extra = crc_extra(f.msgid) ? crc_extra(f.msgid) : dialect_crc_extra(f.msgid);
+  if (!extra && aligned_) {
+    // In step with the stream, a message of another dialect is skipped whole (it cannot be
+    // checked), as the reference parser does, rather than searched for start bytes.
+    ++stats_.unknown_message;
+    stats_.skipped_bytes += total;
+    return total;
+  }
   if (!extra) return reject(stats_.unknown_message);
   std::uint16_t crc = crc_calculate(buffer_.data() + 1, kHeaderBytes - 1 + len);
   crc = crc_accumulate(*extra, crc);
@@ -96,6 +109,7 @@ std::size_t Parser::take_one(const Handler& on_frame) {
   }
   f.payload.assign(buffer_.begin() + kHeaderBytes, buffer_.begin() + static_cast<std::ptrdiff_t>(kHeaderBytes + len));
   ++stats_.frames;
+  aligned_ = true;
   on_frame(f);
   return total;
 }

@@ -145,6 +145,7 @@ class Session {
   bool stop_requested_ = false;
   bool was_airborne_ = false;  // armed at some point of this session
   std::optional<double> ground_z_;  // local z on the ground, for an autopilot that holds altitude
+  std::optional<double> ground_z_average_;  // its running average before arming
   double z_setpoint_ = 0;           // the local z sent to such an autopilot, ramped
   double hover_altitude_ = 0;   // altitude held after a fault
   double last_altitude_ = NAN;  // the last fresh altitude, however old now

@@ -1,6 +1,7 @@
 // MAVLink v2 framing: building frames (sequence numbers, payload truncation, CRC with CRC_EXTRA,
 // optional signing) and a streaming parser that resynchronises after garbage and drops frames with
-// a bad CRC, unknown incompatibility flags, an unknown message id or a bad signature. Frames of
+// a bad CRC, unknown incompatibility flags, an unknown message id or a bad signature (counted as a
+// fault only where a frame was due, not while resynchronising). Frames of
 // dialect messages the codec does not decode are checked and handed on too (as<M>() gives nothing).
 #pragma once
 
@@ -63,6 +64,7 @@ struct ParserStats {
   std::uint64_t bad_signature = 0;
   std::uint64_t unsigned_rejected = 0;
   std::uint64_t skipped_bytes = 0;  // bytes that started no valid frame
+  std::uint64_t resync_rejects = 0;  // start bytes that began no frame while resynchronising
 };
 
 class Parser {
@@ -81,6 +83,7 @@ class Parser {
   std::size_t take_one(const Handler& on_frame);
 
   std::vector<std::uint8_t> buffer_;
+  bool aligned_ = true;  // the buffer starts where a frame is due (after a valid one)
   std::optional<Verifier> verifier_;
   ParserStats stats_;
 };
