@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
     std::string mavlink_url, autopilot_name, step_log;
     app.add_option("--backend", backend, "sim (lockstep world simulator over DDS) | mavlink (a PX4 or ArduPilot vehicle)")
         ->check(CLI::IsMember({"sim", "mavlink"}));
-    app.add_option("--mavlink", mavlink_url, "mavlink backend: udp://[HOST]:PORT, udpout://HOST:PORT or serial:///dev/X[:BAUD] "
+    app.add_option("--mavlink", mavlink_url, "mavlink backend: udp://[HOST]:PORT, udpout://HOST:PORT, tcp://HOST:PORT or serial:///dev/X[:BAUD] "
                                              "(default: the scenario's vehicle.mavlink)");
     app.add_option("--autopilot", autopilot_name, "mavlink backend: px4 | ardupilot (default: the scenario's vehicle.autopilot)")
         ->check(CLI::IsMember({"px4", "ardupilot"}));
