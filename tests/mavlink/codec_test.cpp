@@ -3,6 +3,8 @@
 #include "swarmsweep/mavlink/crc.hpp"
 #include "swarmsweep/mavlink/frame.hpp"
 
+#include "frame_test_util.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
@@ -11,17 +13,6 @@
 namespace swarmsweep::mavlink {
 namespace {
 
-std::vector<std::uint8_t> hex(const std::string& s) {
-  std::vector<std::uint8_t> out;
-  for (std::size_t i = 0; i + 1 < s.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(s.substr(i, 2), nullptr, 16)));
-  return out;
-}
-
-std::vector<Frame> parse(Parser& parser, const std::vector<std::uint8_t>& bytes) {
-  std::vector<Frame> frames;
-  parser.feed(bytes, [&](const Frame& f) { frames.push_back(f); });
-  return frames;
-}
 
 std::vector<Frame> parse(const std::vector<std::uint8_t>& bytes) {
   Parser parser;

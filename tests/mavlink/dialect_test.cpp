@@ -4,6 +4,8 @@
 // pinned packages), MavLinkProtocolV2(sysid 1, compid 1).serialize(message, seq).
 #include "swarmsweep/mavlink/frame.hpp"
 
+#include "frame_test_util.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,17 +14,6 @@
 namespace swarmsweep::mavlink {
 namespace {
 
-std::vector<std::uint8_t> hex(const std::string& s) {
-  std::vector<std::uint8_t> out;
-  for (std::size_t i = 0; i + 1 < s.size(); i += 2) out.push_back(static_cast<std::uint8_t>(std::stoi(s.substr(i, 2), nullptr, 16)));
-  return out;
-}
-
-std::vector<Frame> parse(Parser& parser, const std::vector<std::uint8_t>& bytes) {
-  std::vector<Frame> frames;
-  parser.feed(bytes, [&](const Frame& f) { frames.push_back(f); });
-  return frames;
-}
 
 // An encoder of system 1 component 1 whose next frame has sequence number `seq`.
 Encoder encoder_at(std::uint8_t seq) {
