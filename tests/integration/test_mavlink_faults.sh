@@ -130,9 +130,12 @@ import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 t_over = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "takeover")
 counts = [r["setpoints"] for r in rows if r["kind"] == "state" and r["t"] > t_over + 0.5]
-modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["t"] >= t_over]
-print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {len(counts) / 10:.1f} s; modes after: {modes}")
-sys.exit(0 if counts and counts[-1] == counts[0] and modes == ["LOITER"] else 1)
+# The takeover's own mode change is logged just before its takeover event: only later ones count.
+modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["t"] > t_over]
+last_mode = [r["mode"] for r in rows if r["kind"] == "state"][-1]
+print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {len(counts) / 10:.1f} s; "
+      f"mode changes after: {modes}; last mode {last_mode}")
+sys.exit(0 if counts and counts[-1] == counts[0] and not modes and last_mode == "LOITER" else 1)
 PY
 echo "ok   after a takeover the agent sends no more setpoints, and does not land a vehicle the pilot has"
 
