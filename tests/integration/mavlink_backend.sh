@@ -88,8 +88,12 @@ if first_edge is not None:
     speeds = [math.hypot(s["vx"], s["vy"]) for s in flying]
     check(speeds and 0.95 <= max(speeds) <= 1.001,
           f"the vehicle flew the 1 m/s setpoints, never faster (top speed {max(speeds) if speeds else 'n/a'})")
-    ramp = [b - a for a, b in zip(speeds, speeds[1:])]
-    check(max(ramp) <= 0.1 * 1.0 * 1.5, f"speed changes ramped at about 1 m/s^2 (largest step in 0.1 s: {max(ramp):.3f} m/s)")
+    # Over windows of at least 1 s of the fake's time (a late control step under load moves a
+    # step of the ramp, not its slope): at most 1.5 x the 1 m/s^2 ramp.
+    times = [s["t"] for s in flying]
+    rates = [(speeds[j] - speeds[i]) / (times[j] - times[i]) for i in range(len(times))
+             for j in range(i + 1, len(times)) if 1.0 <= times[j] - times[i] < 1.1]
+    check(rates and max(rates) <= 1.5, f"speed changes ramped at about 1 m/s^2 (steepest over 1 s: {max(rates) if rates else 0:.2f} m/s^2)")
     yaws = [s["yaw"] for s in states if s["armed"]]
     check(max(abs(y) for y in yaws) > 0.5, "the vehicle turned (yaw changed by more than 0.5 rad)")
 check("heartbeat lost" in agent_log and "controller stopped" in agent_log, "the agent reported the lost autopilot")

@@ -78,7 +78,7 @@ rows = [json.loads(l) for l in open(sys.argv[1])]
 log = open(sys.argv[2]).read()
 control = int(sys.argv[3])
 asked = next(r["wall"] for r in rows if r["kind"] == "event" and r["event"] == "mode_asked")
-modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["wall"] > asked]
+modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["wall"] >= asked]
 last = [r for r in rows if r["kind"] == "state"][-1]
 after = log.split("a pilot took over", 1)[1]
 print(f"modes after the takeover: {modes}; at the end armed={last['armed']} alt={last['alt']:.2f} mode={last['mode']}")
