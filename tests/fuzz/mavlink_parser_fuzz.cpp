@@ -18,7 +18,9 @@ void exercise(const Frame& f) {
   Frame copy = f;
   copy.signature.reset();
   copy.incompat_flags = 0;
-  const auto bytes = serialize(copy, *crc_extra(f.msgid));
+  const auto extra = frame_crc_extra(f.msgid);  // also a dialect message the codec does not decode
+  check(extra.has_value());
+  const auto bytes = serialize(copy, *extra);
   Parser again;
   int frames = 0;
   again.feed(bytes, [&](const Frame& g) {

@@ -83,7 +83,7 @@ std::size_t Parser::take_one(const Handler& on_frame) {
   f.msgid = buffer_[7] | (buffer_[8] << 8) | (static_cast<std::uint32_t>(buffer_[9]) << 16);
   // Frames of messages we do not decode are still checked against their dialect's CRC_EXTRA and
   // passed on whole: skipping them byte by byte would find false start bytes in their payloads.
-  const auto extra = crc_extra(f.msgid) ? crc_extra(f.msgid) : dialect_crc_extra(f.msgid);
+  const auto extra = frame_crc_extra(f.msgid);
   if (!extra && aligned_) {
     // In step with the stream, a message of another dialect is skipped whole (it cannot be
     // checked), as the reference parser does, rather than searched for start bytes.

@@ -175,6 +175,11 @@ std::optional<std::uint8_t> crc_extra(std::uint32_t msgid);
 // CRC_EXTRA of any message of the common and ardupilotmega dialects (crc_extra_table.cpp), so that
 // frames the backend does not decode are still checked and skipped whole; or nothing.
 std::optional<std::uint8_t> dialect_crc_extra(std::uint32_t msgid);
+// The CRC_EXTRA a frame of `msgid` is checked with: the codec's own, else its dialect's.
+inline std::optional<std::uint8_t> frame_crc_extra(std::uint32_t msgid) {
+  const auto own = crc_extra(msgid);
+  return own ? own : dialect_crc_extra(msgid);
+}
 
 // Commands, frames and masks used by the backend.
 namespace command {
