@@ -138,13 +138,19 @@ class SessionTest : public ::testing::Test {
   SteadyClock::time_point at(double s) const { return t0_ + std::chrono::milliseconds(std::llround(s * 1000)); }
   void begin_time_line() { t0_ = SteadyClock::now(); }
 
-  // From the first heartbeat to Flying at takeoff_altitude_m; returns the time of the last tick.
-  double fly_px4() {
-    heartbeat(kPx4Posctl);
+  // The autopilot's first heartbeat (in `mode`) starts the time line; then its attitude, position
+  // and SYS_STATUS, with the pre-arm checks passed or not.
+  void found(std::uint32_t mode, bool prearm_ok) {
+    heartbeat(mode);
     begin_time_line();
     EXPECT_EQ(tick(0), Phase::WaitingForReady);
     attitude_and_position(0);
-    sys_status(true);
+    sys_status(prearm_ok);
+  }
+
+  // From the first heartbeat to Flying at takeoff_altitude_m; returns the time of the last tick.
+  double fly_px4() {
+    found(kPx4Posctl, true);
     EXPECT_EQ(tick(0.1), Phase::Streaming);
     double s = 0.1;
     while (session_->phase() == Phase::Streaming && s < 3) tick(s += 0.1);
@@ -159,11 +165,7 @@ class SessionTest : public ::testing::Test {
     return s;
   }
   double fly_ardupilot() {
-    heartbeat(kArduStabilize);
-    begin_time_line();
-    EXPECT_EQ(tick(0), Phase::WaitingForReady);
-    attitude_and_position(0);
-    sys_status(true);
+    found(kArduStabilize, true);
     ekf(mavlink::ekf::kPosHorizAbs);
     EXPECT_EQ(tick(0.1), Phase::SwitchingMode);
     heartbeat(kArduGuided);
@@ -256,11 +258,7 @@ TEST_F(SessionTest, ItAsksForTheStreamsOneAtATimeOnceTheAutopilotIsFound) {
 
 TEST_F(SessionTest, ItWaitsForThePrearmChecksBeforeAskingForTheMode) {
   start(options(px4_profile()));
-  heartbeat(kPx4Posctl);
-  begin_time_line();
-  EXPECT_EQ(tick(0), Phase::WaitingForReady);
-  attitude_and_position(0);
-  sys_status(false);
+  found(kPx4Posctl, false);
   for (double s = 0.1; s < 0.6; s += 0.1) ASSERT_EQ(tick(s), Phase::WaitingForReady);
   EXPECT_TRUE(commands().empty()) << "commanded a vehicle that is not ready";
   sys_status(true);
@@ -269,11 +267,7 @@ TEST_F(SessionTest, ItWaitsForThePrearmChecksBeforeAskingForTheMode) {
 
 TEST_F(SessionTest, ArduPilotAlsoWaitsForTheEkfsAbsolutePosition) {
   start(options(ardupilot_profile()));
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  EXPECT_EQ(tick(0), Phase::WaitingForReady);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   EXPECT_EQ(tick(0.1), Phase::WaitingForReady);
   ekf(0x0F | mavlink::ekf::kPosHorizAbs | mavlink::ekf::kConstPosMode);
   EXPECT_EQ(tick(0.2), Phase::WaitingForReady);
@@ -286,11 +280,7 @@ TEST_F(SessionTest, NotReadyWithinReadyTimeoutFailsNamingWhatIsMissing) {
   auto o = options(px4_profile());
   o.ready_timeout_s = 0.5;
   start(o);
-  heartbeat(kPx4Posctl);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(false);
+  found(kPx4Posctl, false);
   EXPECT_EQ(tick(0.5), Phase::WaitingForReady);
   EXPECT_EQ(tick(0.6), Phase::Failed);
   EXPECT_NE(session_->failure().find("vehicle.ready_timeout_s = 0.5 s"), std::string::npos) << session_->failure();
@@ -299,11 +289,7 @@ TEST_F(SessionTest, NotReadyWithinReadyTimeoutFailsNamingWhatIsMissing) {
 
 TEST_F(SessionTest, TheModeCountsAsEnteredOnlyWhenTheHeartbeatShowsIt) {
   start(options(ardupilot_profile()));
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   ekf(mavlink::ekf::kPosHorizAbs);
   EXPECT_EQ(tick(0.1), Phase::SwitchingMode);
   tick(0.2);
@@ -321,11 +307,7 @@ TEST_F(SessionTest, TheModeCountsAsEnteredOnlyWhenTheHeartbeatShowsIt) {
 
 TEST_F(SessionTest, Px4AsksForOffboardAfterStreamingSetpoints) {
   start(options(px4_profile()));  // stream_before_mode_s 1
-  heartbeat(kPx4Posctl);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kPx4Posctl, true);
   EXPECT_EQ(tick(0.1), Phase::Streaming);
   int setpoints = 0;
   for (double s = 0.2; s < 1.05; s += 0.1) {
@@ -346,11 +328,7 @@ TEST_F(SessionTest, ARefusedModeIsAskedAgainUntilModeTimeout) {
   auto o = options(ardupilot_profile());
   o.mode_timeout_s = 3;
   start(o);
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   ekf(mavlink::ekf::kPosHorizAbs);
   EXPECT_EQ(tick(0.1), Phase::SwitchingMode);
   int asked = 0;
@@ -375,11 +353,7 @@ TEST_F(SessionTest, ARefusedArmIsAskedAgainEveryCommandTimeoutUntilArmTimeout) {
   o.command_timeout_s = 1.0;
   o.arm_timeout_s = 5;
   start(o);
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   ekf(mavlink::ekf::kPosHorizAbs);
   tick(0.1);
   heartbeat(kArduGuided);
@@ -408,11 +382,7 @@ TEST_F(SessionTest, ARefusedArmIsAskedAgainEveryCommandTimeoutUntilArmTimeout) {
 
 TEST_F(SessionTest, AnUnansweredArmIsSentAgainWithAGrowingConfirmation) {
   start(options(ardupilot_profile()));
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   ekf(mavlink::ekf::kPosHorizAbs);
   tick(0.1);
   heartbeat(kArduGuided);
@@ -429,11 +399,7 @@ TEST_F(SessionTest, AnUnansweredArmIsSentAgainWithAGrowingConfirmation) {
 
 TEST_F(SessionTest, ArduPilotTakesOffByCommand) {
   start(options(ardupilot_profile()));
-  heartbeat(kArduStabilize);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kArduStabilize, true);
   ekf(mavlink::ekf::kPosHorizAbs);
   tick(0.1);
   heartbeat(kArduGuided);
@@ -477,11 +443,7 @@ TEST_F(SessionTest, StatusTextFromAnotherSystemIsNotLogged) {
 
 TEST_F(SessionTest, StopBeforeArmingStopsWithoutCommanding) {
   start(options(px4_profile()));
-  heartbeat(kPx4Posctl);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(false);
+  found(kPx4Posctl, false);
   EXPECT_EQ(tick(0.1), Phase::WaitingForReady);
   session_->request_stop(at(0.2));
   EXPECT_EQ(session_->phase(), Phase::Stopped);
@@ -588,11 +550,7 @@ TEST_F(SessionTest, ATakeoffThatDoesNotReachItsAltitudeLandsThenFails) {
   auto o = options(px4_profile());
   o.takeoff_timeout_s = 2;
   start(o);
-  heartbeat(kPx4Posctl);
-  begin_time_line();
-  tick(0);
-  attitude_and_position(0);
-  sys_status(true);
+  found(kPx4Posctl, true);
   double s = 0;
   while (session_->phase() != Phase::SwitchingMode && s < 3) tick(s += 0.1);
   heartbeat(kPx4Offboard);
