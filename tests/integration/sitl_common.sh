@@ -10,11 +10,11 @@ sitl_available() {
   if [ "$1" = ardupilot ]; then
     local bin="${ARDUPILOT_SITL:-${SHARED_SITL}/arducopter}"
     [ -x "${bin}" ] && return 0
-    echo "SKIPPED: no ArduCopter SITL binary (ARDUPILOT_SITL unset and ${SHARED_SITL}/arducopter missing)"
+    echo "SKIPPED: no ArduCopter SITL binary at ${bin} (set ARDUPILOT_SITL, or see ../shared/sitl/)"
   else
     local dir="${PX4_SITL_DIR:-${SHARED_SITL}/px4}"
     [ -x "${dir}/bin/px4" ] && return 0
-    echo "SKIPPED: no PX4 SITL (PX4_SITL_DIR unset and ${SHARED_SITL}/px4/bin/px4 missing)"
+    echo "SKIPPED: no PX4 SITL at ${dir} (bin/px4; set PX4_SITL_DIR, or see ../shared/sitl/)"
   fi
   return 1
 }
