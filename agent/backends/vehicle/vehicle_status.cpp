@@ -13,7 +13,7 @@ namespace swarmsweep::vehicle {
 
 VehicleStatusPublisher::VehicleStatusPublisher(dds::Participant& p, int agent_id, const autopilot::SessionOptions& session,
                                                double rate_hz)
-    : id_(agent_id), profile_(session.profile), max_age_s_(session.telemetry_max_age_s),
+    : id_(agent_id), profile_(session.profile),
       period_(std::chrono::duration_cast<autopilot::SteadyClock::duration>(std::chrono::duration<double>(1.0 / rate_hz))) {
   writer_ = p.writer(p.topic<msg::VehicleStatePubSubType>(dds::topics::vehicle_state(agent_id)), dds::stream_writer_qos());
 }

@@ -23,7 +23,6 @@ class VehicleStatusPublisher {
   dds::fdds::DataWriter* writer_ = nullptr;
   int id_;
   autopilot::AutopilotProfile profile_;
-  double max_age_s_;
   autopilot::SteadyClock::duration period_;
   std::optional<autopilot::SteadyClock::time_point> last_;
   int parent_ = -1;

@@ -2,11 +2,6 @@
 
 namespace swarmsweep::autopilot {
 
-namespace {
-// Status reports come at a few hertz: allow several to be missed before they count as absent.
-constexpr double kStatusMaxAgeS = 3.0;
-}  // namespace
-
 Readiness assess_readiness(const Telemetry& t, const AutopilotProfile& profile, SteadyClock::time_point now,
                            double max_age_s) {
   std::string missing;

@@ -149,10 +149,11 @@ void Session::send_setpoint(const Setpoint& sp, SteadyClock::time_point now) {
   last_setpoint_ = now;
 }
 
-void Session::hover(SteadyClock::time_point now) {
-  const double alt = altitude(now);
-  send_setpoint(std::isfinite(alt) ? hover_setpoint(alt, hover_altitude_, o_.limits) : still_setpoint(), now);
+Setpoint Session::hover_at(double altitude_now) const {
+  return std::isfinite(altitude_now) ? hover_setpoint(altitude_now, hover_altitude_, o_.limits) : still_setpoint();
 }
+
+void Session::hover(SteadyClock::time_point now) { send_setpoint(hover_at(altitude(now)), now); }
 
 void Session::command(std::uint16_t id, std::array<float, 7> params, SteadyClock::time_point now) {
   PendingCommand p;
@@ -316,8 +317,8 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
   // Readiness, the mode change and arming together must end within ready_timeout_s.
   const auto past_ready_deadline = [&] {
     return out_of_time(found_at_, o_.ready_timeout_s,
-                       "not armed in " + std::string(control_mode_name()) + " within vehicle.ready_timeout_s = " +
-                           fmt::format("{:g}", o_.ready_timeout_s) + " s of finding the autopilot",
+                       fmt::format("not armed in {} within vehicle.ready_timeout_s = {:g} s of finding the autopilot",
+                                   control_mode_name(), o_.ready_timeout_s),
                        now);
   };
   switch (phase_) {
@@ -421,8 +422,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
       const double alt = altitude(now);
       if (!controller_command) {
         hover_altitude_ = std::isfinite(alt) ? alt : o_.takeoff_altitude_m;
-        send_motion(std::isfinite(alt) ? hover_setpoint(alt, hover_altitude_, o_.limits) : still_setpoint(),
-                    hover_altitude_, true, now);
+        send_motion(hover_at(alt), hover_altitude_, true, now);
         break;
       }
       Setpoint sp = velocity_setpoint(*controller_command, std::isfinite(alt) ? alt : NAN, o_.limits);
@@ -441,7 +441,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
         if (gave_up) enter(Phase::Failed, now);
         break;
       }
-      if (!telemetry_.extended_state.fresh(now, 3.0) || !telemetry_.on_ground()) on_ground_since_ = now;
+      if (!telemetry_.on_ground(now, kStatusMaxAgeS)) on_ground_since_ = now;
       if (seconds(now - on_ground_since_) > kDisarmAfterTouchdownS) {
         keep_asking(mavlink::command::kComponentArmDisarm, {0, 0, 0, 0, 0, 0, 0}, now);
       } else {

@@ -108,6 +108,8 @@ class Session {
   void enter(Phase next, SteadyClock::time_point now);
   void send_heartbeat(SteadyClock::time_point now);
   void send_setpoint(const Setpoint& sp, SteadyClock::time_point now);
+  // A hover at hover_altitude_ (no motion at all without an altitude), and sending one.
+  Setpoint hover_at(double altitude_now) const;
   void hover(SteadyClock::time_point now);
   void command(std::uint16_t id, std::array<float, 7> params, SteadyClock::time_point now);
   // Sends the command, or resends it when it was refused or unanswered for command_timeout_s.

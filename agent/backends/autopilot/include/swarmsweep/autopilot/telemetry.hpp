@@ -13,6 +13,10 @@ namespace swarmsweep::autopilot {
 
 using SteadyClock = std::chrono::steady_clock;
 
+// Status reports (SYS_STATUS, EKF_STATUS_REPORT, EXTENDED_SYS_STATE) come at a few hertz: several
+// may be missed before they count as absent.
+constexpr double kStatusMaxAgeS = 3.0;
+
 template <typename M>
 struct Stamped {
   M message{};
@@ -38,8 +42,10 @@ struct Telemetry {
   // Takes one frame from the autopilot (others are ignored). Returns true if it was a heartbeat.
   bool take(const mavlink::Frame& frame, SteadyClock::time_point now);
   bool armed() const { return heartbeat.at && (heartbeat.message.base_mode & 0x80); }
-  // EXTENDED_SYS_STATE says the vehicle is on the ground (MAV_LANDED_STATE_ON_GROUND).
-  bool on_ground() const { return extended_state.at && extended_state.message.landed_state == 1; }
+  // A fresh EXTENDED_SYS_STATE says the vehicle is on the ground (MAV_LANDED_STATE_ON_GROUND).
+  bool on_ground(SteadyClock::time_point now, double max_age_s) const {
+    return extended_state.fresh(now, max_age_s) && extended_state.message.landed_state == 1;
+  }
 };
 
 // Altitude above ground. With `ground_z` (the local position's z on the ground, for an autopilot
