@@ -12,17 +12,19 @@
 #   --first-instance  the first instance number (default 0): ports move up with it
 #   --speedup S       ardupilot only: physics S times faster than the wall clock (default 1)
 #   --param N=V       a parameter at start (ardupilot: added to the defaults file; px4: PX4_PARAM_N)
+#   --check           start nothing: print the flight stack that would run (exit 0), or why there is none (exit 1)
 # The URLs are also written to DIR/urls.txt, one line per instance: "N URL FOLDER".
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "sitl.sh: $1" >&2; exit 2; }
 
-autopilot="" count=1 sitl="" out="" first=0 speedup=1
+autopilot="" count=1 sitl="" out="" first=0 speedup=1 check=0
 params=()
 while [ $# -gt 0 ]; do
   case "$1" in
     -h | --help) usage; exit 0 ;;
+    --check) check=1; shift ;;
     --autopilot | --count | --sitl | --out | --first-instance | --speedup | --param)
       [ $# -ge 2 ] || die "$1 needs a value"
       case "$1" in
@@ -45,15 +47,23 @@ case "${autopilot}" in ardupilot | px4) ;; "") die "--autopilot ardupilot|px4 is
 for p in "${params[@]}"; do [[ "${p}" =~ ^[A-Z0-9_]+=[-+0-9.eE]+$ ]] || die "--param: '${p}' is not NAME=NUMBER"; done
 
 shared="${root}/../shared/sitl"
+missing() {
+  echo "sitl.sh: $1" >&2
+  exit $((check ? 1 : 2))
+}
 if [ "${autopilot}" = ardupilot ]; then
   sitl="${sitl:-${ARDUPILOT_SITL:-${shared}/arducopter}}"
-  [ -f "${sitl}" ] && [ -x "${sitl}" ] || die "no ArduCopter SITL binary at '${sitl}' (set ARDUPILOT_SITL or --sitl; see the README)"
+  [ -f "${sitl}" ] && [ -x "${sitl}" ] || missing "no ArduCopter SITL binary at '${sitl}' (set ARDUPILOT_SITL or --sitl; see the README)"
   defaults="$(dirname "${sitl}")/copter.parm"
 else
   sitl="${sitl:-${PX4_SITL_DIR:-${shared}/px4}}"
-  [ -x "${sitl}/bin/px4" ] && [ -d "${sitl}/etc" ] || die "no PX4 SITL at '${sitl}' (bin/px4 and etc/; set PX4_SITL_DIR or --sitl; see the README)"
+  [ -x "${sitl}/bin/px4" ] && [ -d "${sitl}/etc" ] || missing "no PX4 SITL at '${sitl}' (bin/px4 and etc/; set PX4_SITL_DIR or --sitl; see the README)"
 fi
 sitl="$(cd "$(dirname "${sitl}")" && pwd)/$(basename "${sitl}")"
+if ((check)); then
+  echo "${sitl}"
+  exit 0
+fi
 out="${out:-$(mktemp -d /tmp/swarmsweep-sitl.XXXXXX)}"
 mkdir -p "${out}"
 out="$(cd "${out}" && pwd)"

@@ -14,5 +14,12 @@ if [ "${1:-}" = "--unit" ]; then
   shift
 fi
 "${root}/deploy/setup.sh" --tests
+# The real flight stacks of the SITL tests: the copies in ../shared/sitl/ unless given.
+shared_sitl="${root}/../shared/sitl"
+if [ -d "${shared_sitl}" ]; then
+  export ARDUPILOT_SITL="${ARDUPILOT_SITL:-${shared_sitl}/arducopter}"
+  export PX4_SITL_DIR="${PX4_SITL_DIR:-${shared_sitl}/px4}"
+fi
+echo "test.sh: SITL flight stacks: ArduCopter ${ARDUPILOT_SITL:-none}, PX4 ${PX4_SITL_DIR:-none} (none: those tests are skipped)"
 cd "${root}/build"
 ctest --output-on-failure --timeout 600 -j "$(nproc)" "${args[@]}" "$@"

@@ -1,21 +1,15 @@
 # Shared set-up of the SITL scenarios (sourced after common.sh): finding the flight stacks, starting
-# one SITL instance with deploy/sitl.sh, the test ground station (tests/sitl/gcs.js) and an agent.
+# one SITL instance with deploy/sitl.sh (which also finds them: ARDUPILOT_SITL, PX4_SITL_DIR, as
+# deploy/test.sh sets them, else ../shared/sitl/), the test ground station (tests/sitl/gcs.js) and an agent.
 # A test whose flight stack is missing exits 77, which ctest reports as skipped.
 SITL_SCRIPT="${here}/../../deploy/sitl.sh"
 GCS_JS="${here}/../sitl/gcs.js"
-SHARED_SITL="${here}/../../../shared/sitl"
 
-# sitl_available PROFILE: the binary deploy/sitl.sh would use exists; else says why and returns 1.
+# sitl_available PROFILE: deploy/sitl.sh finds that flight stack; else says why and returns 1.
 sitl_available() {
-  if [ "$1" = ardupilot ]; then
-    local bin="${ARDUPILOT_SITL:-${SHARED_SITL}/arducopter}"
-    [ -x "${bin}" ] && return 0
-    echo "SKIPPED: no ArduCopter SITL binary at ${bin} (set ARDUPILOT_SITL, or see ../shared/sitl/)"
-  else
-    local dir="${PX4_SITL_DIR:-${SHARED_SITL}/px4}"
-    [ -x "${dir}/bin/px4" ] && return 0
-    echo "SKIPPED: no PX4 SITL at ${dir} (bin/px4; set PX4_SITL_DIR, or see ../shared/sitl/)"
-  fi
+  local reason
+  reason="$("${SITL_SCRIPT}" --autopilot "$1" --check 2>&1)" && return 0
+  echo "SKIPPED: ${reason#sitl.sh: }"
   return 1
 }
 
