@@ -68,13 +68,14 @@ std::size_t wait_and_read(int fd, std::span<std::uint8_t> buffer, std::chrono::m
 }
 
 // Writes all of `bytes` to a non-blocking descriptor, waiting for room up to 100 ms in all rather
-// than dropping the rest of a frame; false if the descriptor failed.
-bool write_all(int fd, std::span<const std::uint8_t> bytes) {
+// than dropping the rest of a frame; false if the descriptor failed. A socket is written with
+// MSG_NOSIGNAL, so that a peer that hung up gives an error instead of SIGPIPE.
+bool write_all(int fd, std::span<const std::uint8_t> bytes, bool socket) {
   std::size_t done = 0;
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
   while (done < bytes.size()) {
-    const ssize_t n = ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL);
-    const ssize_t m = n < 0 && errno == ENOTSOCK ? ::write(fd, bytes.data() + done, bytes.size() - done) : n;
+    const ssize_t m = socket ? ::send(fd, bytes.data() + done, bytes.size() - done, MSG_NOSIGNAL)
+                             : ::write(fd, bytes.data() + done, bytes.size() - done);
     if (m > 0) {
       done += static_cast<std::size_t>(m);
       continue;
@@ -159,7 +160,7 @@ class SerialLink final : public Link {
     }  // not a terminal (a pipe or a pty in tests): use it as it is
   }
   ~SerialLink() override { ::close(fd_); }
-  void send(std::span<const std::uint8_t> bytes) override { write_all(fd_, bytes); }
+  void send(std::span<const std::uint8_t> bytes) override { write_all(fd_, bytes, false); }
   std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
     return wait_and_read(fd_, buffer, timeout, nullptr);
   }
@@ -178,7 +179,7 @@ class TcpLink final : public Link {
   ~TcpLink() override { disconnect(); }
 
   void send(std::span<const std::uint8_t> bytes) override {
-    if (connected_ && !write_all(fd_, bytes)) disconnect();
+    if (connected_ && !write_all(fd_, bytes, true)) disconnect();
   }
   std::size_t receive(std::span<std::uint8_t> buffer, std::chrono::milliseconds timeout) override {
     if (!connected_ && !try_connect(timeout)) return 0;
