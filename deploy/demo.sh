@@ -28,4 +28,5 @@ if [ "${http}" = yes ]; then
   args+=(--http "${port}")
 fi
 "${root}/deploy/setup.sh"
+bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
 SWARMSWEEP_SCRIPT_NAME=demo.sh exec "${root}/deploy/lib/dds_run.sh" "${args[@]}"

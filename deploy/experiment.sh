@@ -5,7 +5,10 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 case " $* " in
   *" -h "* | *" --help "*) ;;
-  *) "${root}/deploy/setup.sh" ;;
+  *)
+    "${root}/deploy/setup.sh"
+    bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
+    ;;
 esac
 # Debian's python3, which has Debian's matplotlib and yaml (a python3 earlier on PATH may not).
 exec /usr/bin/python3 "${root}/deploy/experiment/experiment.py" "$@"

@@ -21,5 +21,6 @@ if [ -d "${shared_sitl}" ]; then
   export PX4_SITL_DIR="${PX4_SITL_DIR:-${shared_sitl}/px4}"
 fi
 echo "test.sh: SITL flight stacks: ArduCopter ${ARDUPILOT_SITL:-none}, PX4 ${PX4_SITL_DIR:-none} (none: those tests are skipped)"
+bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
 cd "${root}/build"
 ctest --output-on-failure --timeout 600 -j "$(nproc)" "${args[@]}" "$@"

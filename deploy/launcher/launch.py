@@ -1,6 +1,7 @@
 """Starts one swarm run from a manifest: the world, the monitor and every agent, each on the host
 the manifest names (this machine, over ssh, or behind any command prefix), and stops them all
-cleanly when the run ends, on Ctrl-C, or when a process fails to start.
+cleanly when the run ends, on Ctrl-C, or when a process fails to start. Before it starts anything, it
+removes the stale Fast DDS files in /dev/shm of every host (deploy/lib/shm_clean.sh, from the host's root).
 
 Manifest (YAML; see deploy/swarm.example.yaml):
   scenario: deploy/configs/paper.yaml   # relative to the repository; the same file on every host
@@ -184,6 +185,30 @@ class Launcher:
                                        *self.log_args(mon, "monitor")]))
         return steps
 
+    def clean_shm(self, steps):
+        """Removes the Fast DDS files that killed processes left in /dev/shm (deploy/lib/shm_clean.sh), on
+        every host of the run, all at once and before anything starts. A host where it fails is reported
+        and the run goes on: the files only take memory."""
+        cleaners = []
+        for host in dict.fromkeys(host for _, host, _ in steps):
+            script = self.root_on(host) / "deploy" / "lib" / "shm_clean.sh"
+            cmd = self.command(host, ["bash", str(script), "--quiet"])
+            try:
+                cleaners.append((host, subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                                                        stderr=subprocess.STDOUT, text=True)))
+            except OSError as e:
+                print(f"launch: cannot clean /dev/shm on {host}: {e.strerror}", file=sys.stderr)
+        for host, child in cleaners:
+            try:
+                out, _ = child.communicate(timeout=30)
+            except subprocess.TimeoutExpired:
+                child.kill()
+                child.communicate()
+                out = "no answer within 30 s"
+            if child.returncode != 0:
+                last = (out or "").strip().splitlines()[-1:] or [f"exit {child.returncode}"]
+                print(f"launch: cleaning /dev/shm on {host} failed: {last[0]}", file=sys.stderr)
+
     def start(self, label, host, argv, foreground=False):
         cmd = self.command(host, argv)
         if foreground:
@@ -210,6 +235,7 @@ class Launcher:
         steps = self.plan()
         monitor = steps.pop()
         try:
+            self.clean_shm([*steps, monitor])
             for label, host, argv in steps:
                 self.start(label, host, argv)
                 if label == "discovery server":
