@@ -1,7 +1,8 @@
 // The real backend's perception and radio over DDS (issue 6, item 4): fresh perception reaches the
 // bundle, stale perception counts as nothing seen, and radio broadcasts reach the other agents but
-// not the sender. Two participants on a test domain of this machine.
+// not the sender. Two participants on a DDS domain of their own (tests run side by side).
 #include "perception_link.hpp"
+#include "support/test_domain.hpp"
 #include "swarmsweep.h"
 #include "swarmsweepPubSubTypes.h"
 
@@ -14,7 +15,7 @@
 namespace swarmsweep::vehicle {
 namespace {
 
-constexpr int kDomain = 197;
+using testing_support::TestDomain;
 
 // Polls until `done` holds or 5 s pass.
 template <class F>
@@ -27,8 +28,9 @@ bool eventually(F done) {
 }
 
 TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
-  dds::Participant agent_side(kDomain, "agent");
-  dds::Participant perception_side(kDomain, "perception");
+  TestDomain domain;
+  dds::Participant agent_side(domain.id(), "agent");
+  dds::Participant perception_side(domain.id(), "perception");
   PerceptionLink link(agent_side, 4, 8, config::VehicleDevices{}, 0.5);
   auto* writer = perception_side.writer(
       perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(4, "boundary")), dds::stream_writer_qos());
@@ -55,7 +57,8 @@ TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
 }
 
 TEST(PerceptionLink, RadioReachesTheOthersButNotTheSender) {
-  dds::Participant a(kDomain, "a"), b(kDomain, "b");
+  TestDomain domain;
+  dds::Participant a(domain.id(), "a"), b(domain.id(), "b");
   PerceptionLink sender(a, 1, 8, config::VehicleDevices{}, 0.5);
   PerceptionLink receiver(b, 2, 8, config::VehicleDevices{}, 0.5);
   protocol::SensorBundle got;
@@ -75,7 +78,8 @@ TEST(PerceptionLink, RadioReachesTheOthersButNotTheSender) {
 // Agent 3 publishing on its own radio topic a frame that claims to come from agent 7 is dropped;
 // its honest frame on the same topic gets through (DDS permissions cover the topic, not the payload).
 TEST(PerceptionLink, AFrameClaimingAnotherSenderThanItsTopicIsDropped) {
-  dds::Participant a(kDomain, "a"), b(kDomain, "b");
+  TestDomain domain;
+  dds::Participant a(domain.id(), "a"), b(domain.id(), "b");
   PerceptionLink receiver(b, 2, 8, config::VehicleDevices{}, 0.5);
   auto* writer = a.writer(a.topic<msg::RadioFramePubSubType>(dds::topics::radio(3)), dds::stream_writer_qos());
   msg::RadioFrame forged;
@@ -94,7 +98,8 @@ TEST(PerceptionLink, AFrameClaimingAnotherSenderThanItsTopicIsDropped) {
 }
 
 TEST(PerceptionLink, ADeviceSetToNoneIsNeverFilled) {
-  dds::Participant agent_side(kDomain, "agent"), perception_side(kDomain, "perception");
+  TestDomain domain;
+  dds::Participant agent_side(domain.id(), "agent"), perception_side(domain.id(), "perception");
   config::VehicleDevices devices;
   devices.boundary_camera = "none";
   PerceptionLink link(agent_side, 5, 8, devices, 0.5);
