@@ -125,3 +125,21 @@ add_test(NAME integration.web_view COMMAND /usr/bin/python3 -m unittest -v test_
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set_tests_properties(integration.web_view PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
                      LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+
+# Fault campaigns (tests/faults/): lockstep runs over DDS, each with one injected fault (agents
+# SIGKILLed or SIGSTOPped, the SoNS brain killed, the monitor restarted, a host's link cut, the
+# world killed). The short form runs with the integration scenarios; the full campaign and the kill
+# loop under CPU load (label faults) take 10-20 minutes and are skipped unless SWARMSWEEP_LONG_TESTS=1:
+#   SWARMSWEEP_LONG_TESTS=1 ctest -L faults --output-on-failure
+add_test(NAME faults.campaign_short
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/campaign.sh ${CMAKE_BINARY_DIR} --runs 6
+                 --kinds kill,stop,brain,monitor,world --out ${CMAKE_BINARY_DIR}/test-output/faults.campaign_short)
+set_tests_properties(faults.campaign_short PROPERTIES LABELS "integration;faults" RUN_SERIAL TRUE TIMEOUT 600)
+add_test(NAME faults.campaign
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/campaign.sh ${CMAKE_BINARY_DIR} --runs 30 --long
+                 --out ${CMAKE_BINARY_DIR}/test-output/faults.campaign)
+set_tests_properties(faults.campaign PROPERTIES LABELS faults RUN_SERIAL TRUE TIMEOUT 1800 SKIP_RETURN_CODE 77)
+add_test(NAME faults.kill_loop
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_loop.sh ${CMAKE_BINARY_DIR} --runs 20 --long
+                 --out ${CMAKE_BINARY_DIR}/test-output/faults.kill_loop)
+set_tests_properties(faults.kill_loop PROPERTIES LABELS faults RUN_SERIAL TRUE TIMEOUT 2400 SKIP_RETURN_CODE 77)
