@@ -34,7 +34,7 @@ BUILD_DIR="$(cd "$1" && pwd)"
 shift
 runs=30 seed=1 kinds="kill,stop,brain,monitor,world,netcut" out="" agents=10 kill_max=3
 approaches="rb,ldr-random,ldr-repulsive,pm,sons-bs,sons-rw" domain_base=200 run_timeout=240
-grace_s=5 observe_s=20 arena_m=40 max_time_s=2500 require_complete=false long=0
+grace_s=5 observe_s=35 arena_m=40 max_time_s=2500 require_complete=false long=0
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
@@ -365,7 +365,8 @@ run_one() {
               if alive "${pids[i]}"; then left=$((left + 1)); else gone_at[$i]=$(date +%s%N); fi
             done
             ((left == 0)) && break
-            # Judged at grace_s; watched up to observe_s, to say when the late ones do exit.
+            # Judged at grace_s; watched up to observe_s (beyond the agents' 30 s world_silent_s)
+            # to say when, and how, the late ones do exit.
             (($(date +%s%N) - killed_at > observe_s * 1000000000)) && break
             sleep 0.05
           done
