@@ -101,7 +101,11 @@ int main(int argc, char** argv) {
       case agent::LinkOutcome::WorldSilent:
         log->error("the world simulator went silent after {} steps", link.steps_done());
         return 1;
+      case agent::LinkOutcome::WorldLost:
+        log->error("lost the world simulator (its DDS participant is gone) after {} steps", link.steps_done());
+        return 1;
       case agent::LinkOutcome::ControllerError:
+        log->error("{}", link.error_message());
         return 1;
     }
     return 1;

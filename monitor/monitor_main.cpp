@@ -124,7 +124,11 @@ int main(int argc, char** argv) {
         every_s, timeout_s, g_stop);
     if (!result) {
       if (g_stop) log->error("interrupted before the run ended");
-      else log->error("no result after {} s: is a world simulator running on domain {}?", timeout_s, domain);
+      else if (mon.world_lost()) {
+        log->error("lost the world simulator on domain {} (its DDS participant is gone) after step {}, "
+                   "before its result",
+                   domain, mon.last_step());
+      } else log->error("no result after {} s: is a world simulator running on domain {}?", timeout_s, domain);
       return 1;
     }
     const auto& metrics = result->metrics;

@@ -3,6 +3,7 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweepPubSubTypes.h"
 
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <unistd.h>
@@ -31,6 +32,16 @@ struct RunMonitor::Impl {
   fdds::DataReader* progress_reader = nullptr;
   fdds::DataReader* result_reader = nullptr;
   fdds::DataWriter* ack_writer = nullptr;
+  bool world_lost = false;
+  std::int64_t last_step = -1;
+
+  // The world's progress writer was matched, and is no more: its participant lease ran out (a
+  // world that ends cleanly publishes its result first).
+  bool world_gone() {
+    fdds::SubscriptionMatchedStatus st;
+    progress_reader->get_subscription_matched_status(st);
+    return st.total_count > 0 && st.current_count == 0;
+  }
 };
 
 RunMonitor::RunMonitor(int domain, std::shared_ptr<spdlog::logger> log)
@@ -56,6 +67,11 @@ std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(
     bool fresh = false;
     while (m.progress_reader->take_next_sample(&progress, &info) == ReturnCode_t::RETCODE_OK) {
       fresh = fresh || info.valid_data;
+      if (info.valid_data) m.last_step = progress.step();
+    }
+    if (m.world_gone()) {
+      m.world_lost = true;
+      return std::nullopt;
     }
     if (fresh && on_progress && std::chrono::duration<double>(Clock::now() - last_shown).count() >= every_s) {
       on_progress({progress.step(), progress.time_s(), progress.covered_fraction(), progress.steps_per_s(),
@@ -68,6 +84,10 @@ std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(
 }
 
 dds::Participant& RunMonitor::participant() { return impl_->participant; }
+
+bool RunMonitor::world_lost() const { return impl_->world_lost; }
+
+std::int64_t RunMonitor::last_step() const { return impl_->last_step; }
 
 void RunMonitor::acknowledge(std::int64_t steps) {
   msg::MonitorAck ack;

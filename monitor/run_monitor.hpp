@@ -28,10 +28,13 @@ class RunMonitor {
   RunMonitor(int domain, std::shared_ptr<spdlog::logger> log);
   ~RunMonitor();
   // Waits for the result, calling on_progress for progress updates (at most every `every_s`).
-  // Returns nothing on timeout or stop.
+  // Returns nothing on timeout, stop, or when the world is gone (world_lost()).
   std::optional<report::ReceivedResult> wait(const std::function<void(const ProgressView&)>& on_progress,
                                              double every_s, double timeout_s, const std::atomic<bool>& stop);
   void acknowledge(std::int64_t steps);
+  // The world was there, then its participant was dropped before a result: its process is gone.
+  bool world_lost() const;
+  std::int64_t last_step() const;
   dds::Participant& participant();
 
  private:

@@ -44,9 +44,17 @@ struct VehicleView::Impl : fdds::DataReaderListener {
     for (auto* r : readers) r->set_listener(this);
   }
 
+  // Anything thrown here would end the process (Fast DDS's thread): a bad sample is dropped.
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard guard(callback);
     if (!alive) return;
+    try {
+      take(reader);
+    } catch (const std::exception&) {
+    }
+  }
+
+  void take(fdds::DataReader* reader) {
     const auto it = id_of.find(reader);
     if (it == id_of.end()) return;
     const int id = it->second;

@@ -68,6 +68,8 @@ lockstep:
   join_timeout_s: 60    # agents missing after this are declared failed
   deadline_s: 5.0       # an agent silent this long within one step is declared failed
   liveliness_lease_s: 4 # an agent whose DDS liveliness lapses this long is declared failed
+  world_lease_s: 3      # the world's DDS participant lease: agents and monitors exit
+                        # this long after the world's process is gone
   resend_s: 0.05        # re-send a step to an agent that has not answered after this
   linger_s: 10          # keep the result available for a late monitor this long
   progress_every_steps: 50

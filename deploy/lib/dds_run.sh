@@ -21,6 +21,7 @@ me="${SWARMSWEEP_SCRIPT_NAME:-dds_run.sh}"
 usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 approach="" seed="" agents="" config="${root}/deploy/configs/paper.yaml" out="" domain=""
 monitor_args=()
+world_args=()
 quiet=0
 while (($#)); do
   case "$1" in
@@ -34,7 +35,7 @@ while (($#)); do
     --out) out="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
     --http) monitor_args+=(--http "$2" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}"); shift 2 ;;
-    --no-plots) monitor_args+=(--no-plots); shift ;;
+    --no-plots) world_args+=(--no-plots); shift ;;
     --quiet) quiet=1; monitor_args+=(--every-s 1e9); shift ;;
     *) echo "${me}: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
@@ -58,14 +59,20 @@ trap 'echo; echo "${me}: stopping"; stop_all; exit 130' INT TERM
 
 ((quiet)) || echo "${me}: ${approach_name}, ${n_agents} agent processes, seed ${seed_value}, DDS domain ${DOMAIN}"
 ((quiet)) || echo "${me}: run folder ${RUN_DIR}"
-start_world "${scenario[@]}"
+# The world writes the run folder itself, so that the run outlives its monitor; the monitor, which
+# would write the same files, leaves the plots to it.
+start_world "${scenario[@]}" --out "${RUN_DIR}" "${world_args[@]}"
 start_agents "${n_agents}" "${scenario[@]}"
-status=0
-run_monitor "${monitor_args[@]}" || status=$?
-wait "${WORLD_PID}" || true
+monitor_status=0
+run_monitor --no-plots "${monitor_args[@]}" || monitor_status=$?
+world_status=0
+wait "${WORLD_PID}" || world_status=$?
 wait || true
-if ((status != 0)); then
-  echo "${me}: the monitor failed (exit ${status}); logs in ${RUN_DIR}/logs" >&2
-  exit "${status}"
+if ((world_status != 0)); then
+  echo "${me}: the world simulator failed (exit ${world_status}): $(tail -n 1 "${RUN_DIR}/logs/worldsim.stderr" 2>/dev/null); logs in ${RUN_DIR}/logs" >&2
+  exit 1
+fi
+if ((monitor_status != 0)); then
+  echo "${me}: the monitor failed (exit ${monitor_status}), but the world wrote the run folder; logs in ${RUN_DIR}/logs" >&2
 fi
 ((quiet)) || echo "${me}: heatmap ${RUN_DIR}/heatmap.png, metrics ${RUN_DIR}/metrics.json"

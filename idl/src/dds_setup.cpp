@@ -1,6 +1,7 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/TypesBase.h>
 
 #include <algorithm>
@@ -20,16 +21,23 @@ std::string topics::radio(int agent_id) { return "swarmsweep/radio/" + std::to_s
 std::string topics::vehicle_state(int agent_id) { return "swarmsweep/vehicle_state/" + std::to_string(agent_id); }
 
 namespace {
-// Data sharing goes through /dev/shm, which network namespaces on one host share: set
-// SWARMSWEEP_DDS_NO_DATA_SHARING=1 (with the UDP-only profile) when traffic must cross a network.
-bool data_sharing_disabled() {
-  const char* v = std::getenv("SWARMSWEEP_DDS_NO_DATA_SHARING");
+// Shared memory (Fast DDS's SHM transport and data sharing) is off unless
+// SWARMSWEEP_DDS_SHARED_MEMORY=1. A peer killed while it holds one of their interprocess locks
+// makes Fast DDS 2.9 throw boost::interprocess_exception in the survivors, from threads of its
+// own where nobody can catch it: one dead agent would end the world. Loopback UDP cannot lock up.
+bool shared_memory_enabled() {
+  const char* v = std::getenv("SWARMSWEEP_DDS_SHARED_MEMORY");
   return v && std::string(v) == "1";
 }
 
 template <class Qos>
+void sharing_policy(Qos& qos) {
+  if (!shared_memory_enabled()) qos.data_sharing().off();
+}
+
+template <class Qos>
 void lockstep_common(Qos& qos) {
-  if (data_sharing_disabled()) qos.data_sharing().off();
+  sharing_policy(qos);
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -38,6 +46,7 @@ void lockstep_common(Qos& qos) {
 
 template <class Qos>
 void state_common(Qos& qos) {
+  sharing_policy(qos);
   qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   qos.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
@@ -84,6 +93,7 @@ fdds::DataReaderQos state_reader_qos(int max_instances) {
 
 fdds::DataWriterQos stream_writer_qos() {
   fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+  sharing_policy(qos);
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().depth = 1;
@@ -92,6 +102,7 @@ fdds::DataWriterQos stream_writer_qos() {
 
 fdds::DataReaderQos stream_reader_qos() {
   fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+  sharing_policy(qos);
   qos.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
   qos.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
   qos.history().depth = 1;
@@ -114,13 +125,25 @@ void load_profiles(const std::string& xml_file) {
   }
 }
 
-Participant::Participant(int domain, const std::string& name) {
+Participant::Participant(int domain, const std::string& name, double lease_s) {
   if (domain < 0 || domain > 232) {
     throw std::invalid_argument("DDS domain " + std::to_string(domain) + " is outside 0..232");
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(name);
+  if (lease_s > 0) {
+    auto& discovery = qos.wire_protocol().builtin.discovery_config;
+    discovery.leaseDuration = eprosima::fastrtps::Duration_t(lease_s);
+    // Several announcements per lease, so that one late under load does not drop the participant.
+    discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(lease_s / 6);
+  }
+  // A profile file that names its own transports (udp_only.xml, a discovery server's) keeps them.
+  auto& transport = qos.transport();
+  if (!shared_memory_enabled() && transport.use_builtin_transports && transport.user_transports.empty()) {
+    transport.use_builtin_transports = false;
+    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+  }
   participant_ = factory->create_participant(domain, qos);
   if (!participant_) {
     bool secured = false;

@@ -32,12 +32,13 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
   Impl(const config::Scenario& s, std::shared_ptr<spdlog::logger> l)
-      : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world"),
+      : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s),
         answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)) {
     const int n = s.agents;
+    const auto sensor_qos = dds::lockstep_writer_qos();
     for (int id = 0; id < n; ++id) {
       sensor_writers.push_back(participant.writer(
-          participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(id)), dds::lockstep_writer_qos()));
+          participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(id)), sensor_qos));
     }
     // One command and one status topic per agent (dds::topics): permissions can then tie each to
     // that agent's certificate. The reader, not the payload, says whose answer it is.
@@ -76,10 +77,26 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   }
 
   void on_data_available(fdds::DataReader* reader) override {
-    if (reader == ack_reader) return take_acks();
-    if (auto it = agent_of.find(reader); it != agent_of.end()) {
-      if (it->second.commands) take_commands(it->second.id);
-      else take_status(it->second.id);
+    guarded([&] {
+      if (reader == ack_reader) return take_acks();
+      if (auto it = agent_of.find(reader); it != agent_of.end()) {
+        if (it->second.commands) take_commands(it->second.id);
+        else take_status(it->second.id);
+      }
+    });
+  }
+
+  // An exception must not leave a Fast DDS thread (that is std::terminate): the run ends with it.
+  template <class F>
+  void guarded(F&& body) {
+    try {
+      body();
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex);
+      if (fatal_error.empty()) fatal_error = e.what();
+      stepping = false;
+      done = true;
+      cv.notify_all();
     }
   }
 
@@ -128,7 +145,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     std::fill(answered.begin(), answered.end(), 0);
     answered_count = 0;
     step_start = Clock::now();
-    for (int id : expected) publish(id, w.bundle(static_cast<std::size_t>(id)));
+    for (int id : std::set<int>(expected)) publish(id, w.bundle(static_cast<std::size_t>(id)));
   }
 
   // Every live agent has answered: integrate, report progress, go on.
@@ -248,9 +265,11 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (status.not_alive_count_change <= 0) return;
     auto it = agent_of.find(reader);
     if (it == agent_of.end() || !it->second.commands) return;
-    std::lock_guard lock(mutex);
-    lost.insert(it->second.id);
-    cv.notify_one();
+    guarded([&] {
+      std::lock_guard lock(mutex);
+      lost.insert(it->second.id);
+      cv.notify_one();
+    });
   }
 
   bool sensors_matched(int id) {
@@ -259,27 +278,38 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     return st.current_count > 0;
   }
 
-  // Fills the sample in place in Fast DDS's shared pool (a loan): no copy, no serialisation.
+  // Fills the sample in place in the writer's pool (a loan): no copy into a staging sample.
+  // A write that throws costs that agent its UAV, never the run.
   void publish(int id, const protocol::SensorBundle& bundle) {
     auto* writer = sensor_writers[static_cast<std::size_t>(id)];
-    void* loaned = nullptr;
-    if (writer->loan_sample(loaned, fdds::DataWriter::LoanInitializationKind::NO_LOAN_INITIALIZATION) !=
-        ReturnCode_t::RETCODE_OK) {
-      dds::to_wire(bundle, sensor_sample);
-      writer->write(&sensor_sample);
-      return;
+    try {
+      void* loaned = nullptr;
+      if (writer->loan_sample(loaned, fdds::DataWriter::LoanInitializationKind::NO_LOAN_INITIALIZATION) !=
+          ReturnCode_t::RETCODE_OK) {
+        dds::to_wire(bundle, sensor_sample);
+        writer->write(&sensor_sample);
+        return;
+      }
+      auto* sample = static_cast<msg::SensorStep*>(loaned);
+      dds::to_wire(bundle, *sample);
+      sample->end_of_run(false);
+      writer->write(sample);
+    } catch (const std::exception& e) {
+      log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
+      expected.erase(id);
+      run->fail_agent(id, "DDS write failed");
     }
-    auto* sample = static_cast<msg::SensorStep*>(loaned);
-    dds::to_wire(bundle, *sample);
-    sample->end_of_run(false);
-    writer->write(sample);
   }
 
   void publish_end(int id) {
     sensor_sample = msg::SensorStep{};
     sensor_sample.agent_id(id);
     sensor_sample.end_of_run(true);
-    sensor_writers[static_cast<std::size_t>(id)]->write(&sensor_sample);
+    try {
+      sensor_writers[static_cast<std::size_t>(id)]->write(&sensor_sample);
+    } catch (const std::exception&) {
+      // Best effort: an agent that misses the end leaves when the world's liveliness lapses.
+    }
   }
 
   config::Scenario scenario;
@@ -317,6 +347,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::set<int> lost;
   std::set<int> forgeries_reported;
   bool acked = false;
+  std::string fatal_error;  // from a callback: ends the run
 };
 
 LockstepServer::LockstepServer(const config::Scenario& scenario, std::shared_ptr<spdlog::logger> log)
@@ -355,6 +386,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
       for (int id : m.ready) joined += m.sensors_matched(id);
+      if (!m.fatal_error.empty()) break;
     }
     if (joined == n || stop) break;
     if (seconds_since(join_start) > s.lockstep.join_timeout_s) {
@@ -373,11 +405,13 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   for (int id = 0; id < s.agents; ++id) {
     if (!m.ready.count(id) || !m.sensors_matched(id)) m.run->fail_agent(id, "never joined");
   }
-  m.log->info("lockstep starts with {} agents", m.run->world().live_count());
+  timing_.joined = m.run->world().live_count();
+  m.log->info("lockstep starts with {} agents", timing_.joined);
   m.lockstep_start = Clock::now();
   m.last_answer.assign(n, m.lockstep_start);
-  m.stepping = true;
-  m.begin_step_locked();
+  m.stepping = m.fatal_error.empty() && timing_.joined > 0 && !stop;
+  if (m.stepping) m.begin_step_locked();
+  else m.done = true;
   const auto resend = std::chrono::duration<double>(
       s.lockstep.free_running ? std::min(s.lockstep.resend_s, s.period_s() / 10) : s.lockstep.resend_s);
   while (!m.done) {
@@ -390,6 +424,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     }
     m.supervise_locked();
   }
+  timing_.error = m.fatal_error;
   timing_.wall_s = seconds_since(m.lockstep_start);
   timing_.steps_per_s = m.run->world().step() / std::max(timing_.wall_s, 1e-9);
   timing_.resends = m.resends;

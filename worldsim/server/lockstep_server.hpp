@@ -13,6 +13,7 @@
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <string>
 
 namespace swarmsweep::server {
 
@@ -28,7 +29,9 @@ struct LockstepTiming {
   double wall_s = 0;         // from the first step to the last
   double steps_per_s = 0;
   double join_wall_s = 0;    // waiting for the agents
+  std::size_t joined = 0;    // agents that joined before the lockstep started
   std::int64_t resends = 0;  // steps re-sent to an agent that had not answered
+  std::string error;         // why the lockstep ended early, if a DDS callback failed
 };
 
 class LockstepServer {

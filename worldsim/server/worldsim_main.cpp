@@ -16,7 +16,9 @@ int main(int argc, char** argv) {
     config::ScenarioOptions options;
     options.add_to(app, true);
     std::string out_dir;
-    app.add_option("--out", out_dir, "also write the run folder here (the monitor normally does)");
+    app.add_option("--out", out_dir, "write the run folder here too, whether or not a monitor is alive");
+    bool no_plots = false;
+    app.add_flag("--no-plots", no_plots, "with --out: write the data files of the run folder, not its PNGs");
     config::ProcessOptions process;
     process.add_to(app, true);
     bool free_run = false;
@@ -66,9 +68,20 @@ int main(int argc, char** argv) {
     log->info("{}", report::summary_line(metrics));
     log->info("lockstep: {} steps in {:.2f} s = {:.0f} steps/s ({} re-sends)", record.steps, t.wall_s,
               t.steps_per_s, t.resends);
-    if (!out_dir.empty()) report::write_run_folder(out_dir, metrics, record.cells, record.coverage, true, record.recording);
+    if (!out_dir.empty()) {
+      report::write_run_folder(out_dir, metrics, record.cells, record.coverage, !no_plots, record.recording);
+      log->info("run folder {}", out_dir);
+    }
     if (!server.publish_result(record, metrics, g_stop)) {
       log->info("no monitor acknowledged the result within {} s", scenario.lockstep.linger_s);
+    }
+    // A run that never stepped is a failure, whatever was written.
+    std::string failure;
+    if (!t.error.empty()) failure = t.error;
+    else if (t.joined == 0 && !g_stop) failure = "no agent joined within lockstep.join_timeout_s";
+    if (!failure.empty()) {
+      log->error("{}", failure);
+      return 1;
     }
     return g_stop ? 130 : 0;
   });

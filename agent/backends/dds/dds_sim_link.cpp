@@ -5,6 +5,7 @@
 #include "swarmsweep.h"
 #include "swarmsweepPubSubTypes.h"
 
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
@@ -52,6 +53,31 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   // Runs in Fast DDS's receive thread: answering here saves a thread hand-off per step.
   void on_data_available(fdds::DataReader*) override {
+    try {
+      take_steps();
+    } catch (const std::exception& e) {  // never out of a Fast DDS thread: that is std::terminate
+      fail(std::string("the DDS link failed: ") + e.what());
+    }
+  }
+
+  // The world's writer of this agent's sensors unmatched before the end of the run: the world's
+  // participant lease (lockstep.world_lease_s) ran out, so its process is gone.
+  void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
+    if (status.current_count_change >= 0 || status.current_count > 0) return;
+    std::lock_guard lock(mutex);
+    world_lost = true;
+    cv.notify_all();
+  }
+
+  void fail(const std::string& why) {
+    std::lock_guard lock(mutex);
+    if (outcome_error) return;
+    error_message = why;
+    outcome_error = true;
+    cv.notify_all();
+  }
+
+  void take_steps() {
     // Zero-copy take: the samples are read in place in the world's shared pool, then returned.
     fdds::LoanableSequence<msg::SensorStep> samples;
     fdds::SampleInfoSeq infos;
@@ -84,7 +110,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       dds::to_wire(step_fn(bundle), answer);
     } catch (const std::exception& e) {
       log->error("controller failed at step {}: {}", incoming.step(), e.what());
-      error_message = e.what();
+      error_message = std::string("controller failed: ") + e.what();
       outcome_error = true;
       cv.notify_all();
       return;
@@ -110,6 +136,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   std::int64_t steps = 0;
   bool heard_world = false;
   bool finished = false;
+  bool world_lost = false;
   bool outcome_error = false;
   std::string error_message;
   Clock::time_point last_heard = Clock::now();
@@ -123,6 +150,11 @@ DdsSimLink::~DdsSimLink() = default;
 std::int64_t DdsSimLink::steps_done() const {
   std::lock_guard lock(impl_->mutex);
   return impl_->steps;
+}
+
+std::string DdsSimLink::error_message() const {
+  std::lock_guard lock(impl_->mutex);
+  return impl_->error_message;
 }
 
 LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
@@ -144,6 +176,7 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
       return LinkOutcome::ControllerError;
     }
     if (stop) return LinkOutcome::Interrupted;
+    if (m.world_lost) return LinkOutcome::WorldLost;
     const double since = std::chrono::duration<double>(Clock::now() - (m.heard_world ? m.last_heard : start)).count();
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;

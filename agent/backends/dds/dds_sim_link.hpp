@@ -23,7 +23,9 @@ struct SimLinkOptions {
   double liveliness_lease_s = 4;
 };
 
-enum class LinkOutcome { Finished, NoWorld, WorldSilent, Interrupted, ControllerError };
+// WorldLost: the world's participant was dropped (its process is gone); WorldSilent: it is
+// there but sends nothing; ControllerError: the controller or the link failed (error_message()).
+enum class LinkOutcome { Finished, NoWorld, WorldSilent, WorldLost, Interrupted, ControllerError };
 
 class DdsSimLink {
  public:
@@ -32,6 +34,7 @@ class DdsSimLink {
   ~DdsSimLink();
   LinkOutcome run(const std::atomic<bool>& stop);
   std::int64_t steps_done() const;
+  std::string error_message() const;
 
  private:
   struct Impl;

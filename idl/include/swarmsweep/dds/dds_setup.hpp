@@ -34,7 +34,7 @@ inline constexpr const char* kViewHeatmap = "swarmsweep/view/heatmap";
 }  // namespace topics
 
 // Lockstep data: best effort (the world re-sends a step that got no answer), volatile, shallow,
-// unkeyed and plain so that Fast DDS delivers it through data sharing on one host.
+// unkeyed and plain (Fast DDS can then lend samples instead of copying them).
 fdds::DataWriterQos lockstep_writer_qos();
 fdds::DataReaderQos lockstep_reader_qos(int writers);
 // State that late joiners must see: reliable, transient local, last value per instance.
@@ -50,7 +50,10 @@ void load_profiles(const std::string& xml_file);
 
 class Participant {
  public:
-  Participant(int domain, const std::string& name);
+  // lease_s > 0: other participants drop this one, and unmatch its endpoints, that long after
+  // its process is gone (Fast DDS's default is 20 s). Fast DDS 2.9 reports a killed writer's
+  // lost liveliness only then, whatever the writer's own lease (eProsima/Fast-DDS#4373).
+  explicit Participant(int domain, const std::string& name, double lease_s = 0);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
