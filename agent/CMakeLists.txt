@@ -60,9 +60,15 @@ target_include_directories(swarmsweep_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_sim_backend swarmsweep_config
   swarmsweep_idl nlohmann_json::nlohmann_json)
 
-add_executable(agent backends/dds/dds_sim_link.cpp agent_main.cpp)
+# The simulated backend's lockstep link over DDS (a library of its own for its tests).
+add_library(swarmsweep_dds_link STATIC backends/dds/dds_sim_link.cpp)
+target_include_directories(swarmsweep_dds_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(swarmsweep_dds_link PUBLIC swarmsweep_idl spdlog::spdlog)
+
+add_executable(agent agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(agent PRIVATE swarmsweep_sim_backend swarmsweep_vehicle swarmsweep_config swarmsweep_idl CLI11::CLI11)
+target_link_libraries(agent PRIVATE swarmsweep_dds_link swarmsweep_sim_backend swarmsweep_vehicle swarmsweep_config
+  swarmsweep_idl CLI11::CLI11)
 
 add_executable(perception_publish tools/perception_publish.cpp)
 target_link_libraries(perception_publish PRIVATE swarmsweep_vehicle swarmsweep_config swarmsweep_idl yaml-cpp CLI11::CLI11)

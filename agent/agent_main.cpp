@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
     sim::SimAgent controller(id, scenario.approach, scenario.controllers, scenario.seed, log);
     agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach,
                                        wait_world_s, std::max(30.0, 4 * scenario.lockstep.deadline_s),
-                                       scenario.lockstep.liveliness_lease_s};
+                                       scenario.lockstep.liveliness_lease_s, scenario.lockstep.rejoin_after_s};
     agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) { return controller.step(b); }, log);
     log->info("agent {} ({}, backend {}) on domain {}: waiting for the world", id, scenario.approach, backend,
               scenario.lockstep.domain);

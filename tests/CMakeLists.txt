@@ -33,6 +33,9 @@ swarmsweep_test(monitor_tests SOURCES ${monitor_sources} LIBS swarmsweep_web Pkg
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
 
+file(GLOB link_sources CONFIGURE_DEPENDS link/*.cpp)
+swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link)
+
 # An impostor for the security scenarios (not installed: a test tool).
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)

@@ -69,6 +69,14 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     cv.notify_all();
   }
 
+  bool matched_one_way() {
+    fdds::PublicationMatchedStatus to_world;
+    fdds::SubscriptionMatchedStatus from_world;
+    status_writer->get_publication_matched_status(to_world);
+    sensor_reader->get_subscription_matched_status(from_world);
+    return to_world.current_count > 0 && from_world.current_count == 0;
+  }
+
   void fail(const std::string& why) {
     std::lock_guard lock(mutex);
     if (outcome_error) return;
@@ -143,7 +151,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 };
 
 DdsSimLink::DdsSimLink(const SimLinkOptions& options, StepFunction step, std::shared_ptr<spdlog::logger> log)
-    : impl_(std::make_unique<Impl>(options, std::move(step), std::move(log))) {}
+    : options_(options), step_(std::move(step)), log_(std::move(log)),
+      impl_(std::make_unique<Impl>(options_, step_, log_)) {}
 
 DdsSimLink::~DdsSimLink() = default;
 
@@ -158,11 +167,12 @@ std::string DdsSimLink::error_message() const {
 }
 
 LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
-  auto& m = *impl_;
-  m.announce(msg::AGENT_READY);
+  impl_->announce(msg::AGENT_READY);
   const auto start = Clock::now();
-  std::unique_lock lock(m.mutex);
+  auto joined = start;
   for (;;) {
+    auto& m = *impl_;
+    std::unique_lock lock(m.mutex);
     m.cv.wait_for(lock, std::chrono::milliseconds(100));
     if (m.finished) {
       lock.unlock();
@@ -180,6 +190,16 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     const double since = std::chrono::duration<double>(Clock::now() - (m.heard_world ? m.last_heard : start)).count();
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;
+    if (!m.heard_world && std::chrono::duration<double>(Clock::now() - joined).count() > options_.rejoin_after_s &&
+        m.matched_one_way()) {
+      lock.unlock();
+      log_->warn("the world reads this agent but its steps have not arrived for {} s: joining again with a new "
+                 "DDS participant", options_.rejoin_after_s);
+      impl_.reset();
+      impl_ = std::make_unique<Impl>(options_, step_, log_);
+      impl_->announce(msg::AGENT_READY);
+      joined = Clock::now();
+    }
   }
 }
 

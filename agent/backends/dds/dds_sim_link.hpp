@@ -21,6 +21,9 @@ struct SimLinkOptions {
   double wait_world_s = 120;   // give up when no world appears for this long
   double world_silent_s = 30;  // give up when the world stops sending mid-run
   double liveliness_lease_s = 4;
+  // The world reads this agent's status but its steps do not arrive: discovery matched one way
+  // only. After this long the agent recreates its participant and joins again.
+  double rejoin_after_s = 20;
 };
 
 // WorldLost: the world's participant was dropped (its process is gone); WorldSilent: it is
@@ -38,6 +41,9 @@ class DdsSimLink {
 
  private:
   struct Impl;
+  SimLinkOptions options_;
+  StepFunction step_;
+  std::shared_ptr<spdlog::logger> log_;
   std::unique_ptr<Impl> impl_;
 };
 

@@ -150,6 +150,7 @@ void read_lockstep(YamlSection l, LockstepParams& p) {
   read_positive(l, "deadline_s", p.deadline_s);
   read_positive(l, "liveliness_lease_s", p.liveliness_lease_s);
   read_positive(l, "world_lease_s", p.world_lease_s);
+  read_positive(l, "rejoin_after_s", p.rejoin_after_s);
   read_positive(l, "resend_s", p.resend_s);
   read_non_negative(l, "linger_s", p.linger_s);
   l.get("progress_every_steps", p.progress_every_steps);

@@ -1,0 +1,164 @@
+// The agent's end of the lockstep against a scripted world on a DDS domain of its own: a normal
+// end, a world that disappears mid-run, and a join that discovery matched one way only.
+#include "backends/dds/dds_sim_link.hpp"
+#include "support/test_domain.hpp"
+#include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep.h"
+#include "swarmsweepPubSubTypes.h"
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <gtest/gtest.h>
+#include <spdlog/sinks/null_sink.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <memory>
+#include <thread>
+
+namespace swarmsweep::agent {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+using eprosima::fastrtps::types::ReturnCode_t;
+using testing_support::TestDomain;
+constexpr int kId = 3;
+
+std::shared_ptr<spdlog::logger> quiet_log() {
+  return std::make_shared<spdlog::logger>("link-test", std::make_shared<spdlog::sinks::null_sink_mt>());
+}
+
+// The world's endpoints for agent kId; the sensor writer only when asked.
+struct ScriptedWorld {
+  explicit ScriptedWorld(int domain, bool with_sensor_writer = true) : participant(domain, "scripted-world") {
+    status = participant.reader(participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(kId)),
+                                dds::state_reader_qos(8));
+    commands = participant.reader(participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(kId)),
+                                  dds::lockstep_reader_qos(1));
+    if (with_sensor_writer) add_sensor_writer();
+  }
+  void add_sensor_writer() {
+    sensors = participant.writer(participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(kId)),
+                                 dds::lockstep_writer_qos());
+  }
+  // Sends the step until the agent answers it (best effort), for up to 10 s.
+  bool step(std::int64_t k) {
+    msg::SensorStep s;
+    s.agent_id(kId);
+    s.step(k);
+    msg::CommandStep answer;
+    fdds::SampleInfo info;
+    for (int i = 0; i < 200; ++i) {
+      sensors->write(&s);
+      if (commands->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 50'000'000))) {
+        while (commands->take_next_sample(&answer, &info) == ReturnCode_t::RETCODE_OK) {
+          if (info.valid_data && answer.step() == k) return true;
+        }
+      }
+    }
+    return false;
+  }
+  void end() {
+    msg::SensorStep s;
+    s.agent_id(kId);
+    s.end_of_run(true);
+    for (int i = 0; i < 3; ++i) sensors->write(&s);
+  }
+  // Distinct agent participants whose status writer this world has matched so far.
+  int status_writers_seen() {
+    fdds::SubscriptionMatchedStatus st;
+    status->get_subscription_matched_status(st);
+    return st.total_count;
+  }
+  bool sensors_matched() {
+    fdds::PublicationMatchedStatus st;
+    sensors->get_publication_matched_status(st);
+    return st.current_count > 0;
+  }
+
+  dds::Participant participant;
+  fdds::DataReader* status = nullptr;
+  fdds::DataReader* commands = nullptr;
+  fdds::DataWriter* sensors = nullptr;
+};
+
+template <class F>
+bool eventually(F done, double within_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(within_s);
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done();
+}
+
+SimLinkOptions options_on(int domain) {
+  SimLinkOptions o;
+  o.id = kId;
+  o.domain = domain;
+  o.approach = "rb";
+  o.wait_world_s = 30;
+  o.world_silent_s = 30;
+  return o;
+}
+
+struct RunningLink {
+  RunningLink(const SimLinkOptions& o)
+      : link(o, [](const protocol::SensorBundle& b) { return protocol::Command{b.agent_id, b.step}; }, quiet_log()),
+        outcome(std::async(std::launch::async, [this] { return link.run(stop); })) {}
+  ~RunningLink() {
+    stop = true;
+    if (outcome.valid()) outcome.wait();
+  }
+  DdsSimLink link;
+  std::atomic<bool> stop{false};
+  std::future<LinkOutcome> outcome;
+};
+
+bool ready_within(std::future<LinkOutcome>& f, double s) {
+  return f.wait_for(std::chrono::duration<double>(s)) == std::future_status::ready;
+}
+
+TEST(DdsSimLink, AnswersStepsAndFinishesAtTheEndOfTheRun) {
+  TestDomain domain;
+  ScriptedWorld world(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  ASSERT_TRUE(world.step(0));
+  ASSERT_TRUE(world.step(1));
+  world.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 2);
+}
+
+TEST(DdsSimLink, AWorldThatDisappearsMidRunIsLostAtOnceNotAfterTheSilenceTimeout) {
+  TestDomain domain;
+  auto world = std::make_unique<ScriptedWorld>(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world->sensors_matched(); }, 10));
+  ASSERT_TRUE(world->step(0));
+  world.reset();  // gone without an end of run; a killed world is dropped after its lease
+  ASSERT_TRUE(ready_within(agent.outcome, 10)) << "the agent waited for its 30 s silence timeout";
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::WorldLost);
+}
+
+TEST(DdsSimLink, JoinsAgainWhenTheWorldReadsItButItsStepsNeverArrive) {
+  TestDomain domain;
+  ScriptedWorld world(domain.id(), /*with_sensor_writer=*/false);
+  auto o = options_on(domain.id());
+  o.rejoin_after_s = 1;
+  RunningLink agent(o);
+  ASSERT_TRUE(eventually([&] { return world.status_writers_seen() >= 1; }, 10));
+  // Its status is read but no step comes: after 1 s it joins again with a new participant.
+  EXPECT_TRUE(eventually([&] { return world.status_writers_seen() >= 2; }, 10));
+  world.add_sensor_writer();
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  ASSERT_TRUE(world.step(0));
+  world.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+}
+
+}  // namespace
+}  // namespace swarmsweep::agent
