@@ -68,8 +68,8 @@ lockstep:
   join_timeout_s: 60    # agents missing after this are declared failed
   deadline_s: 5.0       # an agent silent this long within one step is declared failed
   liveliness_lease_s: 4 # an agent whose DDS liveliness lapses this long is declared failed
-  rejoin_after_s: 20    # an agent the world reads, but whose steps do not arrive, joins again
-                        # with a new DDS participant after this long (one-way discovery)
+  rejoin_after_s: 20    # an agent that has no world matched both ways after this long joins
+                        # again with a new DDS participant (stalled discovery or handshake)
   world_lease_s: 3      # the world's DDS participant lease: agents and monitors exit
                         # this long after the world's process is gone
   resend_s: 0.05        # re-send a step to an agent that has not answered after this

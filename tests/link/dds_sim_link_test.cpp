@@ -160,5 +160,19 @@ TEST(DdsSimLink, JoinsAgainWhenTheWorldReadsItButItsStepsNeverArrive) {
   EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
 }
 
+TEST(DdsSimLink, JoinsAgainWhileNoWorldIsThereAndMeetsOneThatComesLate) {
+  TestDomain domain;
+  auto o = options_on(domain.id());
+  o.rejoin_after_s = 0.5;
+  RunningLink agent(o);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));  // a few participants come and go
+  ScriptedWorld world(domain.id());
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  ASSERT_TRUE(world.step(0));
+  world.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+}
+
 }  // namespace
 }  // namespace swarmsweep::agent

@@ -69,12 +69,12 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     cv.notify_all();
   }
 
-  bool matched_one_way() {
+  bool matched_both_ways() {
     fdds::PublicationMatchedStatus to_world;
     fdds::SubscriptionMatchedStatus from_world;
     status_writer->get_publication_matched_status(to_world);
     sensor_reader->get_subscription_matched_status(from_world);
-    return to_world.current_count > 0 && from_world.current_count == 0;
+    return to_world.current_count > 0 && from_world.current_count > 0;
   }
 
   void fail(const std::string& why) {
@@ -191,10 +191,10 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;
     if (!m.heard_world && std::chrono::duration<double>(Clock::now() - joined).count() > options_.rejoin_after_s &&
-        m.matched_one_way()) {
+        !m.matched_both_ways()) {
       lock.unlock();
-      log_->warn("the world reads this agent but its steps have not arrived for {} s: joining again with a new "
-                 "DDS participant", options_.rejoin_after_s);
+      log_->warn("no world matched both ways in {} s (none yet, or discovery or a DDS-Security handshake stalled): "
+                 "joining again with a new DDS participant", options_.rejoin_after_s);
       impl_.reset();
       impl_ = std::make_unique<Impl>(options_, step_, log_);
       impl_->announce(msg::AGENT_READY);

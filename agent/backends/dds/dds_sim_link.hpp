@@ -21,8 +21,9 @@ struct SimLinkOptions {
   double wait_world_s = 120;   // give up when no world appears for this long
   double world_silent_s = 30;  // give up when the world stops sending mid-run
   double liveliness_lease_s = 4;
-  // The world reads this agent's status but its steps do not arrive: discovery matched one way
-  // only. After this long the agent recreates its participant and joins again.
+  // No world matched both ways (reads this agent's status, writes its steps) this long after
+  // joining: discovery or a DDS-Security handshake stalled, or there is no world yet. The agent
+  // recreates its participant and joins again.
   double rejoin_after_s = 20;
 };
 

@@ -74,7 +74,7 @@ struct LockstepParams {
   double join_timeout_s = 60;
   double deadline_s = 5.0;   // wall-clock time an agent may take to answer one step
   double liveliness_lease_s = 4;  // an agent's DDS liveliness lease (lost = failed)
-  double rejoin_after_s = 20;  // world matched one way only this long: the agent joins again
+  double rejoin_after_s = 20;  // no world matched both ways this long: the agent joins again
   double world_lease_s = 3;  // the world's DDS participant lease: agents and monitors leave when it lapses
   double resend_s = 0.05;    // re-send a step to an agent that has not answered after this
   double linger_s = 10;      // keep the result available for a late monitor this long
