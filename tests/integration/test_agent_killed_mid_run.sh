@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Agents start before the world (late world). Killing one agent process mid-run removes its UAV;
-# the run still completes with 24 UAVs and the failure is recorded in the metrics.
+# the run still completes with 24 UAVs and the failure is recorded in the metrics. The monitor
+# starts after the kill -9, and still finds the others (with Fast DDS's shared memory, such a
+# monitor was once seen to discover nobody).
 source "$(dirname "$0")/common.sh"
 DOMAIN=152
 RUN_DIR="${OUT}/run"
@@ -10,13 +12,9 @@ start_agents 25 "${scenario[@]}"
 sleep 1
 start_world "${scenario[@]}"
 wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 25 agents" 60 || fail "lockstep never started"
-# The monitor joins before the crash: a participant started after a kill -9 was once seen never to
-# discover the others (Fast DDS 2.9), so that case is left to test_monitor_started_after_run.
-run_monitor --timeout-s 240 > "${OUT}/monitor.out" &
-MONITOR_PID=$!
 sleep 1
 kill -KILL "${AGENT_PIDS[7]}"
-wait "${MONITOR_PID}" || fail "monitor failed"
+run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
 wait "${WORLD_PID}" || fail "worldsim exited non-zero"
 
 m="${RUN_DIR}/metrics.json"
