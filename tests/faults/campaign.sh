@@ -206,6 +206,38 @@ wait_step() {
   done
 }
 
+# wait_log FILE PATTERN TIMEOUT_S: waits (on the clock) until FILE contains PATTERN.
+wait_log() {
+  local deadline=$(($(date +%s) + $3))
+  until grep -q "$2" "$1" 2>/dev/null; do
+    (($(date +%s) >= deadline)) && return 1
+    sleep 0.1
+  done
+}
+
+# diagnose_world WHY: what the world process is doing, into RUN_DIR/world_diagnosis.txt (its state,
+# every thread's kernel wait channel, a gdb backtrace of every thread, the domain's sockets).
+diagnose_world() {
+  local f="${RUN_DIR}/world_diagnosis.txt" pid="${WORLD_PID}"
+  {
+    echo "$1 ($(date +%T.%N | cut -c1-12)); world pid ${pid}"
+    if ! alive "${pid}"; then echo "the world process is gone"; return; fi
+    ps -o pid,stat,etime,time,wchan:32,cmd -p "${pid}"
+    grep -E '^(State|Threads|voluntary|nonvoluntary)' "/proc/${pid}/status"
+    echo "threads (tid comm state wchan):"
+    local t
+    for t in /proc/"${pid}"/task/*; do
+      echo "  ${t##*/} $(cat "$t/comm") $(awk '{print $3}' "$t/stat" 2>/dev/null) $(cat "$t/wchan" 2>/dev/null)"
+    done
+    echo "UDP sockets of the world:"
+    ss -uanp 2>/dev/null | grep "pid=${pid}," | head -n 20
+    if command -v gdb > /dev/null; then
+      echo "gdb backtrace:"
+      timeout 60 gdb -p "${pid}" -batch -ex "set pagination off" -ex "thread apply all bt 25" 2>&1 | grep -v '^\[New LWP' | head -n 400
+    fi
+  } > "$f" 2>&1
+}
+
 # status_of PID: ST = its exit status once it ended (empty if it did not). Not in $(...): only
 # this shell can wait for its children.
 status_of() {
@@ -323,8 +355,11 @@ run_one() {
     skip_reason="${netcut_reason}"
   else
     start_run "${kind}" "${approach}" "${run_seed}" "${victims[@]}"
-    if ! wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with ${agents} agents" 90 2> /dev/null; then
-      setup_error="the lockstep never started with ${agents} agents within 90 s: $(tail -n 1 "${RUN_DIR}/logs/worldsim.log" 2>/dev/null)"
+    if ! wait_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with ${agents} agents" 90; then
+      local world_state="the world process is gone"
+      alive "${WORLD_PID}" && world_state="the world process is still running"
+      setup_error="the lockstep never started with ${agents} agents within 90 s (${world_state}); the world's last log line: $(tail -n 1 "${RUN_DIR}/logs/worldsim.log" 2>/dev/null)"
+      diagnose_world "the lockstep never started"
     elif wait_step "${target}" "${run_timeout}"; then
       case "${kind}" in
         kill | brain)
@@ -392,7 +427,8 @@ run_one() {
     fi
     if [ -z "${setup_error}" ] && [ "${kind}" != world ]; then
       # The run goes on to its end; the world lingers until the monitor acknowledges the result.
-      if wait_gone "${WORLD_PID}" "${run_timeout}"; then status_of "${WORLD_PID}"; world_rc="${ST}"; fi
+      if wait_gone "${WORLD_PID}" "${run_timeout}"; then status_of "${WORLD_PID}"; world_rc="${ST}"
+      else diagnose_world "the world did not exit within ${run_timeout} s"; fi
       if wait_gone "${MONITOR_PID}" 30; then
         status_of "${MONITOR_PID}"
         if [ "${kind}" = monitor ] && [ -n "${seen}" ]; then monitor2_rc="${ST}"; else monitor_rc="${ST}"; fi

@@ -46,6 +46,24 @@ def grep(path, pattern):
         return []
 
 
+def last_lines_summary(run_dir):
+    """Each process's last log line, timestamps and ids masked, grouped: what the run ended on."""
+    groups = {}
+    logs = os.path.join(run_dir, "logs")
+    for name in sorted(os.listdir(logs)) if os.path.isdir(logs) else []:
+        if not name.endswith(".log"):
+            continue
+        last = tail_lines(os.path.join(logs, name), 0, 1)
+        text = re.sub(r"^\[[0-9:.]+\] ", "", last[0]) if last else "(empty log)"
+        text = re.sub(r"\[agent-\d+\]", "[agent-N]", text)
+        text = re.sub(r"agent \d+ \(", "agent N (", text)
+        groups.setdefault(text, []).append(name[:-4])
+    out = ["last log lines: %s: %s" % (", ".join(names), text) for text, names in groups.items()]
+    if os.path.isfile(os.path.join(run_dir, "world_diagnosis.txt")):
+        out.append("the world's state and backtrace: %s" % os.path.join(run_dir, "world_diagnosis.txt"))
+    return out
+
+
 def check_world_folder(res, fault):
     """The world's run folder: exit status, metrics, completeness. Returns the metrics or None."""
     run_dir = fault["run_dir"]
@@ -58,6 +76,7 @@ def check_world_folder(res, fault):
     res["world_rc"] = world_rc
     if world_rc is None:
         res["problems"].append("the world did not exit within %s s (killed by the campaign)" % fault.get("run_timeout_s"))
+        res["notes"] += last_lines_summary(run_dir)
     elif world_rc != 0:
         res["problems"].append("the world exited with %s" % world_rc)
     if m is None:
@@ -196,6 +215,8 @@ def evaluate(run_dir):
         res["skip_reason"] = fault["skip_reason"]
     elif fault.get("setup_error"):
         res["problems"].append(fault["setup_error"])
+        res["setup_failed"] = True
+        res["notes"] += last_lines_summary(run_dir)
         res["lost"] = fault["kind"] != "world"
         res["status"] = "fail"
     elif fault.get("inject_step_seen") is None:
@@ -235,7 +256,9 @@ def one_line(r):
         fault = "monitor killed" + fault
     if r["kind"] == "world":
         fault = "world killed" + fault
-    if r["kind"] == "world":
+    if r.get("setup_failed"):
+        fault, outcome = "", "the run never started, no fault injected"
+    elif r["kind"] == "world":
         n = len(r.get("processes", []))
         done = sum(1 for p in r.get("processes", []) if p["exited"])
         outcome = "%d/%d exited within the grace" % (done, n)
@@ -246,7 +269,7 @@ def one_line(r):
         outcome += ", failed_agents %s" % sorted(r.get("failed_agents") or [])
     else:
         outcome = "no result"
-    line = "%s %-4s %s: %s" % (head, r["status"].upper(), fault.strip(), outcome)
+    line = "%s %-4s %s" % (head, r["status"].upper(), (fault.strip() + ": " if fault.strip() else "") + outcome)
     if r["problems"]:
         line += " -- " + "; ".join(r["problems"])
     return line

@@ -17,7 +17,7 @@ kill -KILL "${WORLD_PID}"
 killed_at=$(date +%s.%N)
 pids=("${AGENT_PIDS[@]}" "${MONITOR_PID}")
 for p in "${pids[@]}"; do
-  timeout 10 tail --pid="$p" -f /dev/null || fail "process $p still runs 10 s after the world was killed"
+  timeout 10 tail -s 0.1 --pid="$p" -f /dev/null || fail "process $p still runs 10 s after the world was killed"
 done
 took=$(/usr/bin/python3 -c "import time; print(round(time.time() - ${killed_at}, 2))")
 /usr/bin/python3 -c "import sys; sys.exit(0 if ${took} <= 5 else 1)" || fail "the last process left ${took} s after the world was killed (more than 5 s)"
