@@ -10,7 +10,8 @@ Manifest (YAML; see deploy/swarm.example.yaml):
   domain: 5
   discovery_server: HOST_NAME:11811     # optional: a discovery server on that host (name from hosts:)
   dds_profile: deploy/dds/udp_only.xml  # optional, relative to the repository
-  no_data_sharing: false                # true for emulated hosts sharing one machine's /dev/shm
+  shared_memory: false                  # true: Fast DDS's shared memory between processes of one host
+                                        # (faster, but a peer killed holding a lock can stall the others)
   root: /opt/swarmsweep                 # the repository on remote hosts (default: this one's path)
   hosts:
     ground: {}                          # this machine
@@ -33,7 +34,7 @@ from pathlib import Path
 import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
-KEYS = {"scenario", "approach", "seed", "domain", "discovery_server", "dds_profile", "no_data_sharing", "root", "hosts",
+KEYS = {"scenario", "approach", "seed", "domain", "discovery_server", "dds_profile", "shared_memory", "root", "hosts",
         "world", "monitor", "agents"}
 
 
@@ -128,8 +129,8 @@ class Launcher:
             env["ROS_DISCOVERY_SERVER"] = f"{self.address(server)}:{port}"
         if self.m.get("dds_profile"):
             env["SWARMSWEEP_DDS_PROFILE"] = str(self.root_on(host) / self.m["dds_profile"])
-        if self.m.get("no_data_sharing"):
-            env["SWARMSWEEP_DDS_NO_DATA_SHARING"] = "1"
+        if self.m.get("shared_memory"):
+            env["SWARMSWEEP_DDS_SHARED_MEMORY"] = "1"
         return env
 
     def address(self, host):

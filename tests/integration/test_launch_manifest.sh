@@ -16,7 +16,7 @@ seed: 5
 domain: 4
 discovery_server: world:11811
 dds_profile: deploy/dds/udp_only.xml
-no_data_sharing: true
+shared_memory: false
 hosts:
   world: {prefix: [ip, netns, exec, ${NS_PREFIX}-world], address: ${NS_ADDR[world]}}
   hosta: {prefix: [ip, netns, exec, ${NS_PREFIX}-hosta], address: ${NS_ADDR[hosta]}}

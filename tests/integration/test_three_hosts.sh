@@ -12,7 +12,6 @@ make_hosts world hosta hostb
 server="${NS_ADDR[world]}:11811"
 export ROS_DISCOVERY_SERVER="${ROS_DISCOVERY_SERVER-${server}}"
 export SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml"
-export SWARMSWEEP_DDS_NO_DATA_SHARING=1
 on world fastdds discovery -i 0 -l "${NS_ADDR[world]}" -p 11811 > "${OUT}/discovery.out" 2>&1 &
 AGENT_PIDS+=($!)
 sleep 1
