@@ -284,7 +284,7 @@ start_run() {
   make_hosts world hosta hostb
   trap 'cleanup_run; shm_clean' EXIT
   local env=(env ROS_DISCOVERY_SERVER="${NS_ADDR[world]}:11811"
-             SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml" SWARMSWEEP_DDS_NO_DATA_SHARING=1)
+             SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml")
   on world fastdds discovery -i 0 -l "${NS_ADDR[world]}" -p 11811 > "${RUN_DIR}/logs/discovery.out" 2>&1 &
   EXTRA_PIDS+=($!)
   sleep 1
