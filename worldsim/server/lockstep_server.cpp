@@ -229,13 +229,20 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (answered_count >= expected.size()) complete_step_locked();
   }
 
+  // Lock order: a reader's own lock, then `mutex`. Fast DDS holds the reader's lock while it calls
+  // the listener, so the samples are taken before `mutex` is locked (the constructor calls this
+  // too, and the opposite order deadlocked a world at start-up). Never call a reader with `mutex` held.
   void take_status(int id) {
+    std::vector<msg::AgentStatus> received;
     msg::AgentStatus status;
     fdds::SampleInfo info;
-    std::lock_guard lock(mutex);
     auto* reader = status_readers[static_cast<std::size_t>(id)];
     while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || forged_locked(id, status.agent_id(), "status reports")) continue;
+      if (info.valid_data) received.push_back(status);
+    }
+    std::lock_guard lock(mutex);
+    for (const auto& status : received) {
+      if (forged_locked(id, status.agent_id(), "status reports")) continue;
       if (status.approach() != scenario.approach) {
         log->error("agent {} runs '{}' but this run is '{}': ignored", id, status.approach(), scenario.approach);
         continue;
@@ -254,10 +261,10 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   void take_acks() {
     msg::MonitorAck ack;
     fdds::SampleInfo info;
+    bool any = false;
+    while (ack_reader->take_next_sample(&ack, &info) == ReturnCode_t::RETCODE_OK) any = any || info.valid_data;
     std::lock_guard lock(mutex);
-    while (ack_reader->take_next_sample(&ack, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) acked = true;
-    }
+    acked = acked || any;
     cv.notify_one();
   }
 

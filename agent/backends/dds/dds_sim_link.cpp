@@ -99,6 +99,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
     std::unique_lock lock(mutex);
+    if (closing) return;
     last_heard = Clock::now();
     heard_world = true;
     if (incoming.end_of_run()) {
@@ -145,6 +146,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   bool heard_world = false;
   bool finished = false;
   bool world_lost = false;
+  bool closing = false;  // being replaced by a new participant (rejoin)
   bool outcome_error = false;
   std::string error_message;
   Clock::time_point last_heard = Clock::now();
@@ -190,9 +192,18 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     const double since = std::chrono::duration<double>(Clock::now() - (m.heard_world ? m.last_heard : start)).count();
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;
-    if (!m.heard_world && std::chrono::duration<double>(Clock::now() - joined).count() > options_.rejoin_after_s &&
-        !m.matched_both_ways()) {
-      lock.unlock();
+    if (m.heard_world || std::chrono::duration<double>(Clock::now() - joined).count() <= options_.rejoin_after_s) {
+      continue;
+    }
+    // Fast DDS holds the reader's lock while it calls on_data_available, which takes `mutex`:
+    // asking the reader anything with `mutex` held could deadlock.
+    lock.unlock();
+    const bool matched = m.matched_both_ways();
+    lock.lock();
+    if (matched || m.heard_world) continue;
+    m.closing = true;  // from here on no step reaches the controller through this participant
+    lock.unlock();
+    {
       log_->warn("no world matched both ways in {} s (none yet, or discovery or a DDS-Security handshake stalled): "
                  "joining again with a new DDS participant", options_.rejoin_after_s);
       impl_.reset();
