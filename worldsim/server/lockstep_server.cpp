@@ -315,7 +315,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     try {
       sensor_writers[static_cast<std::size_t>(id)]->write(&sensor_sample);
     } catch (const std::exception&) {
-      // Best effort: an agent that misses the end leaves when the world's liveliness lapses.
+      // Best effort: an agent that misses the end leaves when the world's participant goes.
     }
   }
 

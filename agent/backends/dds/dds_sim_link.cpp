@@ -79,6 +79,10 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   void fail(const std::string& why) {
     std::lock_guard lock(mutex);
+    fail_locked(why);
+  }
+
+  void fail_locked(const std::string& why) {
     if (outcome_error) return;
     error_message = why;
     outcome_error = true;
@@ -119,9 +123,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       dds::to_wire(step_fn(bundle), answer);
     } catch (const std::exception& e) {
       log->error("controller failed at step {}: {}", incoming.step(), e.what());
-      error_message = std::string("controller failed: ") + e.what();
-      outcome_error = true;
-      cv.notify_all();
+      fail_locked(std::string("controller failed: ") + e.what());
       return;
     }
     last_step = incoming.step();
@@ -203,14 +205,12 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     if (matched || m.heard_world) continue;
     m.closing = true;  // from here on no step reaches the controller through this participant
     lock.unlock();
-    {
-      log_->warn("no world matched both ways in {} s (none yet, or discovery or a DDS-Security handshake stalled): "
-                 "joining again with a new DDS participant", options_.rejoin_after_s);
-      impl_.reset();
-      impl_ = std::make_unique<Impl>(options_, step_, log_);
-      impl_->announce(msg::AGENT_READY);
-      joined = Clock::now();
-    }
+    log_->warn("no world matched both ways in {} s (none yet, or discovery or a DDS-Security handshake stalled): "
+               "joining again with a new DDS participant", options_.rejoin_after_s);
+    impl_.reset();
+    impl_ = std::make_unique<Impl>(options_, step_, log_);
+    impl_->announce(msg::AGENT_READY);
+    joined = Clock::now();
   }
 }
 
