@@ -53,11 +53,12 @@ target_include_directories(swarmsweep_autopilot PUBLIC backends/autopilot/includ
 target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_hal swarmsweep_protocol spdlog::spdlog)
 
 # The agent process: one UAV, one controller, one backend chosen at run time.
-# The real vehicle: the autopilot session plus perception and radio over DDS, free-running.
+# The real vehicle: the autopilot session plus perception and radio over DDS, free-running; the
+# world model only for the arena geometry of hardware-in-the-loop runs (HilLink).
 add_library(swarmsweep_vehicle STATIC backends/vehicle/perception_link.cpp backends/vehicle/step_log.cpp
-  backends/vehicle/vehicle_run.cpp backends/vehicle/vehicle_status.cpp)
+  backends/vehicle/vehicle_run.cpp backends/vehicle/vehicle_status.cpp backends/vehicle/hil_link.cpp)
 target_include_directories(swarmsweep_vehicle PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/backends/vehicle)
-target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_sim_backend swarmsweep_config
+target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_sim_backend swarmsweep_config swarmsweep_world
   swarmsweep_idl nlohmann_json::nlohmann_json)
 
 # The simulated backend's lockstep link over DDS (a library of its own for its tests).

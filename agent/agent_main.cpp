@@ -61,6 +61,11 @@ int main(int argc, char** argv) {
       sim::SimCapabilities real;  // a real radio reports no sender positions; there are no pheromones
       real.devices = vehicle::offered_devices(vehicle_scenario.vehicle.devices);
       real.backend = "mavlink";
+      if (scenario.hil.real(id)) {  // in the loop, the world senses for it as for a simulated UAV
+        real.sender_positions = world.radio_sender_position.value_or(false);
+        real.pheromones = world.pheromone_enabled.value_or(false);
+        real.backend = "mavlink in the loop";
+      }
       try {
         sim::check_devices(scenario.approach, scenario.controllers, real);
       } catch (const hal::MissingDevice& e) {

@@ -2,7 +2,7 @@
 add_library(swarmsweep_world STATIC
   model/src/arena.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
   model/src/sensors.cpp model/src/radio_medium.cpp model/src/start_placement.cpp model/src/world.cpp
-  model/src/coverage_run.cpp model/src/pheromone_field.cpp)
+  model/src/coverage_run.cpp model/src/pheromone_field.cpp model/src/hil_frame.cpp)
 target_include_directories(swarmsweep_world PUBLIC model/include)
 target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal swarmsweep_config)
 swarmsweep_forbid_includes(TARGET swarmsweep_world DIRS ${CMAKE_CURRENT_SOURCE_DIR}/model
@@ -17,12 +17,12 @@ target_link_libraries(swarmsweep_record PUBLIC swarmsweep_world nlohmann_json::n
 # Run folders: metrics.json, visits.csv, coverage.csv, heatmap.png.
 add_library(swarmsweep_report STATIC report/src/run_folder.cpp)
 target_include_directories(swarmsweep_report PUBLIC report/include)
-target_link_libraries(swarmsweep_report PUBLIC swarmsweep_world nlohmann_json::nlohmann_json spdlog::spdlog)
+target_link_libraries(swarmsweep_report PUBLIC swarmsweep_world swarmsweep_record nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(swarmsweep_report PRIVATE
   SWARMSWEEP_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/monitor/plot_run.py")
 
 # The lockstep world simulator over DDS.
-add_executable(worldsim server/lockstep_server.cpp server/view_publisher.cpp server/worldsim_main.cpp)
+add_executable(worldsim server/lockstep_server.cpp server/hil_bridge.cpp server/view_publisher.cpp server/worldsim_main.cpp)
 target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire CLI11::CLI11)
 
 # The same world and controllers stepped in one process, no DDS.

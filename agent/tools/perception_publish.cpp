@@ -86,9 +86,9 @@ int main(int argc, char** argv) {
     sdds::load_profiles(process.dds_profile);
     const auto& stop = config::install_stop_handler();
     sdds::Participant p(domain, "swarmsweep-perception-" + std::to_string(agent));
-    auto* boundary = p.writer(p.topic<msg::BoundaryPerceptionPubSubType>(vehicle::perception_topic(agent, "boundary")), sdds::stream_writer_qos());
-    auto* obstacles = p.writer(p.topic<msg::ObstaclePerceptionPubSubType>(vehicle::perception_topic(agent, "obstacles")), sdds::stream_writer_qos());
-    auto* neighbours = p.writer(p.topic<msg::NeighbourPerceptionPubSubType>(vehicle::perception_topic(agent, "neighbours")), sdds::stream_writer_qos());
+    auto* boundary = p.writer(p.topic<msg::BoundaryPerceptionPubSubType>(sdds::topics::perception(agent, "boundary")), sdds::stream_writer_qos());
+    auto* obstacles = p.writer(p.topic<msg::ObstaclePerceptionPubSubType>(sdds::topics::perception(agent, "obstacles")), sdds::stream_writer_qos());
+    auto* neighbours = p.writer(p.topic<msg::NeighbourPerceptionPubSubType>(sdds::topics::perception(agent, "neighbours")), sdds::stream_writer_qos());
     log->info("publishing perception for agent {} on domain {} for {:.1f} s", agent, domain, end_s);
     const auto start = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration<double>(1.0 / rate_hz);

@@ -120,6 +120,15 @@ vehicle:                # the real backend: agent --backend mavlink flies a PX4 
     relative_positioning: dds
     radio: dds
 
+hil:                    # hardware in the loop: agents flown by real autopilots in the virtual arena
+  vehicles: []          # e.g. [{id: 0, x: -2, y: -4, heading_deg: 90}]: the agent ids on real
+                        # vehicles and where each stands in the arena (m, deg ccw from +x) when it
+                        # arms; {id: 0} alone = where the simulator would start agent 0.
+                        # Any vehicle here makes the run free-running (on the wall clock).
+  leave_margin_m: 1.0   # a real vehicle this far outside the arena hovers until the end
+  telemetry_timeout_s: 2.0   # world: a real vehicle whose telemetry stops this long leaves the run
+  perception_timeout_s: 1.0  # agent: no virtual perception from the world this long: hover
+
 controllers:
   rb:
     speed_m_s: 1.0      # target sampling velocity

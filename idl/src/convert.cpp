@@ -47,6 +47,31 @@ p::RadioPayload payload_of(const Array& in, unsigned short length) {
   return p::RadioPayload(in.begin(), in.begin() + static_cast<long>(n));
 }
 
+void edge_wire(const p::EdgeDetection& in, msg::EdgeDetection& e) {
+  e.distance(in.distance);
+  e.normal_x(in.normal_x);
+  e.normal_y(in.normal_y);
+}
+
+void neighbour_wire(const p::NeighbourObservation& in, msg::NeighbourObservation& n) {
+  n.id(in.id);
+  n.position(wire(in.position));
+  n.yaw(in.yaw);
+}
+
+void message_wire(const p::ReceivedMessage& src, msg::ReceivedMessage& m) {
+  m.sender(src.sender);
+  m.has_position(src.has_position);
+  m.position(wire(src.position));
+  unsigned short length = 0;
+  copy_payload(src.payload, m.payload(), length);
+  m.length(length);
+}
+
+p::ReceivedMessage message_plain(const msg::ReceivedMessage& m) {
+  return {m.sender(), m.has_position(), plain(m.position()), payload_of(m.payload(), m.length())};
+}
+
 }  // namespace
 
 void to_wire(const p::SensorBundle& in, msg::SensorStep& out) {
@@ -69,32 +94,13 @@ void to_wire(const p::SensorBundle& in, msg::SensorStep& out) {
   out.sender_positions(in.sender_positions);
   out.end_of_run(false);
   out.n_edges(static_cast<unsigned short>(in.edges.size()));
-  for (std::size_t i = 0; i < in.edges.size(); ++i) {
-    auto& e = out.edges()[i];
-    e.distance(in.edges[i].distance);
-    e.normal_x(in.edges[i].normal_x);
-    e.normal_y(in.edges[i].normal_y);
-  }
+  for (std::size_t i = 0; i < in.edges.size(); ++i) edge_wire(in.edges[i], out.edges()[i]);
   out.n_obstacles(static_cast<unsigned short>(in.obstacles.size()));
   for (std::size_t i = 0; i < in.obstacles.size(); ++i) out.obstacles()[i] = wire(in.obstacles[i]);
   out.n_neighbours(static_cast<unsigned short>(in.neighbours.size()));
-  for (std::size_t i = 0; i < in.neighbours.size(); ++i) {
-    auto& n = out.neighbours()[i];
-    n.id(in.neighbours[i].id);
-    n.position(wire(in.neighbours[i].position));
-    n.yaw(in.neighbours[i].yaw);
-  }
+  for (std::size_t i = 0; i < in.neighbours.size(); ++i) neighbour_wire(in.neighbours[i], out.neighbours()[i]);
   out.n_inbox(static_cast<unsigned short>(in.inbox.size()));
-  for (std::size_t i = 0; i < in.inbox.size(); ++i) {
-    auto& m = out.inbox()[i];
-    const auto& src = in.inbox[i];
-    m.sender(src.sender);
-    m.has_position(src.has_position);
-    m.position(wire(src.position));
-    unsigned short length = 0;
-    copy_payload(src.payload, m.payload(), length);
-    m.length(length);
-  }
+  for (std::size_t i = 0; i < in.inbox.size(); ++i) message_wire(in.inbox[i], out.inbox()[i]);
 }
 
 p::SensorBundle from_wire(const msg::SensorStep& in) {
@@ -123,11 +129,49 @@ p::SensorBundle from_wire(const msg::SensorStep& in) {
     out.neighbours.push_back({n.id(), plain(n.position()), n.yaw()});
   }
   const auto n_inbox = std::min<std::size_t>(in.n_inbox(), p::kMaxInbox);
-  for (std::size_t i = 0; i < n_inbox; ++i) {
-    const auto& m = in.inbox()[i];
-    out.inbox.push_back({m.sender(), m.has_position(), plain(m.position()),
-                         payload_of(m.payload(), m.length())});
-  }
+  for (std::size_t i = 0; i < n_inbox; ++i) out.inbox.push_back(message_plain(in.inbox()[i]));
+  return out;
+}
+
+void to_perception(const p::SensorBundle& in, double stamp_s, PerceptionSamples& out) {
+  check_cap(in.edges.size(), p::kMaxEdges, "boundary detections");
+  check_cap(in.obstacles.size(), p::kMaxObstacles, "obstacles");
+  check_cap(in.neighbours.size(), p::kMaxNeighbours, "neighbours");
+  check_cap(in.inbox.size(), p::kMaxInbox, "received messages");
+  auto& b = out.boundary;
+  b.stamp_s(stamp_s);
+  b.agent_id(in.agent_id);
+  b.n_edges(static_cast<unsigned short>(in.edges.size()));
+  for (std::size_t i = 0; i < in.edges.size(); ++i) edge_wire(in.edges[i], b.edges()[i]);
+  auto& o = out.obstacles;
+  o.stamp_s(stamp_s);
+  o.agent_id(in.agent_id);
+  o.n_obstacles(static_cast<unsigned short>(in.obstacles.size()));
+  for (std::size_t i = 0; i < in.obstacles.size(); ++i) o.obstacles()[i] = wire(in.obstacles[i]);
+  auto& n = out.neighbours;
+  n.stamp_s(stamp_s);
+  n.agent_id(in.agent_id);
+  n.n_neighbours(static_cast<unsigned short>(in.neighbours.size()));
+  for (std::size_t i = 0; i < in.neighbours.size(); ++i) neighbour_wire(in.neighbours[i], n.neighbours()[i]);
+  auto& r = out.radio;
+  r.stamp_s(stamp_s);
+  r.agent_id(in.agent_id);
+  r.step(in.step);
+  r.n_inbox(static_cast<unsigned short>(in.inbox.size()));
+  for (std::size_t i = 0; i < in.inbox.size(); ++i) message_wire(in.inbox[i], r.inbox()[i]);
+  auto& ph = out.pheromone;
+  ph.stamp_s(stamp_s);
+  ph.agent_id(in.agent_id);
+  ph.available(in.pheromone.available);
+  ph.ahead(in.pheromone.ahead);
+  ph.left(in.pheromone.left);
+  ph.right(in.pheromone.right);
+}
+
+std::vector<p::ReceivedMessage> inbox_of(const msg::RadioInbox& in) {
+  std::vector<p::ReceivedMessage> out;
+  const auto n = std::min<std::size_t>(in.n_inbox(), p::kMaxInbox);
+  for (std::size_t i = 0; i < n; ++i) out.push_back(message_plain(in.inbox()[i]));
   return out;
 }
 

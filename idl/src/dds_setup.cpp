@@ -19,6 +19,10 @@ std::string topics::commands(int agent_id) { return "swarmsweep/commands/" + std
 std::string topics::agent_status(int agent_id) { return "swarmsweep/agent_status/" + std::to_string(agent_id); }
 std::string topics::radio(int agent_id) { return "swarmsweep/radio/" + std::to_string(agent_id); }
 std::string topics::vehicle_state(int agent_id) { return "swarmsweep/vehicle_state/" + std::to_string(agent_id); }
+std::string topics::perception(int agent_id, const std::string& kind) {
+  return "swarmsweep/perception/" + std::to_string(agent_id) + "/" + kind;
+}
+std::string topics::telemetry(int agent_id) { return "swarmsweep/telemetry/" + std::to_string(agent_id); }
 
 namespace {
 // Shared memory (Fast DDS's SHM transport and data sharing) is off unless

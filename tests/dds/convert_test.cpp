@@ -78,5 +78,24 @@ TEST(Convert, ReusedWireSampleCarriesNoStaleEntries) {
   EXPECT_EQ(dds::from_wire(wire), small);
 }
 
+TEST(Convert, PerceptionOfARealVehicleCarriesTheWholeBundle) {
+  // Hardware in the loop: the world's sensing of a real vehicle, on its perception topics.
+  const auto b = full_bundle();
+  dds::PerceptionSamples samples;
+  dds::to_perception(b, 1234.5, samples);
+  EXPECT_EQ(samples.boundary.stamp_s(), 1234.5);
+  EXPECT_EQ(samples.radio.stamp_s(), 1234.5);
+  ASSERT_EQ(samples.boundary.n_edges(), b.edges.size());
+  EXPECT_EQ(samples.boundary.edges()[3].distance(), b.edges[3].distance);
+  ASSERT_EQ(samples.obstacles.n_obstacles(), b.obstacles.size());
+  EXPECT_EQ(samples.obstacles.obstacles()[5].x(), b.obstacles[5].x);
+  ASSERT_EQ(samples.neighbours.n_neighbours(), b.neighbours.size());
+  EXPECT_EQ(samples.neighbours.neighbours()[7].id(), 7);
+  EXPECT_EQ(samples.radio.step(), b.step);
+  EXPECT_EQ(dds::inbox_of(samples.radio), b.inbox);
+  EXPECT_TRUE(samples.pheromone.available());
+  EXPECT_EQ(samples.pheromone.left(), b.pheromone.left);
+}
+
 }  // namespace
 }  // namespace swarmsweep

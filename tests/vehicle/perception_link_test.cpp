@@ -33,7 +33,7 @@ TEST(PerceptionLink, FreshPerceptionFillsTheBundleAndStalePerceptionDoesNot) {
   dds::Participant perception_side(domain.id(), "perception");
   PerceptionLink link(agent_side, 4, 8, config::VehicleDevices{}, 0.5);
   auto* writer = perception_side.writer(
-      perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(4, "boundary")), dds::stream_writer_qos());
+      perception_side.topic<msg::BoundaryPerceptionPubSubType>(dds::topics::perception(4, "boundary")), dds::stream_writer_qos());
   msg::BoundaryPerception b;
   b.agent_id(4);
   b.n_edges(1);
@@ -105,7 +105,7 @@ TEST(PerceptionLink, ADeviceSetToNoneIsNeverFilled) {
   PerceptionLink link(agent_side, 5, 8, devices, 0.5);
   PerceptionLink control(agent_side, 5, 8, config::VehicleDevices{}, 0.5);  // proves the samples flow
   auto* writer = perception_side.writer(
-      perception_side.topic<msg::BoundaryPerceptionPubSubType>(perception_topic(5, "boundary")), dds::stream_writer_qos());
+      perception_side.topic<msg::BoundaryPerceptionPubSubType>(dds::topics::perception(5, "boundary")), dds::stream_writer_qos());
   msg::BoundaryPerception b;
   b.n_edges(1);
   for (int i = 0; i < 20; ++i) {

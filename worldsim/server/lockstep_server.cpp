@@ -1,5 +1,6 @@
 #include "lockstep_server.hpp"
 
+#include "hil_bridge.hpp"
 #include "swarmsweep/dds/convert.hpp"
 #include "swarmsweep/record/world_frames.hpp"
 #include "view_publisher.hpp"
@@ -35,6 +36,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s),
         answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)) {
     const int n = s.agents;
+    if (!s.hil.vehicles.empty()) hil.emplace(participant, s, log);
     const auto sensor_qos = dds::lockstep_writer_qos();
     for (int id = 0; id < n; ++id) {
       sensor_writers.push_back(participant.writer(
@@ -125,7 +127,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       last_answer[i] = Clock::now();
       ++answered_count;
     }
-    if (stepping && !scenario.lockstep.free_running && answered_count >= expected.size()) complete_step_locked();
+    if (stepping && !scenario.free_running() && answered_count >= expected.size()) complete_step_locked();
   }
 
   // Publishes the world's current step to every live agent, or ends the run.
@@ -140,7 +142,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     current_step = w.step();
     expected.clear();
     for (int id = 0; id < scenario.agents; ++id) {
-      if (w.uavs()[static_cast<std::size_t>(id)].alive) expected.insert(id);
+      if (w.uavs()[static_cast<std::size_t>(id)].alive && !real(id)) expected.insert(id);
     }
     std::fill(answered.begin(), answered.end(), 0);
     answered_count = 0;
@@ -151,7 +153,9 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // Every live agent has answered: integrate, report progress, go on.
   void complete_step_locked() {
     for (std::size_t i = 0; i < pointers.size(); ++i) pointers[i] = answered[i] ? &commands[i] : nullptr;
+    if (hil) hil->before_advance(*run, commands, pointers);
     run->advance(pointers);
+    if (hil) hil->after_advance(run->world());
     const auto& w = run->world();
     if (w.step() % scenario.lockstep.progress_every_steps == 0 || run->finished()) report_progress();
     begin_step_locked();
@@ -205,7 +209,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
 
   // Called by the supervising thread: liveliness losses, re-sends and deadlines.
   void supervise_locked() {
-    if (scenario.lockstep.free_running) {
+    if (scenario.free_running()) {
       supervise_free_running_locked();
       return;
     }
@@ -279,6 +283,15 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     });
   }
 
+  bool real(int id) const { return hil && hil->real(id); }
+
+  // Joined: a simulated agent is ready and reads its sensor topic; a real vehicle's agent reports
+  // its controller in command.
+  bool joined_locked(int id) {
+    if (real(id)) return hil->joined(id);
+    return ready.count(id) && sensors_matched(id);
+  }
+
   bool sensors_matched(int id) {
     fdds::PublicationMatchedStatus st;
     sensor_writers[static_cast<std::size_t>(id)]->get_publication_matched_status(st);
@@ -306,6 +319,18 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       expected.erase(id);
       run->fail_agent(id, "DDS write failed");
     }
+  }
+
+  void publish_finished() {
+    msg::RunProgress wire;
+    const auto& w = run->world();
+    wire.step(w.step());
+    wire.time_s(w.time_s());
+    wire.covered_fraction(w.coverage().covered_fraction());
+    wire.live_agents(static_cast<std::int32_t>(w.live_count()));
+    wire.total_agents(scenario.agents);
+    wire.state(msg::RUN_FINISHED);
+    progress_writer->write(&wire);
   }
 
   void publish_end(int id) {
@@ -337,6 +362,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::mutex mutex;
   std::condition_variable cv;
   std::optional<world::CoverageRun> run;
+  std::optional<HilBridge> hil;
   std::function<void(const LockstepProgress&)> on_progress;
   std::vector<const protocol::Command*> pointers;
   bool stepping = false;
@@ -367,13 +393,19 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto& m = *impl_;
   const auto& s = m.scenario;
   m.run.emplace(s);
+  // Real vehicles stand at their start poses until their telemetry says otherwise.
+  for (const auto& v : s.hil.vehicles) {
+    const auto id = static_cast<std::size_t>(v.id);
+    m.run->world().set_measured(id, m.run->world().uavs()[id]);
+  }
   record::Recorder recorder(m.run->world(), s.approach, s.seed);
   recorder.add(m.run->world());
   ViewPublisher view(m.participant, record::header_of(m.run->world(), s.approach, s.seed), s.lockstep.view_hz,
                      s.lockstep.view_heatmap_hz);
   m.run->on_step = [&](const world::World& w) {
     recorder.add(w);
-    view.on_step(w, w.step() / std::max(seconds_since(m.lockstep_start), 1e-9), m.run->finished());
+    view.on_step(w, w.step() / std::max(seconds_since(m.lockstep_start), 1e-9), m.run->finished(),
+                 m.hil ? &m.hil->link_ages() : nullptr);
   };
   // The hook refers to this frame's recorder and view: it must not outlive them, even on a throw.
   struct Unhook {
@@ -392,7 +424,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     {
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
-      for (int id : m.ready) joined += m.sensors_matched(id);
+      for (int id = 0; id < s.agents; ++id) joined += m.joined_locked(id);
       if (!m.fatal_error.empty()) break;
     }
     if (joined == n || stop) break;
@@ -410,7 +442,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
 
   std::unique_lock lock(m.mutex);
   for (int id = 0; id < s.agents; ++id) {
-    if (!m.ready.count(id) || !m.sensors_matched(id)) m.run->fail_agent(id, "never joined");
+    if (!m.joined_locked(id)) m.run->fail_agent(id, "never joined");
   }
   timing_.joined = m.run->world().live_count();
   m.log->info("lockstep starts with {} agents", timing_.joined);
@@ -420,7 +452,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   if (m.stepping) m.begin_step_locked();
   else m.done = true;
   const auto resend = std::chrono::duration<double>(
-      s.lockstep.free_running ? std::min(s.lockstep.resend_s, s.period_s() / 10) : s.lockstep.resend_s);
+      s.free_running() ? std::min(s.lockstep.resend_s, s.period_s() / 10) : s.lockstep.resend_s);
   while (!m.done) {
     m.cv.wait_for(lock, resend);
     if (stop) m.stop_requested = true;
@@ -440,11 +472,19 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   lock.unlock();
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.
+  // Real vehicles' agents land on the final progress report.
   for (int repeat = 0; repeat < 3; ++repeat) {
-    for (int id = 0; id < s.agents; ++id) m.publish_end(id);
+    for (int id = 0; id < s.agents; ++id) {
+      if (!m.real(id)) m.publish_end(id);
+    }
+    if (m.hil) m.publish_finished();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return record;
+}
+
+nlohmann::json LockstepServer::hil_report() const {
+  return impl_->hil ? impl_->hil->report() : nlohmann::json();
 }
 
 bool LockstepServer::publish_result(const world::RunRecord& record, const nlohmann::json& metrics,

@@ -47,6 +47,9 @@ class LockstepServer {
   bool publish_result(const world::RunRecord& record, const nlohmann::json& metrics,
                       const std::atomic<bool>& stop);
   const LockstepTiming& timing() const { return timing_; }
+  // Hardware in the loop: the real vehicles' start poses, link statistics and why any left; null
+  // without real vehicles.
+  nlohmann::json hil_report() const;
 
  private:
   struct Impl;

@@ -49,7 +49,8 @@ ViewPublisher::ViewPublisher(dds::Participant& p, const record::Header& header, 
 
 ViewPublisher::~ViewPublisher() = default;
 
-void ViewPublisher::on_step(const world::World& w, double steps_per_s, bool final_step) {
+void ViewPublisher::on_step(const world::World& w, double steps_per_s, bool final_step,
+                            const std::vector<double>* link_age_s) {
   auto& m = *impl_;
   if (!m.state) return;
   for (std::size_t i = 0; i < w.size(); ++i) {
@@ -77,6 +78,8 @@ void ViewPublisher::on_step(const world::World& w, double steps_per_s, bool fina
       v.flags((u.alive ? record::kAlive : 0) | (w.sampling(i) ? record::kSampling : 0) | (broadcast ? record::kBroadcast : 0));
       v.range_dm(broadcast ? record::range_units(m.range_since[i]) : 0);
       v.parent(static_cast<std::int16_t>(u.alive ? w.parent(i) : -1));
+      const double age = link_age_s && i < link_age_s->size() ? (*link_age_s)[i] : NAN;
+      v.link_ms(static_cast<std::int16_t>(std::isfinite(age) ? std::clamp(std::lround(age * 1000), 0L, 32767L) : -1));
       m.range_since[i] = -1;
     }
     m.state->write(&s);

@@ -16,8 +16,10 @@ class ViewPublisher {
  public:
   ViewPublisher(dds::Participant& participant, const record::Header& header, double state_hz, double heatmap_hz);
   ~ViewPublisher();
-  // After every world step (in the lockstep's thread): cheap unless a view is due.
-  void on_step(const world::World& world, double steps_per_s, bool final_step);
+  // After every world step (in the lockstep's thread): cheap unless a view is due. `link_age_s`:
+  // per UAV, a real vehicle's telemetry age (NaN for a simulated one), or null without any.
+  void on_step(const world::World& world, double steps_per_s, bool final_step,
+               const std::vector<double>* link_age_s = nullptr);
 
  private:
   struct Impl;

@@ -16,10 +16,6 @@ namespace swarmsweep::vehicle {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-std::string perception_topic(int agent_id, const std::string& kind) {
-  return "swarmsweep/perception/" + std::to_string(agent_id) + "/" + kind;
-}
-
 double wall_clock_s() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -79,15 +75,15 @@ struct PerceptionLink::Impl {
 };
 
 PerceptionLink::PerceptionLink(dds::Participant& p, int agent_id, int agents, const config::VehicleDevices& devices,
-                               double max_age_s)
+                               double max_age_s, bool radio_from_peers)
     : impl_(std::make_unique<Impl>()) {
   impl_->id = agent_id;
   impl_->max_age_s = max_age_s;
-  impl_->boundary.open(p, perception_topic(agent_id, "boundary"), devices.boundary_camera == "dds");
-  impl_->obstacles.open(p, perception_topic(agent_id, "obstacles"), devices.obstacle_sensor == "dds");
-  impl_->neighbours.open(p, perception_topic(agent_id, "neighbours"), devices.relative_positioning == "dds");
+  impl_->boundary.open(p, dds::topics::perception(agent_id, "boundary"), devices.boundary_camera == "dds");
+  impl_->obstacles.open(p, dds::topics::perception(agent_id, "obstacles"), devices.obstacle_sensor == "dds");
+  impl_->neighbours.open(p, dds::topics::perception(agent_id, "neighbours"), devices.relative_positioning == "dds");
   if (devices.radio == "dds") {
-    for (int other = 0; other < agents; ++other) {
+    for (int other = 0; other < agents && radio_from_peers; ++other) {
       if (other == agent_id) continue;
       impl_->radio_in.emplace_back(other, p.reader(p.topic<msg::RadioFramePubSubType>(dds::topics::radio(other)), radio_reader_qos()));
     }

@@ -11,13 +11,12 @@
 
 namespace swarmsweep::vehicle {
 
-std::string perception_topic(int agent_id, const std::string& kind);  // kind: boundary | obstacles | neighbours
-
 class PerceptionLink {
  public:
-  // agents: the swarm's size; the radio listens on every other agent's topic (dds::topics::radio).
+  // agents: the swarm's size; the radio listens on every other agent's topic (dds::topics::radio),
+  // unless !radio_from_peers (hardware in the loop: the world delivers, HilLink reads).
   PerceptionLink(dds::Participant& participant, int agent_id, int agents, const config::VehicleDevices& devices,
-                 double max_age_s);
+                 double max_age_s, bool radio_from_peers = true);
   ~PerceptionLink();
 
   // Fills the bundle's perception and inbox from what has arrived (stale perception = nothing seen).

@@ -1,5 +1,6 @@
 #include "vehicle_run.hpp"
 
+#include "hil_link.hpp"
 #include "perception_link.hpp"
 #include "vehicle_status.hpp"
 #include "step_log.hpp"
@@ -77,7 +78,10 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
   autopilot::Session session(mavlink::open_link(mavlink::parse_link_url(v.mavlink)), options_of_session, log,
                              std::move(signer), std::move(verifier));
   dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id));
-  PerceptionLink perception(participant, options.agent_id, s.agents, v.devices, v.perception_max_age_s);
+  const bool in_the_loop = s.hil.real(options.agent_id);
+  PerceptionLink perception(participant, options.agent_id, s.agents, v.devices, v.perception_max_age_s, !in_the_loop);
+  std::optional<HilLink> hil;
+  if (in_the_loop) hil.emplace(participant, s, options.agent_id, log);
   VehicleStatusPublisher status(participant, options.agent_id, options_of_session);
   sim::SimAgent agent(options.agent_id, s.approach, s.controllers, s.seed, log, offered_devices(v.devices), "mavlink");
   std::optional<StepLog> step_log;
@@ -106,8 +110,16 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       log->warn("control loop {:.0f} ms late: skipping ahead", std::chrono::duration<double, std::milli>(now - next).count());
       next = now;
     }
+    if (hil) {
+      hil->update(session, now);
+      if (hil->run_over() && !stopping) {
+        stopping = true;
+        log->info("the run is over: {}", v.on_stop == "land" ? "landing" : "stopping");
+        session.request_stop(now);
+      }
+    }
     std::optional<protocol::Command> command;
-    if (session.controller_may_run() && !controller_failed) {
+    if (session.controller_may_run() && !controller_failed && (!hil || hil->controller_may_run())) {
       protocol::SensorBundle bundle;
       bundle.agent_id = options.agent_id;
       bundle.step = step;
@@ -119,6 +131,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       bundle.yaw = fs.yaw;
       bundle.yaw_rate = fs.yaw_rate;
       perception.fill(bundle, wall_clock_s());
+      if (hil) hil->fill(bundle);
       try {
         command = agent.step(bundle);
       } catch (const std::exception& e) {
@@ -133,6 +146,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
     }
     session.tick(command ? &*command : nullptr, now);
     status.update(session, command ? &*command : nullptr, step, now);
+    if (hil) hil->publish(session, command ? &*command : nullptr, step, now);
   }
   const auto& ps = session.parser_stats();
   log->info("stopped after {} controller steps ({}); MAVLink frames {} (bad CRC {}, bad signature {}, unknown ids {})",
@@ -142,6 +156,8 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
     return 1;
   }
   if (controller_failed) return 1;
+  if (hil && hil->world_lost()) return 1;
+  if (hil && hil->run_over() && !stop) return session.faulted() ? 130 : 0;
   return session.faulted() || session.was_airborne() ? 130 : 0;
 }
 

@@ -210,6 +210,38 @@ void read_vehicle(YamlSection v, VehicleParams& p) {
   v.finish();
 }
 
+void read_hil(YamlSection h, HilParams& p) {
+  const YAML::Node list = h.raw("vehicles");
+  if (list && !list.IsNull()) {
+    if (!list.IsSequence()) h.fail("vehicles", "expected a list of {id, x, y, heading_deg}");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      YamlSection v(list[i], h.key_path("vehicles") + "[" + std::to_string(i) + "]");
+      HilVehicle vehicle;
+      vehicle.id = -1;
+      v.get("id", vehicle.id);
+      if (vehicle.id < 0) v.fail("id", "is required (a non-negative agent id)");
+      const int given = v.has("x") + v.has("y") + v.has("heading_deg");
+      if (given != 0 && given != 3) v.fail("x", "give x, y and heading_deg together, or none (the simulator's start pose)");
+      if (given == 3) {
+        double x = 0, y = 0, heading = 0;
+        v.get("x", x);
+        v.get("y", y);
+        v.get("heading_deg", heading);
+        vehicle.x = x, vehicle.y = y, vehicle.heading_deg = heading;
+      }
+      v.finish();
+      for (const auto& other : p.vehicles) {
+        if (other.id == vehicle.id) v.fail("id", "agent " + std::to_string(vehicle.id) + " is listed twice");
+      }
+      p.vehicles.push_back(vehicle);
+    }
+  }
+  read_non_negative(h, "leave_margin_m", p.leave_margin_m);
+  read_positive(h, "telemetry_timeout_s", p.telemetry_timeout_s);
+  read_positive(h, "perception_timeout_s", p.perception_timeout_s);
+  h.finish();
+}
+
 void read_rb(YamlSection r, controllers::RbParams& p) {
   read_positive(r, "speed_m_s", p.speed_m_s);
   read_positive(r, "altitude_m", p.altitude_m);
@@ -301,6 +333,7 @@ Scenario from_node(const YAML::Node& root) {
   read_world(top.section("world"), s.world);
   read_lockstep(top.section("lockstep"), s.lockstep);
   read_vehicle(top.section("vehicle"), s.vehicle);
+  read_hil(top.section("hil"), s.hil);
   auto ctl = top.section("controllers");
   read_rb(ctl.section("rb"), s.controllers.rb);
   read_ldr(ctl.section("ldr_random"), s.controllers.ldr_random);
@@ -334,6 +367,12 @@ void validate(const Scenario& s) {
   if (std::find(known.begin(), known.end(), s.approach) == known.end()) {
     throw ConfigError("config: approach: unknown approach '" + s.approach +
                       "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm)");
+  }
+  for (const auto& v : s.hil.vehicles) {
+    if (v.id >= s.agents) {
+      throw ConfigError("config: hil.vehicles: agent " + std::to_string(v.id) + " is not below agents (" +
+                        std::to_string(s.agents) + ")");
+    }
   }
   if (s.world.substep_s > s.period_s()) {
     throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");

@@ -14,7 +14,8 @@ namespace {
 constexpr std::uint64_t kPlacementStream = 0xFFFF'FFFF'0000'0002ULL;
 }
 
-std::vector<UavState> start_poses(const config::Scenario& s) {
+namespace {
+std::vector<UavState> simulated_start(const config::Scenario& s) {
   auto rng = hal::Random::derive(s.seed, kPlacementStream);
   const bool sons = s.approach == "sons-bs" || s.approach == "sons-rw";
   if (!sons || !s.world.sons_start.formed) return decentralised_start(s.world.start, s.agents, rng);
@@ -23,6 +24,24 @@ std::vector<UavState> start_poses(const config::Scenario& s) {
   const double yaw = hal::deg2rad(bs ? st.bs_heading_deg : rng.uniform(st.rw_heading_min_deg, st.rw_heading_max_deg));
   const Eigen::Vector2d brain = bs ? Eigen::Vector2d(st.bs_brain_x, st.bs_brain_y) : Eigen::Vector2d(st.rw_brain_x, st.rw_brain_y);
   return formed_start(controllers::Formation::caterpillar(s.controllers.sons.formation), brain, yaw, s.agents);
+}
+}  // namespace
+
+std::vector<UavState> start_poses(const config::Scenario& s) {
+  auto poses = simulated_start(s);
+  for (const auto& v : s.hil.vehicles) {
+    if (!v.has_pose()) continue;
+    auto& u = poses[static_cast<std::size_t>(v.id)];
+    u.position.x() = *v.x;
+    u.position.y() = *v.y;
+    u.yaw = hal::wrap_angle(hal::deg2rad(*v.heading_deg));
+  }
+  return poses;
+}
+
+ArenaPose hil_start_pose(const config::Scenario& s, int id) {
+  const auto& u = start_poses(s).at(static_cast<std::size_t>(id));
+  return {u.position.x(), u.position.y(), u.yaw};
 }
 
 CoverageRun::CoverageRun(const config::Scenario& scenario)

@@ -36,6 +36,9 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       uavs_(std::move(start)),
       actuation_(uavs_.size()),
       was_valid_(uavs_.size(), 0),
+      real_(uavs_.size(), 0),
+      measured_(uavs_.size()),
+      from_(uavs_.size()),
       outboxes_(uavs_.size()),
       inboxes_(uavs_.size()),
       bundles_(uavs_.size()) {
@@ -56,6 +59,14 @@ void World::remove_uav(std::size_t id) {
   uavs_[id].alive = false;
   uavs_[id].velocity.setZero();
   outboxes_[id].clear();
+}
+
+void World::set_measured(std::size_t id, const UavState& measured) {
+  if (id >= uavs_.size() || !uavs_[id].alive) return;
+  real_[id] = 1;
+  any_real_ = true;
+  measured_[id] = measured;
+  measured_[id].alive = true;
 }
 
 bool World::sampling_valid(std::size_t i) const {
@@ -83,7 +94,10 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   counted_cells_.clear();
   const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
   const double dt = period_s_ / substeps;
-  for (int k = 0; k < substeps; ++k) substep(dt);
+  if (any_real_) {
+    for (std::size_t i = 0; i < uavs_.size(); ++i) from_[i] = uavs_[i].position;
+  }
+  for (int k = 0; k < substeps; ++k) substep(dt, static_cast<double>(k + 1) / substeps);
   if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
   inboxes_ = deliver(outboxes_, uavs_, radio_, noise_);
@@ -91,12 +105,20 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   sense();
 }
 
-void World::substep(double dt) {
+void World::substep(double dt, double fraction) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     auto& u = uavs_[i];
     if (!u.alive) continue;
     const Eigen::Vector2d before = u.position.head<2>();
-    integrate(u, actuation_[i].setpoint, p_.uav, dt);
+    if (real_[i]) {
+      const auto& m = measured_[i];
+      u.position = from_[i] + fraction * (m.position - from_[i]);
+      u.velocity = m.velocity;
+      u.yaw = m.yaw;
+      u.yaw_rate = m.yaw_rate;
+    } else {
+      integrate(u, actuation_[i].setpoint, p_.uav, dt);
+    }
     const Eigen::Vector2d after = u.position.head<2>();
     stats_.distance_flown_m += (after - before).norm();
     if (!arena_.contains(after)) stats_.outside_uav_s += dt;

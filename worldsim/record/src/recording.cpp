@@ -151,7 +151,7 @@ double yaw_of(std::int32_t units) { return units * kRadiansPerUnit; }
 nlohmann::json header_json(const Header& h) {
   nlohmann::json inside = nlohmann::json::array();
   for (auto v : h.inside) inside.push_back(v);
-  return {{"format", "swarmsweep recording 1"},
+  nlohmann::json j = {{"format", "swarmsweep recording 1"},
           {"agents", h.agents},
           {"period_s", h.period_s},
           {"approach", h.approach},
@@ -160,6 +160,8 @@ nlohmann::json header_json(const Header& h) {
           {"grid", {{"nx", h.nx}, {"ny", h.ny}, {"origin", {h.origin_x, h.origin_y}}, {"cell_m", h.cell_m},
                     {"inside", inside}, {"arena_cells", h.arena_cells}}},
           {"units", {{"position_m", kMetresPerUnit}, {"yaw_rad", kRadiansPerUnit}, {"range_m", kRangeMetresPerUnit}}}};
+  if (!h.real_vehicles.empty()) j["real_vehicles"] = h.real_vehicles;  // absent in all-simulated runs
+  return j;
 }
 
 Header header_from_json(const nlohmann::json& j) {
@@ -178,6 +180,7 @@ Header header_from_json(const nlohmann::json& j) {
     h.cell_m = g.at("cell_m");
     h.inside = g.at("inside").get<std::vector<std::uint8_t>>();
     h.arena_cells = g.at("arena_cells");
+    if (j.contains("real_vehicles")) h.real_vehicles = j.at("real_vehicles").get<std::vector<int>>();
     if (h.agents < 0 || h.agents > kMaxAgents || h.nx < 0 || h.ny < 0 ||
         static_cast<std::size_t>(h.nx) * static_cast<std::size_t>(h.ny) > kMaxGridCells ||
         h.inside.size() != static_cast<std::size_t>(h.nx) * static_cast<std::size_t>(h.ny)) {

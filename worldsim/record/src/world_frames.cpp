@@ -23,6 +23,9 @@ Header header_of(const world::World& w, const std::string& approach, std::uint64
     for (int ix = 0; ix < h.nx; ++ix) h.inside[static_cast<std::size_t>(iy) * h.nx + ix] = g.in_arena({ix, iy});
   }
   h.arena_cells = static_cast<std::uint32_t>(g.arena_cells());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    if (w.is_real(i)) h.real_vehicles.push_back(static_cast<int>(i));
+  }
   return h;
 }
 

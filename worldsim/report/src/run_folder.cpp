@@ -1,5 +1,7 @@
 #include "swarmsweep/report/run_folder.hpp"
 
+#include "swarmsweep/record/recording.hpp"
+
 #include <spdlog/fmt/fmt.h>
 #include <spdlog/spdlog.h>
 
@@ -39,6 +41,25 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
   return j;
 }
 
+namespace {
+// Hardware in the loop: each real vehicle's track in the arena frame, from the recording.
+void write_tracks(const std::filesystem::path& dir, const std::vector<std::uint8_t>& recording) {
+  const auto r = record::decode(recording);
+  if (r.header.real_vehicles.empty()) return;
+  std::ofstream out(dir / "tracks.csv");
+  out << "id,step,t_s,x,y,z,yaw,sampling,alive\n";
+  for (const auto& f : r.frames) {
+    for (int id : r.header.real_vehicles) {
+      const auto& u = f.uavs.at(static_cast<std::size_t>(id));
+      out << fmt::format("{},{},{:.2f},{:.3f},{:.3f},{:.3f},{:.4f},{},{}\n", id, f.step, f.step * r.header.period_s,
+                         u.x * record::kMetresPerUnit, u.y * record::kMetresPerUnit, u.z * record::kMetresPerUnit,
+                         record::yaw_of(u.yaw), (u.flags & record::kSampling) ? 1 : 0, (u.flags & record::kAlive) ? 1 : 0);
+    }
+  }
+  if (!out) throw std::runtime_error("cannot write " + (dir / "tracks.csv").string());
+}
+}  // namespace
+
 void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& metrics,
                       const std::vector<world::CellVisit>& cells,
                       const std::vector<world::CoverageSample>& coverage, bool plots,
@@ -65,6 +86,7 @@ void write_run_folder(const std::filesystem::path& dir, const nlohmann::json& me
     std::ofstream out(dir / "recording.bin.gz", std::ios::binary);
     out.write(reinterpret_cast<const char*>(recording.data()), static_cast<std::streamsize>(recording.size()));
     if (!out) throw std::runtime_error("cannot write " + (dir / "recording.bin.gz").string());
+    write_tracks(dir, recording);
   }
   if (!plots) return;
   const char* script_env = std::getenv("SWARMSWEEP_PLOT_SCRIPT");

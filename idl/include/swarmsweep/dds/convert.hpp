@@ -12,4 +12,16 @@ protocol::SensorBundle from_wire(const msg::SensorStep& in);
 void to_wire(const protocol::Command& in, msg::CommandStep& out);
 protocol::Command from_wire(const msg::CommandStep& in);
 
+// Hardware in the loop: the world's virtual perception of a real vehicle, on the perception
+// topics its agent reads, stamped with the time of the telemetry it was sensed from.
+struct PerceptionSamples {
+  msg::BoundaryPerception boundary;
+  msg::ObstaclePerception obstacles;
+  msg::NeighbourPerception neighbours;
+  msg::RadioInbox radio;
+  msg::PheromonePerception pheromone;
+};
+void to_perception(const protocol::SensorBundle& in, double stamp_s, PerceptionSamples& out);
+std::vector<protocol::ReceivedMessage> inbox_of(const msg::RadioInbox& in);
+
 }  // namespace swarmsweep::dds

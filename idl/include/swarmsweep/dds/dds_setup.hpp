@@ -25,6 +25,10 @@ std::string commands(int agent_id);      // agent -> world
 std::string agent_status(int agent_id);  // agent -> world
 std::string radio(int agent_id);         // agent -> every agent (real backend)
 std::string vehicle_state(int agent_id); // agent -> monitors (real backend)
+// Perception process (or, with real vehicles in the loop, the world) -> agent:
+// kind boundary | obstacles | neighbours, and from the world only radio | pheromone.
+std::string perception(int agent_id, const std::string& kind);
+std::string telemetry(int agent_id);     // real vehicle's agent -> world (hardware in the loop)
 inline constexpr const char* kProgress = "swarmsweep/progress";
 inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";

@@ -135,6 +135,30 @@ struct VehicleParams {
   VehicleDevices devices;
 };
 
+// Hardware in the loop (README "Hardware in the loop"): agents flown by real autopilots inside the
+// world simulator's virtual arena, next to simulated UAVs.
+struct HilVehicle {
+  int id = 0;
+  // Where the vehicle stands in the arena frame when it arms (its autopilot's local frame at that
+  // moment maps onto this pose). nullopt = the pose the simulator gives agent `id` at the start.
+  std::optional<double> x, y, heading_deg;
+  bool has_pose() const { return x.has_value(); }
+};
+
+struct HilParams {
+  std::vector<HilVehicle> vehicles;  // empty = no real vehicle (an ordinary run)
+  double leave_margin_m = 1.0;       // a real vehicle this far outside the arena is made to hover
+  double telemetry_timeout_s = 2.0;  // world: a real vehicle silent this long leaves the run
+  double perception_timeout_s = 1.0; // agent: no perception from the world this long: hover
+  const HilVehicle* vehicle(int id) const {
+    for (const auto& v : vehicles) {
+      if (v.id == id) return &v;
+    }
+    return nullptr;
+  }
+  bool real(int id) const { return vehicle(id) != nullptr; }
+};
+
 struct Scenario {
   std::string approach = "rb";
   int agents = 25;
@@ -143,9 +167,12 @@ struct Scenario {
   WorldParams world;
   LockstepParams lockstep;
   VehicleParams vehicle;
+  HilParams hil;
   controllers::ControllerParams controllers;
 
   double period_s() const { return 1.0 / control_rate_hz; }
+  // A run with real vehicles always steps on the wall clock: their autopilots do.
+  bool free_running() const { return lockstep.free_running || !hil.vehicles.empty(); }
 };
 
 // The world parameters with every `auto` resolved for the scenario's approach.

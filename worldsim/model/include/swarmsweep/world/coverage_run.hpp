@@ -4,6 +4,7 @@
 #pragma once
 
 #include "swarmsweep/config/scenario.hpp"
+#include "swarmsweep/world/hil_frame.hpp"
 #include "swarmsweep/world/world.hpp"
 
 #include <functional>
@@ -51,8 +52,11 @@ struct RunRecord {
   std::vector<std::uint8_t> recording;  // record::encode of every step, when the runner records
 };
 
-// Start poses for the scenario's approach (decentralised placement for the random walks).
+// Start poses for the scenario's approach (decentralised placement for the random walks); a real
+// vehicle with a pose in the scenario's hil section starts there.
 std::vector<UavState> start_poses(const config::Scenario& s);
+// Where real vehicle `id` stands in the arena when it arms.
+ArenaPose hil_start_pose(const config::Scenario& s, int id);
 
 class CoverageRun {
  public:

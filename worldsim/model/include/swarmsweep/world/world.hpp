@@ -41,6 +41,12 @@ class World {
   void advance(const std::vector<const protocol::Command*>& commands);
   // The UAV crashed (its agent failed): it leaves the world.
   void remove_uav(std::size_t id);
+  // Hardware in the loop: UAV `id` is a real vehicle, and this is where its telemetry puts it
+  // (arena frame). advance() does not integrate it: it moves it here in a straight line over the
+  // period, and counts its cells by the sampling rule like any other. Its command still gives its
+  // sampling flag, broadcasts and parent; its setpoint is ignored.
+  void set_measured(std::size_t id, const UavState& measured);
+  bool is_real(std::size_t id) const { return real_[id] != 0; }
 
   const std::vector<UavState>& uavs() const { return uavs_; }
   const Arena& arena() const { return arena_; }
@@ -61,7 +67,7 @@ class World {
     bool sampling = false;
     int parent = -1;
   };
-  void substep(double dt);
+  void substep(double dt, double fraction);
   void count_visit(const CellIndex& c);
   void sense();
   void update_stats();
@@ -78,6 +84,10 @@ class World {
   std::vector<UavState> uavs_;
   std::vector<Actuation> actuation_;
   std::vector<std::uint8_t> was_valid_;
+  std::vector<std::uint8_t> real_;
+  bool any_real_ = false;
+  std::vector<UavState> measured_;       // real vehicles: where the step ends
+  std::vector<Eigen::Vector3d> from_;    // real vehicles: where the step began
   std::vector<std::vector<protocol::Broadcast>> outboxes_;
   std::vector<std::vector<protocol::ReceivedMessage>> inboxes_;
   std::vector<protocol::SensorBundle> bundles_;

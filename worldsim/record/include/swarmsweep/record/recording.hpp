@@ -56,6 +56,7 @@ struct Header {
   double origin_x = 0, origin_y = 0, cell_m = 0;
   std::vector<std::uint8_t> inside;  // nx*ny, 1 = an arena cell
   std::uint32_t arena_cells = 0;
+  std::vector<int> real_vehicles;  // hardware in the loop: the UAVs flown by real autopilots
   bool operator==(const Header&) const = default;
 };
 

@@ -1,5 +1,6 @@
 // The run folder, an interface users' scripts rely on (see README "Run folder"):
-//   metrics.json, visits.csv (x,y,visits), coverage.csv (t_s,step,covered_fraction), heatmap.png.
+//   metrics.json, visits.csv (x,y,visits), coverage.csv (t_s,step,covered_fraction), heatmap.png,
+//   and with real vehicles in the loop tracks.csv (their tracks in the arena frame).
 #pragma once
 
 #include "swarmsweep/world/coverage_run.hpp"
