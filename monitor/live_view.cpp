@@ -53,7 +53,9 @@ struct LiveView::Impl : fdds::DataReaderListener {
       while (reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         StateView v{s.step(), s.time_s(), s.covered_fraction(), s.steps_per_s(), s.live_agents(), s.total_agents(), {}};
-        for (const auto& u : s.uavs()) v.uavs.push_back({u.x(), u.y(), u.z(), u.yaw(), u.flags(), u.range_dm() / 10.0, u.parent()});
+        for (const auto& u : s.uavs()) {
+          v.uavs.push_back({u.x(), u.y(), u.z(), u.yaw(), u.flags(), u.range_dm() / 10.0, u.parent(), u.link_ms()});
+        }
         hub.publish("state", state_json(v));
       }
     } else if (reader == heatmap) {

@@ -115,7 +115,7 @@ void Replay::show_locked(bool heatmap_due) {
     int flags = u.flags & ~record::kBroadcast;
     if (alive && range[i] >= 0) flags |= record::kBroadcast;
     v.uavs.push_back({u.x * record::kMetresPerUnit, u.y * record::kMetresPerUnit, u.z * record::kMetresPerUnit,
-                      record::yaw_of(u.yaw), flags, std::max(range[i], 0.0), u.parent});
+                      record::yaw_of(u.yaw), flags, std::max(range[i], 0.0), u.parent, -1});  // no link data
   }
   shown_ = target;
   shown_any_ = true;

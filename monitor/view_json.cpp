@@ -11,7 +11,8 @@ double mm(double v) { return std::round(v * 1000) / 1000; }
 std::string state_json(const StateView& s) {
   nlohmann::json uavs = nlohmann::json::array();
   for (const auto& u : s.uavs) {
-    uavs.push_back({mm(u.x), mm(u.y), mm(u.z), std::round(u.yaw * 1e4) / 1e4, u.flags, u.range_m, u.parent});
+    uavs.push_back({mm(u.x), mm(u.y), mm(u.z), std::round(u.yaw * 1e4) / 1e4, u.flags, u.range_m, u.parent,
+                    u.link_ms});
   }
   return nlohmann::json{{"step", s.step}, {"t", s.time_s},   {"covered", s.covered}, {"sps", std::round(s.steps_per_s)},
                         {"live", s.live}, {"total", s.total}, {"uavs", uavs}}

@@ -1,6 +1,7 @@
 // The JSON the web page receives, one shape for live runs and replays:
 //   setup   {"mode": "live"|"replay", "header": recording header, ...replay extras}
-//   state   {"step","t","covered","sps","live","total","uavs":[[x,y,z,yaw,flags,range_m,parent],...]}
+//   state   {"step","t","covered","sps","live","total","uavs":[[x,y,z,yaw,flags,range_m,parent,link_ms],...]}
+//           (link_ms: a real vehicle's telemetry age, -1 for a simulated UAV and in replays)
 //   heatmap {"step","visits":[...]} (row-major grid, -1 outside the arena)
 //   end     the run's metrics.json
 #pragma once
@@ -18,6 +19,7 @@ struct UavView {
   int flags = 0;  // record::UavFlags
   double range_m = 0;
   int parent = -1;
+  int link_ms = -1;  // hardware in the loop: a real vehicle's telemetry age; -1 simulated or unknown
 };
 
 struct StateView {

@@ -5,7 +5,8 @@
 const SVG = "http://www.w3.org/2000/svg";
 const $ = (id) => document.getElementById(id);
 const ALIVE = 1, SAMPLING = 2, BROADCAST = 4;
-const page = { maxAltitude: 2.0, header: null, mode: null, cells: [], series: [], replay: null, dragging: false, finished: false };
+const page = { maxAltitude: 2.0, header: null, mode: null, cells: [], series: [], replay: null, dragging: false, finished: false,
+  real: new Set() };
 
 function el(tag, attrs, parent) {
   const e = document.createElementNS(SVG, tag);
@@ -109,6 +110,7 @@ function setup(msg) {
         width: g.cell_m * 1.02, height: g.cell_m * 1.02, fill: heatColour(0, 1) }, heat));
     }
   }
+  setupReal(h.real_vehicles || []);
   page.series = [];
   if (msg.mode === "replay") {
     page.series = msg.coverage;
@@ -119,6 +121,38 @@ function setup(msg) {
     showMetrics(msg.metrics);
   }
   drawChart(0);
+}
+
+// Hardware in the loop: one row per real vehicle (id, link, sampling, why it left the run).
+function setupReal(ids) {
+  page.real = new Set(ids);
+  $("real-panel").hidden = !ids.length;
+  const body = $("real").tBodies[0];
+  body.replaceChildren();
+  for (const id of ids) {
+    const tr = document.createElement("tr");
+    tr.dataset.id = id;
+    for (const c of [id, "–", "–", ""]) {
+      const td = document.createElement("td");
+      td.textContent = c;
+      tr.appendChild(td);
+    }
+    body.appendChild(tr);
+  }
+}
+
+// Link: the telemetry age (green < 300 ms, amber < 1000 ms, red above); a recording has none.
+function showReal(uavs) {
+  for (const tr of $("real").tBodies[0].rows) {
+    const u = uavs[Number(tr.dataset.id)];
+    if (!u) continue;
+    const alive = u[4] & ALIVE, ms = u[7] ?? -1;
+    const [link, sampling] = [tr.cells[1], tr.cells[2]];
+    link.textContent = !alive ? "lost" : page.mode === "replay" || ms < 0 ? "–" : `${ms} ms`;
+    link.className = !alive ? "bad" : page.mode === "replay" || ms < 0 ? "" : ms < 300 ? "ok" : ms < 1000 ? "slow" : "bad";
+    link.dataset.ms = ms;
+    sampling.textContent = alive && u[4] & SAMPLING ? "yes" : "no";
+  }
 }
 
 function state(s) {
@@ -135,6 +169,7 @@ function state(s) {
     if (page.series.length > 2000) page.series = page.series.filter((_, i) => i % 2 === 0 || i === page.series.length - 1);
   }
   drawUavs(s.uavs);
+  showReal(s.uavs);
   drawChart(s.t);
   if (page.mode === "replay" && !page.dragging) {
     $("timeline").value = s.step;
@@ -154,10 +189,12 @@ function drawUavs(uavs) {
   const top = page.maxAltitude;
   uavs.forEach((u, id) => {
     const [x, y, z, yaw, flags, range, parent] = u;
+    const real = page.real.has(id);
     if (!(flags & ALIVE)) {
-      const g = el("g", { class: "failed-uav", transform: `translate(${x},${y})` }, failed);
+      const g = el("g", { class: "failed-uav" + (real ? " real" : ""), transform: `translate(${x},${y})` }, failed);
       el("line", { x1: -0.7, y1: -0.7, x2: 0.7, y2: 0.7 }, g);
       el("line", { x1: -0.7, y1: 0.7, x2: 0.7, y2: -0.7 }, g);
+      if (real) label(id, g);
       return;
     }
     live++;
@@ -168,12 +205,20 @@ function drawUavs(uavs) {
       const ring = el("circle", { class: "ring", cx: x, cy: y, r: range }, rings);
       setTimeout(() => ring.remove(), 500);
     }
-    const g = el("g", { class: "uav" + (flags & SAMPLING ? " sampling" : ""), "data-id": id,
-      transform: `translate(${x},${y}) rotate(${(yaw * 180) / Math.PI})` }, group);
+    const g = el("g", { class: "uav" + (flags & SAMPLING ? " sampling" : "") + (real ? " real" : ""), "data-id": id,
+      transform: `translate(${x},${y})` }, group);
+    if (real) el("rect", { x: -1.1, y: -1.1, width: 2.2, height: 2.2 }, g);  // a real vehicle: a square behind
     const s = 0.35 + 0.25 * Math.min(1, z / top);
-    el("polygon", { points: `${1.6 * s},0 ${-s},${s} ${-0.5 * s},0 ${-s},${-s}`, fill: ramp(z / top) }, g);
+    el("polygon", { points: `${1.6 * s},0 ${-s},${s} ${-0.5 * s},0 ${-s},${-s}`, fill: ramp(z / top),
+      transform: `rotate(${(yaw * 180) / Math.PI})` }, g);
+    if (real) label(id, g);
   });
   group.dataset.live = live;
+}
+
+// A real vehicle's id beside it (upright: the world group is flipped).
+function label(id, parent) {
+  el("text", { x: 1.3, y: -1.3, transform: "scale(1,-1)" }, parent).textContent = id;
 }
 
 function heatmap(h) {
@@ -231,6 +276,14 @@ function showMetrics(m) {
     t.appendChild(tr);
   }
   if (m.covered_fraction != null) t.dataset.covered = m.covered_fraction;
+  // A real vehicle that left the run: why, in its row.
+  for (const v of m.hil?.vehicles || []) {
+    const tr = [...$("real").tBodies[0].rows].find((r) => Number(r.dataset.id) === v.id);
+    if (tr && v.left) {
+      tr.cells[3].textContent = v.left.reason;
+      tr.cells[3].title = `step ${v.left.step}`;
+    }
+  }
 }
 
 function replayStatus(r) {

@@ -4,6 +4,7 @@
 #include "event_hub.hpp"
 #include "replay.hpp"
 #include "support/short_recording.hpp"
+#include "view_json.hpp"
 #include "web_server.hpp"
 
 #include <gtest/gtest.h>
@@ -33,6 +34,19 @@ TEST(EventHub, AClientThatFallsBehindGetsOnlyTheNewestOfEachKind) {
   EXPECT_TRUE(hub.wait_newer(seen, std::chrono::milliseconds(10)).empty());
   hub.publish("state", "{\"step\":1000}");
   EXPECT_EQ(hub.wait_newer(seen, std::chrono::milliseconds(0)).size(), 1u);
+}
+
+// A state's UAV is [x, y, z, yaw, flags, range_m, parent, link_ms]: the link age is the 8th
+// element, -1 for a simulated UAV, and the first seven are as before.
+TEST(StateJson, EachUavEndsWithItsTelemetryAge) {
+  StateView v;
+  v.step = 12;
+  v.uavs.push_back({1.23449, -2.5, 1.5, 0.123456, 3, 10.0, -1});
+  v.uavs.push_back({4.0, 5.0, 1.2, -1.0, 1, 0.0, 0, 250});
+  const auto s = json::parse(state_json(v));
+  ASSERT_EQ(s["uavs"].size(), 2u);
+  EXPECT_EQ(s["uavs"][0], json::parse("[1.234, -2.5, 1.5, 0.1235, 3, 10.0, -1, -1]"));
+  EXPECT_EQ(s["uavs"][1], json::parse("[4.0, 5.0, 1.2, -1.0, 1, 0.0, 0, 250]"));
 }
 
 class Served : public ::testing::Test {
@@ -181,6 +195,7 @@ TEST_F(Served, AReplayShowsTheRecordedStatesAndEndsOnTheRecordedCoverage) {
       EXPECT_DOUBLE_EQ(s["uavs"][i][1].get<double>(), std::round(u.y * record::kMetresPerUnit * 1000) / 1000);
       EXPECT_EQ(s["uavs"][i][4].get<int>() & ~record::kBroadcast, u.flags & ~record::kBroadcast);
       EXPECT_EQ(s["uavs"][i][6], u.parent);
+      EXPECT_EQ(s["uavs"][i][7], -1) << "a recording has no link ages";
     }
   }
   const auto end = state_at(1 << 30);

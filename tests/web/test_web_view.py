@@ -4,8 +4,11 @@
   and a screenshot is kept; an SSE client gets states and then the end, and the stream closes;
 - a stalled client (connected, never reading) does not slow the lockstep: steps/s with and without
   it are printed, and the run with it is not much slower;
-- replay: the browser scrubs the recorded run to its end and shows the coverage of metrics.json.
+- replay: the browser scrubs the recorded run to its end and shows the coverage of metrics.json;
+- hardware in the loop: a replay whose header names a real vehicle draws it apart (class "real")
+  and lists it in the "Real vehicles" panel, with the reason metrics.json gives for its leaving.
 Screenshots go to BUILD/test-output/web_view/."""
+import gzip
 import json
 import os
 import re
@@ -31,7 +34,7 @@ AGENTS = 25
 
 def binary(name):
     return str({"worldsim": BUILD / "worldsim/worldsim", "agent": BUILD / "agent/agent",
-                "monitor": BUILD / "monitor/monitor"}[name])
+                "monitor": BUILD / "monitor/monitor", "inproc_run": BUILD / "worldsim/inproc_run"}[name])
 
 
 class Run:
@@ -84,6 +87,38 @@ class Run:
 
     def metrics(self):
         return json.loads((self.folder / "metrics.json").read_text())
+
+
+def varint(b, i):
+    v = s = 0
+    while True:
+        c = b[i]
+        i += 1
+        v |= (c & 0x7F) << s
+        s += 7
+        if c < 0x80:
+            return v, i
+
+
+def encode_varint(v):
+    out = bytearray()
+    while v >= 0x80:
+        out.append(v & 0x7F | 0x80)
+        v >>= 7
+    out.append(v)
+    return bytes(out)
+
+
+def name_real_vehicles(recording, ids):
+    """Rewrites a recording's header (docs/RECORDING.md) as a hardware-in-the-loop run's would be."""
+    b = gzip.open(recording).read()
+    assert b[:7] == b"SWREC1\n"
+    n, i = varint(b, 7)
+    header = json.loads(b[i:i + n])
+    header["real_vehicles"] = ids
+    text = json.dumps(header).encode()
+    with gzip.open(recording, "wb") as out:
+        out.write(b[:7] + encode_varint(len(text)) + text + b[i + n:])
 
 
 def browser():
@@ -232,6 +267,45 @@ class WebView(unittest.TestCase):
         # A loose bound: the monitor is another process, fed by best-effort topics; only a stall
         # that reached the world would halve its rate.
         self.assertGreater(rates["stalled"], 0.5 * rates["without"], rates)
+
+    def test_3_a_real_vehicle_is_drawn_apart_and_listed(self):
+        folder = self.tmp / "hil"
+        subprocess.run([binary("inproc_run"), "--approach", "rb", "--seed", "1", "--out", str(folder), "--quiet",
+                        "--no-plots"], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=60)
+        name_real_vehicles(folder / "recording.bin.gz", [2])
+        metrics = json.loads((folder / "metrics.json").read_text())
+        metrics["hil"] = {"vehicles": [{"id": 2, "left": {"step": 40, "reason": "telemetry lost"}}]}
+        (folder / "metrics.json").write_text(json.dumps(metrics))
+        replay = subprocess.Popen([binary("monitor"), "--replay", str(folder), "--http", "0", "--http-host", "127.0.0.1"],
+                                  stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        driver = None
+        try:
+            url = re.match(r"web view: (http://\S+)", replay.stdout.readline()).group(1)
+            driver = browser()
+            driver.get(url)
+            shown = wait_until(lambda: driver.execute_script(
+                "const real = [...document.querySelectorAll('#uavs .uav.real')];"
+                "const rows = [...document.querySelectorAll('#real tbody tr')];"
+                "return real.length && rows.length ? [real.map((g) => g.dataset.id), real[0].textContent,"
+                " document.querySelectorAll('#uavs .uav').length, document.getElementById('real-panel').hidden,"
+                " rows.map((r) => [...r.cells].map((c) => c.textContent))] : null"),
+                20, "a real vehicle drawn and listed")
+            driver.save_screenshot(str(OUT / "replay_real_vehicle.png"))
+            real, label, markers, hidden, rows = shown
+            self.assertEqual(real, ["2"])
+            self.assertEqual(label, "2")
+            self.assertEqual(markers, metrics["agents"])
+            self.assertFalse(hidden)
+            self.assertEqual(rows[0][0], "2")
+            self.assertEqual(rows[0][1], "–", "a replay has no link ages")
+            self.assertIn(rows[0][2], ("yes", "no"))
+            self.assertEqual(rows[0][3], "telemetry lost")
+        finally:
+            if driver:
+                driver.quit()
+            replay.send_signal(signal.SIGINT)
+            self.assertEqual(replay.wait(timeout=10), 0)
+            replay.stdout.close()
 
 
 if __name__ == "__main__":
