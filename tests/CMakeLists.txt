@@ -74,6 +74,12 @@ foreach(profile ardupilot px4)
   set_tests_properties(integration.sitl_${profile} PROPERTIES LABELS "integration;sitl" TIMEOUT 300 RUN_SERIAL TRUE
                        SKIP_RETURN_CODE 77)
 endforeach()
+# Hardware in the loop: ArduCopter SITL vehicles among simulated UAVs (deploy/hil.sh); skipped
+# without ArduCopter SITL.
+add_test(NAME integration.hil_rb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hil_rb.sh ${CMAKE_BINARY_DIR} 175)
+add_test(NAME integration.hil_sons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hil_sons.sh ${CMAKE_BINARY_DIR} 176)
+set_tests_properties(integration.hil_rb integration.hil_sons PROPERTIES LABELS "integration;sitl;hil" TIMEOUT 480
+                     RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
 add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(integration.sitl_faults PROPERTIES LABELS "integration;sitl" TIMEOUT 600 RUN_SERIAL TRUE
                      SKIP_RETURN_CODE 77)

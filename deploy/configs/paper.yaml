@@ -125,7 +125,9 @@ hil:                    # hardware in the loop: agents flown by real autopilots 
                         # vehicles and where each stands in the arena (m, deg ccw from +x) when it
                         # arms; {id: 0} alone = where the simulator would start agent 0.
                         # Any vehicle here makes the run free-running (on the wall clock).
-  leave_margin_m: 1.0   # a real vehicle this far outside the arena hovers until the end
+  leave_margin_m: 1.5   # a real vehicle this far outside the arena hovers until the end (a real
+                        # autopilot brakes later than a simulated UAV: ArduCopter SITL overshoots
+                        # a boundary by up to about 1 m at vehicle.max_accel_m_s2 1)
   telemetry_timeout_s: 2.0   # world: a real vehicle whose telemetry stops this long leaves the run
   perception_timeout_s: 1.0  # agent: no virtual perception from the world this long: hover
 

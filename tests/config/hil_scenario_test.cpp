@@ -19,7 +19,7 @@ TEST(HilScenario, NoVehiclesByDefault) {
   const auto s = parse_scenario("");
   EXPECT_TRUE(s.hil.vehicles.empty());
   EXPECT_FALSE(s.free_running());
-  EXPECT_DOUBLE_EQ(s.hil.leave_margin_m, 1.0);
+  EXPECT_DOUBLE_EQ(s.hil.leave_margin_m, 1.5);
 }
 
 TEST(HilScenario, VehiclesWithAndWithoutPoses) {

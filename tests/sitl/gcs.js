@@ -10,7 +10,7 @@
 //   --commands FILE  lines appended to FILE are carried out: "mode MAIN [SUB]" (DO_SET_MODE with
 //                    custom main / sub mode), "param NAME VALUE" (PARAM_SET, float)
 //   --speedup-until-boot-s S  ArduPilot: once the autopilot's boot time reaches S s, set SIM_SPEEDUP 1
-// Log rows: {"kind":"state","wall","boot_s","mode","armed","alt","vx","vy","speed","yaw","landed","range","alt_rel"} at
+// Log rows: {"kind":"state","wall","boot_s","mode","armed","alt","x","y","vx","vy","speed","yaw","landed","range","alt_rel"} at
 // 10 Hz once telemetry flows, and {"kind":"event","wall","event":...} for statustext, mode,
 // armed/disarmed, ack, param and link events.
 const dgram = require('dgram');
@@ -43,7 +43,7 @@ let seq = 0;
 let sendBytes = () => {};
 function send(msg) { sendBytes(proto.serialize(msg, seq++ & 255)); }
 
-const v = { sysid: null, compid: null, mode: null, armed: null, boot_s: null, alt: null, vx: 0, vy: 0, yaw: 0, landed: null,
+const v = { sysid: null, compid: null, mode: null, armed: null, boot_s: null, alt: null, x: null, y: null, vx: 0, vy: 0, yaw: 0, landed: null,
             range: null, alt_rel: null };
 let slowed = false;
 
@@ -80,7 +80,7 @@ function take(p) {
   if (p.header.sysid !== v.sysid) return;
   switch (p.header.msgid) {
     case 30: v.yaw = m.yaw; v.boot_s = m.timeBootMs / 1000; break;
-    case 32: v.alt = -m.z; v.vx = m.vx; v.vy = m.vy; v.boot_s = m.timeBootMs / 1000; break;
+    case 32: v.alt = -m.z; v.x = m.x; v.y = m.y; v.vx = m.vx; v.vy = m.vy; v.boot_s = m.timeBootMs / 1000; break;
     case 245: v.landed = m.landedState; break;
     case 132: if (m.orientation === 25) v.range = m.currentDistance / 100; break;
     case 141: v.alt_rel = m.altitudeRelative; break;
@@ -127,7 +127,7 @@ setInterval(() => {
 }, 1000);
 setInterval(() => {
   if (v.alt === null) return;
-  write({ kind: 'state', boot_s: v.boot_s, mode: v.mode, armed: v.armed, alt: v.alt, vx: v.vx, vy: v.vy,
+  write({ kind: 'state', boot_s: v.boot_s, mode: v.mode, armed: v.armed, alt: v.alt, x: v.x, y: v.y, vx: v.vx, vy: v.vy,
           speed: Math.hypot(v.vx, v.vy), yaw: v.yaw, landed: v.landed, range: v.range, alt_rel: v.alt_rel });
 }, 100);
 

@@ -1,6 +1,7 @@
 #include "hil_bridge.hpp"
 
 #include "swarmsweep/dds/convert.hpp"
+#include "swarmsweep/world/sensors.hpp"
 #include "swarmsweep.h"
 #include "swarmsweepPubSubTypes.h"
 
@@ -63,6 +64,9 @@ struct HilBridge::Impl {
     double max_gap_s = 0;
     double max_link_age_s = 0;
     double max_outside_m = 0;
+    std::int64_t visits = 0;
+    // Steps in which it sensed another UAV, and in which a simulated UAV sensed it.
+    std::int64_t senses_obstacle = 0, senses_neighbour = 0, sensed_as_obstacle = 0, sensed_as_neighbour = 0;
     std::string left_reason;
     std::int64_t left_step = -1;
   };
@@ -126,6 +130,26 @@ struct HilBridge::Impl {
     v.left_step = run.world().step();
     log->warn("real vehicle {} leaves the run at step {}: {}", v.id, v.left_step, reason);
     run.fail_agent(v.id, reason);
+  }
+
+  // Does a simulated UAV see real vehicle `v` among its obstacles, or its neighbours?
+  void count_sensing(Vehicle& v, const world::World& w) {
+    const auto& me = w.uavs()[static_cast<std::size_t>(v.id)];
+    const auto& mine = w.bundle(static_cast<std::size_t>(v.id));
+    v.senses_obstacle += !mine.obstacles.empty();
+    v.senses_neighbour += !mine.neighbours.empty();
+    bool as_obstacle = false, as_neighbour = false;
+    for (std::size_t j = 0; j < w.size(); ++j) {
+      if (w.is_real(j) || !w.uavs()[j].alive) continue;
+      const auto& b = w.bundle(j);
+      for (const auto& n : b.neighbours) as_neighbour = as_neighbour || n.id == v.id;
+      const Eigen::Vector3d rel = world::to_body(me.position - w.uavs()[j].position, w.uavs()[j].yaw);
+      for (const auto& o : b.obstacles) {
+        as_obstacle = as_obstacle || (Eigen::Vector3d(o.x, o.y, o.z) - rel).norm() < 1e-6;
+      }
+    }
+    v.sensed_as_obstacle += as_obstacle;
+    v.sensed_as_neighbour += as_neighbour;
   }
 
   // The telemetry's pose in the arena frame.
@@ -223,6 +247,8 @@ void HilBridge::after_advance(const world::World& world) {
   for (auto& v : m.vehicles) {
     if (v.gone || !world.uavs()[static_cast<std::size_t>(v.id)].alive) continue;
     const auto& bundle = world.bundle(static_cast<std::size_t>(v.id));
+    v.visits = world.visits_of(static_cast<std::size_t>(v.id));
+    m.count_sensing(v, world);
     dds::to_perception(bundle, v.used_stamp, m.samples);
     v.boundary->write(&m.samples.boundary);
     v.obstacles->write(&m.samples.obstacles);
@@ -250,7 +276,12 @@ nlohmann::json HilBridge::report() const {
                      {"telemetry_samples", v.samples},
                      {"max_telemetry_gap_s", v.max_gap_s},
                      {"max_heartbeat_age_s", v.max_link_age_s},
-                     {"max_outside_m", v.max_outside_m}};
+                     {"max_outside_m", v.max_outside_m},
+                     {"cell_visits", v.visits},
+                     {"steps_sensing_obstacles", v.senses_obstacle},
+                     {"steps_sensing_neighbours", v.senses_neighbour},
+                     {"steps_sensed_as_obstacle", v.sensed_as_obstacle},
+                     {"steps_sensed_as_neighbour", v.sensed_as_neighbour}};
     if (!v.left_reason.empty()) j["left"] = {{"step", v.left_step}, {"reason", v.left_reason}};
     out.push_back(std::move(j));
   }

@@ -107,9 +107,12 @@ StepLog::StepLog(const std::string& path, int agent_id, const std::string& appro
        << '\n';
 }
 
-void StepLog::write(const protocol::SensorBundle& bundle, const protocol::Command& command, const std::string& phase) {
+void StepLog::write(const protocol::SensorBundle& bundle, const protocol::Command& command, const std::string& phase,
+                    double formation_error_m) {
   // Doubles are written with full precision (nlohmann round-trips them), so a replay sees the same bits.
-  out_ << nlohmann::json{{"phase", phase}, {"bundle", bundle}, {"command", command}}.dump() << '\n';
+  nlohmann::json line{{"phase", phase}, {"bundle", bundle}, {"command", command}};
+  if (std::isfinite(formation_error_m)) line["formation_error_m"] = formation_error_m;
+  out_ << line.dump() << '\n';
   out_.flush();
 }
 

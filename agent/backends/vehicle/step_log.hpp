@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <fstream>
+#include <limits>
 #include <string>
 
 namespace swarmsweep::protocol {
@@ -23,7 +24,10 @@ class StepLog {
  public:
   // The first line is a header naming the agent, approach and seed (what a replay needs).
   StepLog(const std::string& path, int agent_id, const std::string& approach, std::uint64_t seed);
-  void write(const protocol::SensorBundle& bundle, const protocol::Command& command, const std::string& phase);
+  // formation_error_m: the SoNS controller's distance from its place (controllers::Telemetry),
+  // written only when finite; a replay does not read it.
+  void write(const protocol::SensorBundle& bundle, const protocol::Command& command, const std::string& phase,
+             double formation_error_m = std::numeric_limits<double>::quiet_NaN());
 
  private:
   std::ofstream out_;

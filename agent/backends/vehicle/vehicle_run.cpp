@@ -140,7 +140,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       }
       if (command) {
         perception.broadcast(command->outbox, wall_clock_s());
-        if (step_log) step_log->write(bundle, *command, "flying");
+        if (step_log) step_log->write(bundle, *command, "flying", agent.telemetry().formation_error_m);
         ++step;
       }
     }

@@ -349,6 +349,7 @@ void SonsNode::keep_formation(const BrainMotion&) {
   const auto pose = seen(parent_);
   const int parent_node = parent_heard != heard_.end() ? parent_heard->second.node : -1;
   own_settled_ = false;
+  formation_error_m_ = std::numeric_limits<double>::quiet_NaN();
   if (node_ < 0 || !pose || parent_node < 0 || !(parent_node == node_ || formation_.is_ancestor(parent_node, node_))) {
     // Not placed yet: wait where we are while the parent picks the best-placed child for each node,
     // then stay near the parent, which may be on its way to its own place.
@@ -363,6 +364,7 @@ void SonsNode::keep_formation(const BrainMotion&) {
   const double psi = pose->yaw;  // parent's heading relative to ours
   const Eigen::Vector2d offset = hal::rotate(formation_.offset_from(parent_node, node_), psi);
   const Eigen::Vector2d target = pose->position.head<2>() + offset;
+  formation_error_m_ = target.norm();
   own_settled_ = parent_node == formation_.node(node_).parent && target.norm() < p_.settle_tolerance_m &&
                  std::abs(flight.state().altitude - formation_.node(node_).altitude) < p_.settle_tolerance_m &&
                  std::abs(psi) < hal::deg2rad(2);

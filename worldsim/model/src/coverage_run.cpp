@@ -40,7 +40,8 @@ std::vector<UavState> start_poses(const config::Scenario& s) {
 }
 
 ArenaPose hil_start_pose(const config::Scenario& s, int id) {
-  const auto& u = start_poses(s).at(static_cast<std::size_t>(id));
+  const auto poses = start_poses(s);
+  const auto& u = poses.at(static_cast<std::size_t>(id));
   return {u.position.x(), u.position.y(), u.yaw};
 }
 

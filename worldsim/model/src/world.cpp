@@ -41,7 +41,8 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       from_(uavs_.size()),
       outboxes_(uavs_.size()),
       inboxes_(uavs_.size()),
-      bundles_(uavs_.size()) {
+      bundles_(uavs_.size()),
+      visits_(uavs_.size(), 0) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
   // A UAV that starts valid counts its current cell (sampling is off until its first command).
   update_stats();
@@ -124,16 +125,17 @@ void World::substep(double dt, double fraction) {
     if (!arena_.contains(after)) stats_.outside_uav_s += dt;
     const bool valid = sampling_valid(i);
     if (valid && was_valid_[i]) {
-      grid_.visit_path(before, after, [this](const CellIndex& c) { count_visit(c); });
+      grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });
     } else if (valid && grid_.visit(grid_.cell_of(after))) {
-      count_visit(grid_.cell_of(after));
+      count_visit(grid_.cell_of(after), i);
     }
     was_valid_[i] = valid;
   }
 }
 
-void World::count_visit(const CellIndex& c) {
+void World::count_visit(const CellIndex& c, std::size_t uav) {
   counted_cells_.push_back(c.iy * grid_.nx() + c.ix);
+  ++visits_[uav];
   if (pheromone_on_) pheromone_.deposit(c, p_.pheromone_deposit);
 }
 

@@ -30,7 +30,8 @@ protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
   }
   controller_->step();
   auto command = robot_.command();
-  command.parent = controller_->telemetry().parent;
+  telemetry_ = controller_->telemetry();
+  command.parent = telemetry_.parent;
   return command;
 }
 

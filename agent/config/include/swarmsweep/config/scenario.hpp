@@ -147,7 +147,7 @@ struct HilVehicle {
 
 struct HilParams {
   std::vector<HilVehicle> vehicles;  // empty = no real vehicle (an ordinary run)
-  double leave_margin_m = 1.0;       // a real vehicle this far outside the arena is made to hover
+  double leave_margin_m = 1.5;       // a real vehicle this far outside the arena is made to hover
   double telemetry_timeout_s = 2.0;  // world: a real vehicle silent this long leaves the run
   double perception_timeout_s = 1.0; // agent: no perception from the world this long: hover
   const HilVehicle* vehicle(int id) const {

@@ -2,11 +2,16 @@
 
 #include "swarmsweep/hal/robot.hpp"
 
+#include <limits>
+
 namespace swarmsweep::controllers {
 
 // What a controller shows the people watching a run (the monitor); never an input to control.
 struct Telemetry {
   int parent = -1;  // the SoNS parent's id; -1 for a brain, an unattached node or a random walker
+  // SoNS: how far the node is from its place in the formation (relative to its parent), m, while
+  // it keeps formation; NaN otherwise.
+  double formation_error_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 // A swarm controller, after ARGoS's CCI_Controller: it fetches its devices in init() (throwing

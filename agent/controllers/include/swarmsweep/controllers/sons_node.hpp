@@ -6,6 +6,7 @@
 #include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/hal/robot.hpp"
 
+#include <limits>
 #include <map>
 #include <optional>
 
@@ -50,6 +51,8 @@ class SonsNode {
 
   int node() const { return node_; }
   int parent() const { return parent_; }
+  // Distance from its place relative to its parent at the last step, while keeping formation; else NaN.
+  double formation_error_m() const { return formation_error_m_; }
   int subtree_count() const { return subtree_count_; }
   std::map<int, int> child_nodes() const;  // child id -> assigned node
 
@@ -98,6 +101,7 @@ class SonsNode {
   int subtree_count_ = 1;
   bool go_ = false;
   bool paused_ = false;
+  double formation_error_m_ = std::numeric_limits<double>::quiet_NaN();
   bool recruiting_ = false;
   bool full_ = false;  // no free node left below us: unplaced children are released
   bool own_settled_ = false;

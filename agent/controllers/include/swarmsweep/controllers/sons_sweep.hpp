@@ -83,7 +83,7 @@ class SonsController : public Controller {
   void init(hal::Robot& robot) override;
   void step() override;
   const SonsNode& node() const { return node_; }
-  Telemetry telemetry() const override { return {node_.parent()}; }
+  Telemetry telemetry() const override { return {node_.parent(), node_.formation_error_m()}; }
 
  private:
   Formation formation_;

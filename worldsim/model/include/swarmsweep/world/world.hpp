@@ -60,6 +60,8 @@ class World {
   bool sampling(std::size_t id) const { return actuation_[id].sampling; }
   const std::vector<protocol::Broadcast>& broadcasts(std::size_t id) const { return outboxes_[id]; }
   int parent(std::size_t id) const { return actuation_[id].parent; }
+  // Cell visits counted for UAV `id` since the start.
+  std::int64_t visits_of(std::size_t id) const { return visits_[id]; }
 
  private:
   struct Actuation {
@@ -68,7 +70,7 @@ class World {
     int parent = -1;
   };
   void substep(double dt, double fraction);
-  void count_visit(const CellIndex& c);
+  void count_visit(const CellIndex& c, std::size_t uav);
   void sense();
   void update_stats();
   bool sampling_valid(std::size_t i) const;
@@ -93,6 +95,7 @@ class World {
   std::vector<protocol::SensorBundle> bundles_;
   FlightStats stats_;
   std::vector<int> counted_cells_;
+  std::vector<std::int64_t> visits_;
   std::int64_t step_ = 0;
 };
 

@@ -34,12 +34,15 @@ class SimAgent {
   SimAgent& operator=(const SimAgent&) = delete;
 
   protocol::Command step(const protocol::SensorBundle& bundle);
+  // What the controller reported at the last step (not part of the command's setpoint).
+  const controllers::Telemetry& telemetry() const { return telemetry_; }
   int id() const { return robot_.id(); }
 
  private:
   SimRobot robot_;
   std::unique_ptr<controllers::Controller> controller_;
   bool initialised_ = false;
+  controllers::Telemetry telemetry_;
 };
 
 }  // namespace swarmsweep::sim

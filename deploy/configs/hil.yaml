@@ -1,0 +1,21 @@
+# A mixed run for deploy/hil.sh: 10 UAVs in a 16 m arena, some of them real vehicles (ArduCopter
+# SITL here, Pixhawks in a lab) and the rest simulated. Every other key keeps the defaults of
+# deploy/configs/paper.yaml. deploy/hil.sh --sitl K adds a hil section naming agents 0..K-1
+# unless this file has one.
+agents: 10
+world:
+  arena: {size_m: 16}
+  region_m: 8.0
+  max_time_s: 360       # wall-clock seconds here: a mixed run is free-running
+  start:
+    area: {x_min: -4, x_max: 4, y_min: -8, y_max: -6}
+  sons_start: {bs_brain_x: 4, bs_brain_y: -7.5, rw_brain_x: 8, rw_brain_y: -8}
+lockstep:
+  join_timeout_s: 240   # ArduCopter SITL is ready to arm about 42 s of its own time after start
+  deadline_s: 5.0
+vehicle:
+  autopilot: ardupilot
+  mavlink: tcp://127.0.0.1:5760
+  max_accel_m_s2: 2.0   # as world.uav.max_accel_m_s2: real and simulated UAVs brake alike at an edge
+controllers:
+  sons: {supervisors: 5, sampling_per_supervisor: 1}   # a 10-node formation
