@@ -20,8 +20,18 @@ Manifest (YAML; see deploy/swarm.example.yaml):
   world: ground
   monitor: ground
   agents: {cc1: "0-12", ns1: "13-24"}   # ids as "a-b,c,..." per host
+  vehicles:                             # optional: agents that fly real autopilots (hardware in the loop);
+    3: {mavlink: "serial:///dev/ttyACM0:921600", autopilot: px4, step_log: true}
+                                        # exactly the ids of the scenario's hil.vehicles (see
+                                        # deploy/lab_hil.example.yaml); step_log (default true) writes
+                                        # <run folder>/steps_<id>.jsonl on the agent's host
+  land_wait_s: 90                       # on stopping, how long the real vehicles get to land (default 90)
+
+The scenario is relative to the repository (then found under `root` on remote hosts), or an absolute
+path that must exist on every host.
 """
 import argparse
+import contextlib
 import os
 import re
 import shlex
@@ -35,7 +45,11 @@ import yaml
 
 ROOT = Path(__file__).resolve().parents[2]
 KEYS = {"scenario", "approach", "seed", "domain", "discovery_server", "dds_profile", "shared_memory", "root", "hosts",
-        "world", "monitor", "agents"}
+        "world", "monitor", "agents", "vehicles", "land_wait_s"}
+VEHICLE_KEYS = {"mavlink", "autopilot", "step_log"}
+LINK_SCHEMES = ("udp://", "udpout://", "tcp://", "serial://")
+AUTOPILOTS = ("px4", "ardupilot")
+OTHERS_WAIT_S = 3  # on stopping, how long every process but a real vehicle's agent gets before SIGKILL
 
 
 class ManifestError(Exception):
@@ -102,25 +116,100 @@ def load_manifest(path):
     if not scenario.is_file():
         raise ManifestError(f"{path}: scenario: cannot read {scenario}")
     m["scenario_path"] = scenario
+    try:
+        top = yaml.safe_load(scenario.read_text()) or {}
+    except yaml.YAMLError as e:
+        raise ManifestError(f"{path}: scenario: {scenario} is not valid YAML ({str(e).splitlines()[0]})")
+    if not isinstance(top, dict):
+        raise ManifestError(f"{path}: scenario: {scenario} is not a mapping")
     if m.get("domain") is None:  # the scenario's own domain, so that the monitor watches the same one
         try:
-            m["domain"] = int(((yaml.safe_load(scenario.read_text()) or {}).get("lockstep") or {}).get("domain", 0))
-        except (yaml.YAMLError, ValueError, AttributeError) as e:
+            m["domain"] = int((top.get("lockstep") or {}).get("domain", 0))
+        except (ValueError, TypeError, AttributeError) as e:
             raise ManifestError(f"{path}: cannot read the domain of {scenario}: {e}")
+    m["vehicles"] = load_vehicles(path, m.get("vehicles"), placed, hil_ids(path, scenario, top))
+    wait = m.setdefault("land_wait_s", 90)
+    if isinstance(wait, bool) or not isinstance(wait, (int, float)) or not wait > 0:
+        raise ManifestError(f"{path}: land_wait_s: expected a positive number of seconds, got '{wait}'")
     return m
+
+
+def hil_ids(path, scenario, top):
+    """The agent ids of the scenario's hil.vehicles (the real vehicles), in their order."""
+    hil = top.get("hil") or {}
+    vehicles = hil.get("vehicles") if isinstance(hil, dict) else None
+    if not isinstance(hil, dict) or not isinstance(vehicles, (list, type(None))):
+        raise ManifestError(f"{path}: scenario: {scenario}: hil.vehicles: expected a list of {{id, x, y, heading_deg}}")
+    ids = []
+    for v in vehicles or []:
+        if not isinstance(v, dict) or isinstance(v.get("id"), bool) or not isinstance(v.get("id"), int):
+            raise ManifestError(f"{path}: scenario: {scenario}: hil.vehicles: '{v}' has no agent id")
+        ids.append(v["id"])
+    return ids
+
+
+def load_vehicles(path, vehicles, placed, hil):
+    """{id: {mavlink, autopilot or None, step_log}} from the manifest's vehicles:, checked against the
+    placed agents and the scenario's hil.vehicles (the same ids, both ways)."""
+    if vehicles is None:
+        vehicles = {}
+    if not isinstance(vehicles, dict):
+        raise ManifestError(f"{path}: vehicles: expected AGENT_ID: {{mavlink: URL, autopilot: px4|ardupilot}}")
+    out = {}
+    for key, v in vehicles.items():
+        if isinstance(key, bool) or not (isinstance(key, int) or (isinstance(key, str) and key.strip().isdigit())):
+            raise ManifestError(f"{path}: vehicles: '{key}' is not an agent id")
+        i = int(key)
+        if i in out:
+            raise ManifestError(f"{path}: vehicles: agent {i} is listed twice")
+        if i not in placed:
+            raise ManifestError(f"{path}: vehicles: agent {i} is not one of the placed agents (0-{len(placed) - 1})")
+        if not isinstance(v, dict):
+            raise ManifestError(f"{path}: vehicles.{i}: expected {{mavlink: URL, autopilot: px4|ardupilot, step_log: true|false}}")
+        unknown = sorted(set(v) - VEHICLE_KEYS, key=str)
+        if unknown:
+            raise ManifestError(f"{path}: vehicles.{i}: unknown key '{unknown[0]}' (known: {', '.join(sorted(VEHICLE_KEYS))})")
+        url = v.get("mavlink")
+        if url is None:
+            raise ManifestError(f"{path}: vehicles.{i}: mavlink: required (the autopilot's link, e.g. serial:///dev/ttyACM0:921600)")
+        if not isinstance(url, str) or not url.startswith(LINK_SCHEMES):
+            raise ManifestError(f"{path}: vehicles.{i}: mavlink: '{url}' does not start with {', '.join(LINK_SCHEMES[:-1])} "
+                                f"or {LINK_SCHEMES[-1]}")
+        autopilot = v.get("autopilot")
+        if autopilot is not None and autopilot not in AUTOPILOTS:
+            raise ManifestError(f"{path}: vehicles.{i}: autopilot: expected px4 or ardupilot, got '{autopilot}'")
+        step_log = v.get("step_log", True)
+        if not isinstance(step_log, bool):
+            raise ManifestError(f"{path}: vehicles.{i}: step_log: expected true or false, got '{step_log}'")
+        out[i] = {"mavlink": url, "autopilot": autopilot, "step_log": step_log}
+    listed = ", ".join(map(str, hil)) or "none"
+    for i in out:
+        if i not in hil:
+            raise ManifestError(f"{path}: vehicles: agent {i} is not in the scenario's hil.vehicles ({listed})")
+    for i in hil:
+        if i not in out:
+            raise ManifestError(f"{path}: vehicles: the scenario's hil.vehicles names agent {i}, which has no entry here "
+                                f"(a real vehicle needs its mavlink link)")
+    return dict(sorted(out.items()))
 
 
 class Launcher:
     def __init__(self, manifest, out, build):
         self.m, self.out, self.build = manifest, out, build
         self.remote_root = Path(manifest.get("root") or ROOT)
-        self.children = []
+        self.children = []  # (label, Popen), in start order
+        self.vehicle_labels = {f"agent {i}" for i in manifest.get("vehicles") or {}}
+        self.land_wait_s = float(manifest.get("land_wait_s", 90))
 
     def is_remote(self, host):
         return "ssh" in self.m["hosts"][host]
 
     def root_on(self, host):
         return self.remote_root if self.is_remote(host) else ROOT
+
+    def out_on(self, host):
+        """The run folder as `host` names it: this one's, or runs/<its name> under a remote host's root."""
+        return self.remote_root / "runs" / self.out.name if self.is_remote(host) else self.out
 
     def env(self, host):
         env = {}
@@ -142,8 +231,10 @@ class Launcher:
         return "127.0.0.1"
 
     def scenario_args(self, host):
-        args = ["--config", str(self.root_on(host) / self.m["scenario_path"].relative_to(ROOT)), "--agents",
-                str(len(self.m["placed"]))]
+        scenario = self.m["scenario_path"]
+        if scenario.is_relative_to(ROOT):
+            scenario = self.root_on(host) / scenario.relative_to(ROOT)
+        args = ["--config", str(scenario), "--agents", str(len(self.m["placed"]))]
         for key in ("approach", "seed", "domain"):
             if self.m.get(key) is not None:
                 args += [f"--{key}", str(self.m[key])]
@@ -154,7 +245,9 @@ class Launcher:
         env = [f"{k}={v}" for k, v in self.env(host).items()]
         h = self.m["hosts"][host]
         if "ssh" in h:
-            remote = " ".join(shlex.quote(a) for a in ["env", *env, *argv])
+            # exec: the process itself holds the remote terminal, with no shell between that a
+            # Ctrl-C typed there (interrupt()) would end first, hanging it up.
+            remote = " ".join(["exec", *(shlex.quote(a) for a in ["env", *env, *argv])])
             return ["ssh", "-o", "BatchMode=yes", "-tt", h["ssh"], remote]
         return [*(h.get("prefix") or []), "env", *env, *argv]
 
@@ -168,6 +261,18 @@ class Launcher:
         # A remote process's log file would land on its own disk: its output comes back over ssh instead.
         return [] if self.is_remote(host) else ["--log-file", str(self.out / "logs" / f"{name}.log")]
 
+    def vehicle_args(self, host, i):
+        """A real vehicle's agent: the MAVLink backend on its link, and its step log in the run folder."""
+        v = (self.m.get("vehicles") or {}).get(i)
+        if v is None:
+            return []
+        args = ["--backend", "mavlink", "--mavlink", v["mavlink"]]
+        if v.get("autopilot"):
+            args += ["--autopilot", v["autopilot"]]
+        if v.get("step_log", True):
+            args += ["--step-log", str(self.out_on(host) / f"steps_{i}.jsonl")]
+        return args
+
     def plan(self):
         """(label, host, argv) for every process, in start order."""
         steps = []
@@ -178,11 +283,10 @@ class Launcher:
         steps.append(("world", w, [self.exe(w, "worldsim"), *self.scenario_args(w), *self.log_args(w, "worldsim")]))
         for i, host in self.m["placed"].items():
             steps.append((f"agent {i}", host, [self.exe(host, "agent"), "--id", str(i), *self.scenario_args(host),
-                                               *self.log_args(host, f"agent_{i:02d}")]))
+                                               *self.vehicle_args(host, i), *self.log_args(host, f"agent_{i:02d}")]))
         domain = str(self.m.get("domain", 0))
         mon = self.m["monitor"]
-        out = self.out if not self.is_remote(mon) else self.remote_root / "runs" / self.out.name
-        steps.append(("monitor", mon, [self.exe(mon, "monitor"), "--domain", domain, "--out", str(out),
+        steps.append(("monitor", mon, [self.exe(mon, "monitor"), "--domain", domain, "--out", str(self.out_on(mon)),
                                        *self.log_args(mon, "monitor")]))
         return steps
 
@@ -210,26 +314,99 @@ class Launcher:
                 last = (out or "").strip().splitlines()[-1:] or [f"exit {child.returncode}"]
                 print(f"launch: cleaning /dev/shm on {host} failed: {last[0]}", file=sys.stderr)
 
+    def make_step_log_dirs(self):
+        """A remote real vehicle's step log goes to runs/<run name>/ under the host's root, which the
+        agent does not create: make it first. A host where that fails is reported and the run goes on
+        (its agent then says it cannot write the step log)."""
+        for host in dict.fromkeys(self.m["placed"][i] for i, v in self.m["vehicles"].items() if v["step_log"]):
+            if not self.is_remote(host):
+                continue
+            failed = None
+            try:
+                r = subprocess.run(self.command(host, ["mkdir", "-p", str(self.out_on(host))]), stdin=subprocess.DEVNULL,
+                                   stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, timeout=30)
+                if r.returncode != 0:
+                    failed = ((r.stdout or "").strip().splitlines()[-1:] or [f"exit {r.returncode}"])[0]
+            except OSError as e:
+                failed = e.strerror
+            except subprocess.TimeoutExpired:
+                failed = "no answer within 30 s"
+            if failed:
+                print(f"launch: cannot make the step log folder {self.out_on(host)} on {host}: {failed}", file=sys.stderr)
+
     def start(self, label, host, argv, foreground=False):
         cmd = self.command(host, argv)
         if foreground:
             return subprocess.Popen(cmd, start_new_session=True)
-        log = open(self.out / "logs" / f"{label.replace(' ', '_')}.stdout", "w")
-        child = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, start_new_session=True)
+        # Over ssh, stdin is the remote terminal's: interrupt() types Ctrl-C there (see below).
+        stdin = subprocess.PIPE if self.is_remote(host) else subprocess.DEVNULL
+        with open(self.out / "logs" / f"{label.replace(' ', '_')}.stdout", "w") as log:
+            child = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, stdin=stdin, start_new_session=True)
         self.children.append((label, child))
         return child
 
+    @staticmethod
+    def interrupt(child):
+        """SIGINT to a child's process group; for a process behind `ssh -tt`, a Ctrl-C typed into its
+        remote terminal instead, which the remote tty turns into SIGINT for it. (A signal to the local
+        ssh would end the connection, and the remote process would get SIGHUP: a real vehicle's agent
+        would die in the air instead of landing.)"""
+        if child.stdin is not None:
+            try:
+                child.stdin.write(b"\x03")
+                child.stdin.flush()
+                return
+            except (BrokenPipeError, OSError, ValueError):
+                pass
+        try:
+            os.killpg(child.pid, signal.SIGINT)
+        except ProcessLookupError:
+            pass
+
     def stop_all(self):
-        for sig in (signal.SIGINT, signal.SIGKILL):
-            for _, child in self.children:
-                if child.poll() is None:
-                    try:
-                        os.killpg(child.pid, sig)
-                    except ProcessLookupError:
-                        pass
-            deadline = time.monotonic() + 3
-            while time.monotonic() < deadline and any(c.poll() is None for _, c in self.children):
+        """SIGINT to every process; SIGKILL to those still running after OTHERS_WAIT_S, but a real
+        vehicle's agent gets land_wait_s to land first. A second Ctrl-C (or SIGTERM) ends the wait."""
+        running = lambda labels=None: [(label, c) for label, c in self.children
+                                       if c.poll() is None and (labels is None or label in labels)]
+        for _, child in running():
+            self.interrupt(child)
+        start, told = time.monotonic(), False
+        others = {label for label, _ in self.children} - self.vehicle_labels
+        try:
+            while running():
+                now = time.monotonic() - start
+                if now >= OTHERS_WAIT_S:
+                    self.kill(running(others))
+                    vehicles = running(self.vehicle_labels)
+                    if not vehicles or now >= self.land_wait_s:
+                        break
+                    if not told:
+                        told = True
+                        print(f"launch: waiting for {len(vehicles)} real vehicle{'s' * (len(vehicles) != 1)} to land "
+                              f"(up to {self.land_wait_s:g} s; Ctrl-C again to stop waiting)", file=sys.stderr, flush=True)
                 time.sleep(0.05)
+        except KeyboardInterrupt:
+            print("\nlaunch: not waiting for the real vehicles to land", file=sys.stderr, flush=True)
+        left = running()
+        if any(label in self.vehicle_labels for label, _ in left):
+            print(f"launch: killing {', '.join(label for label, _ in left if label in self.vehicle_labels)}, still running "
+                  f"after {time.monotonic() - start:.0f} s: check that the vehicle is on the ground", file=sys.stderr, flush=True)
+        self.kill(left)
+        deadline = time.monotonic() + OTHERS_WAIT_S
+        while time.monotonic() < deadline and running():
+            time.sleep(0.05)
+        for _, child in self.children:
+            if child.stdin is not None:
+                with contextlib.suppress(OSError):
+                    child.stdin.close()
+
+    @staticmethod
+    def kill(children):
+        for _, child in children:
+            try:
+                os.killpg(child.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
 
     def run(self):
         (self.out / "logs").mkdir(parents=True, exist_ok=True)
@@ -237,6 +414,7 @@ class Launcher:
         monitor = steps.pop()
         try:
             self.clean_shm([*steps, monitor])
+            self.make_step_log_dirs()
             for label, host, argv in steps:
                 self.start(label, host, argv)
                 if label == "discovery server":
@@ -246,13 +424,15 @@ class Launcher:
             if dead:
                 print(f"launch: {dead[0]} failed to start (see {self.out / 'logs'})", file=sys.stderr)
                 return 1
-            print(f"launch: {len(self.m['placed'])} agents on {len(set(self.m['placed'].values()))} hosts; "
+            real = f" ({len(self.vehicle_labels)} on real vehicles)" if self.vehicle_labels else ""
+            print(f"launch: {len(self.m['placed'])} agents{real} on {len(set(self.m['placed'].values()))} hosts; "
                   f"logs in {self.out / 'logs'}", flush=True)
             child = self.start(*monitor, foreground=True)
             self.children.append(("monitor", child))
             return child.wait()
         except KeyboardInterrupt:
-            print("\nlaunch: stopping every process", file=sys.stderr)
+            landing = " (the real vehicles land)" if self.vehicle_labels else ""
+            print(f"\nlaunch: stopping every process{landing}", file=sys.stderr, flush=True)
             return 130
         finally:
             self.stop_all()
