@@ -5,9 +5,11 @@
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/mavlink/link.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
+#include "step_log.hpp"
 #include "vehicle_run.hpp"
 
 #include <iostream>
+#include <optional>
 
 using namespace swarmsweep;
 
@@ -27,7 +29,7 @@ int main(int argc, char** argv) {
                                              "(default: the scenario's vehicle.mavlink)");
     app.add_option("--autopilot", autopilot_name, "mavlink backend: px4 | ardupilot (default: the scenario's vehicle.autopilot)")
         ->check(CLI::IsMember({"px4", "ardupilot"}));
-    app.add_option("--step-log", step_log, "mavlink backend: write every step's sensor bundle and command here (JSON lines)");
+    app.add_option("--step-log", step_log, "write every step's sensor bundle and command here (JSON lines; agent_replay reads it)");
     app.add_option("--wait-world-s", wait_world_s, "give up when no world simulator appears for this long")
         ->check(CLI::PositiveNumber);
     config::ProcessOptions process;
@@ -90,7 +92,13 @@ int main(int argc, char** argv) {
     agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach,
                                        wait_world_s, std::max(30.0, 4 * scenario.lockstep.deadline_s),
                                        scenario.lockstep.liveliness_lease_s, scenario.lockstep.rejoin_after_s};
-    agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) { return controller.step(b); }, log);
+    std::optional<vehicle::StepLog> sim_step_log;
+    if (!step_log.empty()) sim_step_log.emplace(step_log, id, scenario.approach, scenario.seed);
+    agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) {
+      auto command = controller.step(b);
+      if (sim_step_log) sim_step_log->write(b, command, "sim", controller.telemetry().formation_error_m);
+      return command;
+    }, log);
     log->info("agent {} ({}, backend {}) on domain {}: waiting for the world", id, scenario.approach, backend,
               scenario.lockstep.domain);
     switch (link.run(g_stop)) {

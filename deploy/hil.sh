@@ -6,25 +6,26 @@
 #
 # Usage: deploy/hil.sh --sitl K [--approach rb] [--seed 1] [--agents N] [--config FILE] [--out DIR]
 #                      [--real-ids 0,1,...] [--domain D] [--first-instance I] [--http PORT | --no-http]
-#                      [--no-setup] [--sitl-arg ARG]...
+#                      [--no-setup] [--step-logs] [--sitl-arg ARG]...
 #   --sitl K          real vehicles on ArduCopter SITL (0 = all simulated, free-running)
-#   --config          scenario YAML (default deploy/configs/hil.yaml: 10 UAVs, 16 m arena); a hil
-#                     section in it is used as it is, else agents --real-ids are the real vehicles,
-#                     each starting where the simulator would start it
-#   --real-ids LIST   which agents fly on SITL (default 0..K-1)
+#   --config          scenario YAML (default deploy/configs/hil.yaml: 10 UAVs, 16 m arena); its hil
+#                     section may give the real vehicles' start poses
+#   --real-ids LIST   which agents fly on SITL (default 0..K-1); those missing from the config's
+#                     hil section start where the simulator would start them
 #   --first-instance  the first SITL instance number (ports 5760+10*I, deploy/sitl.sh)
 #   --http PORT       the web view's port (default 8080, or any free port if taken); --no-http: none
 #   --no-setup        do not run deploy/setup.sh first (a built tree in $BUILD_DIR or build/)
+#   --step-logs       simulated agents write step logs too (real ones always do): steps_<id>.jsonl
 #   --sitl-arg ARG    passed on to deploy/sitl.sh (repeat it: --sitl-arg --param --sitl-arg NAME=V)
 # The run folder holds the usual files, tracks.csv (the real vehicles' tracks in the arena), each
 # real agent's step log (steps_<id>.jsonl) and the SITL folders (sitl/).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,20p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "hil.sh: $1" >&2; exit 2; }
 
 sitl_count="" approach="" seed="" agents="" config="${root}/deploy/configs/hil.yaml" out="" domain=""
-real_ids="" first_instance=0 http=yes http_port="" setup=1
+real_ids="" first_instance=0 http=yes http_port="" setup=1 step_logs=0
 sitl_args=()
 while (($#)); do
   case "$1" in
@@ -43,6 +44,7 @@ while (($#)); do
     --http) http=given; http_port="$2"; shift 2 ;;
     --no-http) http=no; shift ;;
     --no-setup) setup=0; shift ;;
+    --step-logs) step_logs=1; shift ;;
     --sitl-arg) sitl_args+=("$2"); shift 2 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
@@ -65,20 +67,12 @@ if ((sitl_count > 0)); then
   reason="$("${root}/deploy/sitl.sh" --autopilot ardupilot --check 2>&1)" || { echo "hil.sh: ${reason#sitl.sh: }" >&2; exit 1; }
 fi
 
-# The run's scenario: the config, plus the real vehicles unless it names them itself.
-tmp_scenario="$(mktemp /tmp/swarmsweep-hil.XXXXXX.yaml)"
-cp "${config}" "${tmp_scenario}"
-if ((sitl_count > 0)) && ! grep -q '^hil:' "${config}"; then
-  {
-    echo
-    echo "hil:  # added by deploy/hil.sh: these agents fly on ArduCopter SITL"
-    echo "  vehicles: [$(printf '{id: %s}, ' "${real[@]}" | sed 's/, $//')]"
-  } >> "${tmp_scenario}"
-fi
-scenario=(--config "${tmp_scenario}")
+# The run's scenario: the config, with the real vehicles (--real-ids) added to its hil section.
+scenario=(--config "${config}")
 [ -n "${approach}" ] && scenario+=(--approach "${approach}")
 [ -n "${seed}" ] && scenario+=(--seed "${seed}")
 [ -n "${agents}" ] && scenario+=(--agents "${agents}")
+((sitl_count > 0)) && scenario+=(--real-ids "${real_ids}")
 n_agents=$("$(bin_of worldsim)" "${scenario[@]}" --print agents) || exit 2
 approach_name=$("$(bin_of worldsim)" "${scenario[@]}" --print approach)
 seed_value=$("$(bin_of worldsim)" "${scenario[@]}" --print seed)
@@ -87,8 +81,8 @@ for id in "${real[@]}"; do ((id < n_agents)) || die "--real-ids: agent ${id} is 
 DOMAIN="${domain:-$(free_domain)}"
 RUN_DIR="${out:-${root}/runs/$(date +%Y%m%d-%H%M%S)-hil-${approach_name}-${seed_value}}"
 mkdir -p "${RUN_DIR}/logs"
-mv "${tmp_scenario}" "${RUN_DIR}/scenario.yaml"
-scenario[1]="${RUN_DIR}/scenario.yaml"
+cp "${config}" "${RUN_DIR}/scenario.yaml"
+echo "${scenario[*]:2}" > "${RUN_DIR}/scenario_args.txt"
 
 SITL_PID=""
 declare -A REAL_PID=()
@@ -137,7 +131,9 @@ for ((id = 0; id < n_agents; id++)); do
     REAL_PID[${id}]=$!
     echo "hil.sh: agent ${id} flies the SITL vehicle at ${url}"
   else
-    "$(bin_of agent)" --id "${id}" --domain "${DOMAIN}" "${scenario[@]}" --log-file "${RUN_DIR}/logs/${name}.log" \
+    sim_log=()
+    ((step_logs)) && sim_log=(--step-log "${RUN_DIR}/steps_${id}.jsonl")
+    "$(bin_of agent)" --id "${id}" --domain "${DOMAIN}" "${scenario[@]}" "${sim_log[@]}" --log-file "${RUN_DIR}/logs/${name}.log" \
       > /dev/null 2> "${RUN_DIR}/logs/${name}.stderr" &
     AGENT_PIDS[id]=$!
   fi

@@ -1,7 +1,7 @@
 # A mixed run for deploy/hil.sh: 10 UAVs in a 16 m arena, some of them real vehicles (ArduCopter
 # SITL here, Pixhawks in a lab) and the rest simulated. Every other key keeps the defaults of
-# deploy/configs/paper.yaml. deploy/hil.sh --sitl K adds a hil section naming agents 0..K-1
-# unless this file has one.
+# deploy/configs/paper.yaml. deploy/hil.sh --sitl K names agents 0..K-1 (--real-ids) as the
+# real vehicles, each starting where the simulator would start it.
 agents: 10
 world:
   arena: {size_m: 16}
@@ -13,6 +13,9 @@ world:
 lockstep:
   join_timeout_s: 240   # ArduCopter SITL is ready to arm about 42 s of its own time after start
   deadline_s: 5.0
+hil:
+  leave_margin_m: 4.0   # SoNS-RW's line turns outside the arena by design (sons_rw.overshoot_m plus
+                        # the formation's width): its simulated nodes go up to 3 m out in this arena
 vehicle:
   autopilot: ardupilot
   mavlink: tcp://127.0.0.1:5760

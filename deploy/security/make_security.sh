@@ -47,13 +47,13 @@ until="$(date -u -d "+${days} days" +%Y-%m-%dT%H:%M:%S)"
 topics() {  # topics PARTICIPANT publish|subscribe
   local p="$1" dir="$2" id
   case "${p}:${dir}" in
-    world:publish) echo "swarmsweep/sensors/* swarmsweep/progress swarmsweep/result swarmsweep/view/*" ;;
-    world:subscribe) echo "swarmsweep/commands/* swarmsweep/agent_status/* swarmsweep/monitor_ack" ;;
+    world:publish) echo "swarmsweep/sensors/* swarmsweep/progress swarmsweep/result swarmsweep/view/* swarmsweep/perception/*" ;;
+    world:subscribe) echo "swarmsweep/commands/* swarmsweep/agent_status/* swarmsweep/monitor_ack swarmsweep/telemetry/* swarmsweep/radio/*" ;;
     monitor:publish) echo "swarmsweep/monitor_ack" ;;
     monitor:subscribe) echo "swarmsweep/progress swarmsweep/result swarmsweep/agent_status/* swarmsweep/view/* swarmsweep/vehicle_state/*" ;;
     agent_*:publish)
       id="${p#agent_}"
-      echo "swarmsweep/commands/${id} swarmsweep/agent_status/${id} swarmsweep/radio/${id} swarmsweep/vehicle_state/${id}" ;;
+      echo "swarmsweep/commands/${id} swarmsweep/agent_status/${id} swarmsweep/radio/${id} swarmsweep/vehicle_state/${id} swarmsweep/telemetry/${id}" ;;
     agent_*:subscribe)
       id="${p#agent_}"
       echo "swarmsweep/sensors/${id} swarmsweep/progress swarmsweep/radio/* swarmsweep/perception/${id}/*" ;;

@@ -16,6 +16,10 @@ void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--seed", seed, "run seed");
   app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 1000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
+  app.add_option("--real-ids", real_ids, "hardware in the loop: these agents fly real autopilots (added to hil.vehicles, "
+                                         "each starting where the simulator would start it)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 999));
 }
 
 void ProcessOptions::add_to(CLI::App& app, bool with_dds_profile) {
@@ -43,6 +47,9 @@ Scenario ScenarioOptions::load() const {
   if (seed) s.seed = *seed;
   if (agents) s.agents = *agents;
   if (domain) s.lockstep.domain = *domain;
+  for (int id : real_ids) {
+    if (!s.hil.real(id)) s.hil.vehicles.push_back({id, std::nullopt, std::nullopt, std::nullopt});
+  }
   validate(s);
   return s;
 }

@@ -1,5 +1,6 @@
 #include "swarmsweep/world/world.hpp"
 
+#include "swarmsweep/world/hil_frame.hpp"
 #include "swarmsweep/world/sensors.hpp"
 
 #include "swarmsweep/hal/geometry.hpp"
@@ -122,7 +123,10 @@ void World::substep(double dt, double fraction) {
     }
     const Eigen::Vector2d after = u.position.head<2>();
     stats_.distance_flown_m += (after - before).norm();
-    if (!arena_.contains(after)) stats_.outside_uav_s += dt;
+    if (!arena_.contains(after)) {
+      stats_.outside_uav_s += dt;
+      stats_.max_outside_m = std::max(stats_.max_outside_m, distance_outside(arena_, after));
+    }
     const bool valid = sampling_valid(i);
     if (valid && was_valid_[i]) {
       grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });

@@ -34,6 +34,7 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
   j["paper_step_s"] = r.paper_step_s;
   j["min_separation_m"] = r.stats.min_separation_m;
   j["outside_uav_s"] = r.stats.outside_uav_s;
+  j["max_outside_m"] = r.stats.max_outside_m;
   j["distance_flown_m"] = r.stats.distance_flown_m;
   nlohmann::json failed = nlohmann::json::array();
   for (const auto& f : r.failed) failed.push_back({{"id", f.id}, {"step", f.step}, {"reason", f.reason}});

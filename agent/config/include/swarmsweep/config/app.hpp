@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace swarmsweep::config {
 
@@ -21,6 +22,7 @@ struct ScenarioOptions {
   std::optional<std::uint64_t> seed;
   std::optional<int> agents;
   std::optional<int> domain;
+  std::vector<int> real_ids;  // added to hil.vehicles (without a pose) unless listed there
 
   void add_to(CLI::App& app, bool with_domain);
   // Loads the file and applies the overrides; throws ConfigError.

@@ -21,6 +21,7 @@ Arena make_arena(const config::WorldParams& p);
 struct FlightStats {
   double min_separation_m = 1e9;  // smallest distance between two live UAVs at any control step
   double outside_uav_s = 0;       // UAV-seconds spent outside the arena
+  double max_outside_m = 0;       // the farthest any UAV went outside the arena (beyond an edge's line)
   double distance_flown_m = 0;    // horizontal path length, all UAVs
 };
 

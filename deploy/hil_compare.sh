@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# What a real autopilot changes: mixed runs with K ArduCopter SITL vehicles among simulated UAVs,
+# their coverage metrics and tracks against all-simulated runs, and the CPU of each SITL vehicle
+# (see --help). Sets up (packages, build) first if needed; a finished run is not run again.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+case " $* " in
+  *" -h "* | *" --help "*) ;;
+  *) "${root}/deploy/setup.sh" ;;
+esac
+exec /usr/bin/python3 "${root}/deploy/experiment/hil_compare.py" "$@"
