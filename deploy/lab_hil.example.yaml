@@ -5,18 +5,18 @@
 # and a Fast DDS discovery server. Every host needs this repository built at `root`
 # (deploy/setup.sh) and key-based ssh from the ground station.
 #
-# The scenario: deploy/configs/hil.yaml (10 UAVs, 16 m arena: x and y in -8..8 m) has no hil
-# section of its own. Copy it and add one with the start poses you measured, then copy the result
-# to the same path on every companion computer (the agents read it there, under `root`):
+# The scenario: deploy/configs/hil.yaml (10 UAVs, 16 m arena: x and y in -8..8 m). Copy it, add
+# to its hil section the start poses you measured, then copy the result to the same path on every
+# companion computer (the agents read it there, under `root`):
 #
 #   cp deploy/configs/hil.yaml deploy/configs/lab_hil.yaml
-#   cat >> deploy/configs/lab_hil.yaml <<'YAML'
-#   hil:
-#     vehicles:             # where each real vehicle stands in the arena frame when it arms:
-#       - {id: 0, x: -2.0, y: -7.0, heading_deg: 90}   # metres; heading counter-clockwise from +x
-#       - {id: 1, x: 2.0, y: -7.0, heading_deg: 90}
-#     leave_margin_m: 1.5   # a real vehicle this far outside the arena hovers until the run ends
-#   YAML
+#   edit deploy/configs/lab_hil.yaml: its hil section becomes
+#     hil:
+#       vehicles:             # where each real vehicle stands in the arena frame when it arms:
+#         - {id: 0, x: -2.0, y: -7.0, heading_deg: 90}   # metres; heading counter-clockwise from +x
+#         - {id: 1, x: 2.0, y: -7.0, heading_deg: 90}
+#       leave_margin_m: 1.5   # a real vehicle this far outside the arena hovers until the run ends
+#                             # (RB; SoNS-RW's line turns outside by design: keep 4 m for it)
 #   scp deploy/configs/lab_hil.yaml pi@192.168.1.21:/opt/swarmsweep/deploy/configs/
 #   scp deploy/configs/lab_hil.yaml pi@192.168.1.22:/opt/swarmsweep/deploy/configs/
 #

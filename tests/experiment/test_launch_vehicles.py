@@ -111,10 +111,11 @@ class VehicleArgv(unittest.TestCase):
     def test_the_lab_example_loads_with_its_scenario(self):
         example = (ROOT / "deploy" / "lab_hil.example.yaml").read_text()
         self.assertIn("scenario: deploy/configs/lab_hil.yaml", example)
-        # The scenario the example's comment tells the user to make: hil.yaml with a hil section.
-        scenario = (ROOT / "deploy" / "configs" / "hil.yaml").read_text() + (
-            "hil:\n  vehicles:\n    - {id: 0, x: -2.0, y: -7.0, heading_deg: 90}\n"
-            "    - {id: 1, x: 2.0, y: -7.0, heading_deg: 90}\n  leave_margin_m: 1.5\n")
+        # The scenario the example's comment tells the user to make: hil.yaml with vehicles in its hil section.
+        scenario = (ROOT / "deploy" / "configs" / "hil.yaml").read_text().replace("\nhil:\n", (
+            "\nhil:\n  vehicles:\n    - {id: 0, x: -2.0, y: -7.0, heading_deg: 90}\n"
+            "    - {id: 1, x: 2.0, y: -7.0, heading_deg: 90}\n"), 1)
+        self.assertIn("id: 1, x: 2.0", scenario)
         manifest = self.dir.manifest(example.replace("scenario: deploy/configs/lab_hil.yaml", "scenario: {dir}/hil.yaml"),
                                      scenario)
         r, plan = dry_run(manifest, "--out", str(self.dir.path / "lab"))
