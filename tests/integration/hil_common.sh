@@ -1,8 +1,14 @@
-# Shared part of the hardware-in-the-loop scenarios (sourced after common.sh and sitl_common.sh):
+# Shared part of the hardware-in-the-loop scenarios:
 # a mixed run with deploy/hil.sh, ArduCopter SITL vehicles among simulated UAVs, and a ground
 # station of the test's own on each SITL vehicle (tests/sitl/gcs.js) that records the autopilot's
 # own telemetry. SITL boots at 10 times the wall clock; the ground station sets SIM_SPEEDUP back
 # to 1 at 32 s of the autopilot's time, before its EKF lets it arm.
+# Sourced first by a scenario run as `SCRIPT BUILD_DIR DOMAIN`: skips it (exit 77) without ArduCopter SITL.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh"
+source "${here}/sitl_common.sh"
+sitl_available ardupilot || exit 77
+DOMAIN="$2"
+RUN_DIR="${OUT}/run"
 
 # run_hil CONFIG INSTANCE REAL_IDS [hil.sh args...]: runs deploy/hil.sh to the end into ${RUN_DIR};
 # the ground station of real agent REAL_IDS[k] logs to ${OUT}/gcs_<id>.jsonl.

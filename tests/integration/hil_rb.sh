@@ -9,12 +9,7 @@
 #  - The run folder is complete, with its track.
 # Skipped (exit 77) without ArduCopter SITL.
 TEST_NAME="hil_rb"
-source "$(dirname "$0")/common.sh"
-source "${here}/sitl_common.sh"
-source "${here}/hil_common.sh"
-sitl_available ardupilot || exit 77
-DOMAIN="$2"
-RUN_DIR="${OUT}/run"
+source "$(dirname "$0")/hil_common.sh"
 config="${OUT}/hil_rb.yaml"
 cat > "${config}" <<'YAML'
 approach: rb

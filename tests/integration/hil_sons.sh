@@ -14,12 +14,7 @@
 #  - It lands and disarms at the end; the run folder is complete.
 # Skipped (exit 77) without ArduCopter SITL.
 TEST_NAME="hil_sons"
-source "$(dirname "$0")/common.sh"
-source "${here}/sitl_common.sh"
-source "${here}/hil_common.sh"
-sitl_available ardupilot || exit 77
-DOMAIN="$2"
-RUN_DIR="${OUT}/run"
+source "$(dirname "$0")/hil_common.sh"
 config="${OUT}/hil_sons.yaml"
 cat > "${config}" <<'YAML'
 approach: sons-rw
