@@ -26,7 +26,11 @@ double seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d
 
 struct HilLink::Impl {
   Impl(dds::Participant& p, const config::Scenario& s, int agent_id, std::shared_ptr<spdlog::logger> l)
-      : id(agent_id), log(std::move(l)), hil(s.hil), sender_positions(config::resolved_world(s).radio_sender_position.value_or(false)),
+      : id(agent_id),
+        log(std::move(l)),
+        hil(s.hil),
+        telemetry_max_age_s(s.vehicle.telemetry_max_age_s),
+        sender_positions(config::resolved_world(s).radio_sender_position.value_or(false)),
         arena(world::make_arena(config::resolved_world(s))), start(world::hil_start_pose(s, agent_id)) {
     telemetry = p.writer(p.topic<msg::VehicleTelemetryPubSubType>(dds::topics::telemetry(id)), dds::stream_writer_qos());
     auto queued = dds::stream_reader_qos();
@@ -40,6 +44,7 @@ struct HilLink::Impl {
   int id;
   std::shared_ptr<spdlog::logger> log;
   config::HilParams hil;
+  double telemetry_max_age_s;
   bool sender_positions;
   world::Arena arena;
   world::ArenaPose start;
@@ -73,7 +78,7 @@ HilLink::~HilLink() = default;
 void HilLink::update(const autopilot::Session& session, SteadyClock::time_point now) {
   auto& m = *impl_;
   const auto& t = session.telemetry();
-  const double max_age = 0.5;
+  const double max_age = m.telemetry_max_age_s;
   // Until it first arms, the pose on the ground is the one that maps onto the start pose.
   if (!m.origin_valid && t.local_position.fresh(now, max_age) && t.attitude.fresh(now, max_age)) {
     m.origin = {t.local_position.message.x, t.local_position.message.y, t.attitude.message.yaw};
