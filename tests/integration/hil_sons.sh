@@ -6,9 +6,12 @@
 #    least 50 %); the SITL vehicle stays in the run and in the hierarchy (it has a parent).
 #  - It keeps its place: its formation error (its distance from its place relative to its parent,
 #    as its controller computes it each step) has a median of at most 0.75 m and a 95th
-#    percentile of at most 2.5 m. Measured here (2026-12-16, seed 1): median 0.34 m, 95th
-#    percentile 1.76 m, against medians of 0.00-1.36 m and 95th percentiles of 0.10-2.26 m for the
-#    simulated nodes of the same run. The SoNS-RW line turns outside the arena by design
+#    percentile of at most 3 m. Measured (2026-12-16, seed 1): median 0.34 m and 95th percentile
+#    1.76 m on an idle machine, 0.39 m and 2.35 m beside stress-ng --cpu 2; the simulated nodes of
+#    the same runs: medians 0.00-1.36 m, 95th percentiles 0.10-2.26 m. The large errors come in the
+#    Preparation rotations, where a sampling node may not exceed 1.005 m/s (sons.speed_m_s and its
+#    margin) and falls behind its place, simulated or not; the real one was commanded 1.0 m/s in
+#    those steps and flew 0.99 m/s. The SoNS-RW line turns outside the arena by design
 #    (controllers.sons_rw.overshoot_m plus the formation's width: every node went up to 3.0 m out
 #    in that run, the SITL vehicle 2.5 m), so the leave margin here is 4 m.
 #  - It lands and disarms at the end; the run folder is complete.
@@ -53,7 +56,7 @@ print(f"measure: SITL vehicle 1: formation error median {statistics.median(real)
       f"over {len(real)} steps; with a parent in {parents} of {len(rows)} steps")
 print("measure: simulated nodes: medians " + " ".join(f"{statistics.median(e):.2f}" for e in sims) +
       " m; 95th percentiles " + " ".join(f"{q(e, 0.95):.2f}" for e in sims) + " m")
-ok = len(real) > 0.8 * len(rows) and parents > 0.9 * len(rows) and statistics.median(real) <= 0.75 and q(real, 0.95) <= 2.5
+ok = len(real) > 0.8 * len(rows) and parents > 0.9 * len(rows) and statistics.median(real) <= 0.75 and q(real, 0.95) <= 3.0
 sys.exit(0 if ok else 1)
 PY
 judged="$("${PYTHON}" "${here}/hil_judge.py" "${RUN_DIR}" "${OUT}/gcs_1.jsonl" 1 16)" || fail "could not judge the flight"
