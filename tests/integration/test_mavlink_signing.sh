@@ -13,10 +13,12 @@ mkdir -p "${OUT}/logs"
 echo "swarmsweep signing test" > "${OUT}/right.key"
 echo "another key" > "${OUT}/wrong.key"
 
+next_port=$((14600 + (RANDOM % 300)))
 # fly NAME KEY_FILE [dial]: the fake connects to the listening agent, or with `dial` the agent
 # sends to the listening fake.
 fly() {
-  local name="$1" key_file="$2" port=$((14600 + (RANDOM % 400)))
+  next_port=$((next_port + 1))  # a port per case: an earlier case's fake may still be sending to its own
+  local name="$1" key_file="$2" port="${next_port}"
   local fake_link=(--connect "127.0.0.1:${port}") agent_url="udp://127.0.0.1:${port}"
   if [ "${3:-}" = dial ]; then
     fake_link=(--listen "${port}")
