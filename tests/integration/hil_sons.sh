@@ -7,7 +7,7 @@
 #  - It keeps its place: its formation error (its distance from its place relative to its parent,
 #    as its controller computes it each step) has a median of at most 0.75 m and a 95th
 #    percentile of at most 3 m. Measured (2026-12-16, seed 1): median 0.34 m and 95th percentile
-#    1.76 m on an idle machine, 0.39 m and 2.35 m beside stress-ng --cpu 2; the simulated nodes of
+#    1.76 m in one run, 0.39 m and 2.35 m in another (a fresh clone's CI run); the simulated nodes of
 #    the same runs: medians 0.00-1.36 m, 95th percentiles 0.10-2.26 m. The large errors come in the
 #    Preparation rotations, where a sampling node may not exceed 1.005 m/s (sons.speed_m_s and its
 #    margin) and falls behind its place, simulated or not; the real one was commanded 1.0 m/s in
