@@ -184,12 +184,7 @@ HilBridge::HilBridge(dds::Participant& participant, const config::Scenario& scen
 
 HilBridge::~HilBridge() = default;
 
-bool HilBridge::real(int id) const {
-  for (const auto& v : impl_->vehicles) {
-    if (v.id == id) return true;
-  }
-  return false;
-}
+bool HilBridge::real(int id) const { return impl_->find(id) != nullptr; }
 
 bool HilBridge::joined(int id) {
   auto* v = impl_->find(id);

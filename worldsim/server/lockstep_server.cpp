@@ -166,15 +166,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     const double wall = seconds_since(lockstep_start);
     LockstepProgress p{w.step(), w.time_s(), w.coverage().covered_fraction(), w.step() / std::max(wall, 1e-9),
                        w.live_count()};
-    msg::RunProgress wire;
-    wire.step(p.step);
-    wire.time_s(p.time_s);
-    wire.covered_fraction(p.covered_fraction);
-    wire.steps_per_s(p.steps_per_s);
-    wire.live_agents(static_cast<std::int32_t>(p.live_agents));
-    wire.total_agents(scenario.agents);
-    wire.state(run->finished() ? msg::RUN_FINISHED : msg::RUN_RUNNING);
-    progress_writer->write(&wire);
+    write_progress(p, run->finished() ? msg::RUN_FINISHED : msg::RUN_RUNNING);
     if (on_progress) on_progress(p);
   }
 
@@ -321,16 +313,21 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     }
   }
 
-  void publish_finished() {
+  void write_progress(const LockstepProgress& p, msg::RunState state) {
     msg::RunProgress wire;
-    const auto& w = run->world();
-    wire.step(w.step());
-    wire.time_s(w.time_s());
-    wire.covered_fraction(w.coverage().covered_fraction());
-    wire.live_agents(static_cast<std::int32_t>(w.live_count()));
+    wire.step(p.step);
+    wire.time_s(p.time_s);
+    wire.covered_fraction(p.covered_fraction);
+    wire.steps_per_s(p.steps_per_s);
+    wire.live_agents(static_cast<std::int32_t>(p.live_agents));
     wire.total_agents(scenario.agents);
-    wire.state(msg::RUN_FINISHED);
+    wire.state(state);
     progress_writer->write(&wire);
+  }
+
+  void publish_finished() {
+    const auto& w = run->world();
+    write_progress({w.step(), w.time_s(), w.coverage().covered_fraction(), 0, w.live_count()}, msg::RUN_FINISHED);
   }
 
   void publish_end(int id) {
