@@ -2,7 +2,8 @@
 add_library(swarmsweep_world STATIC
   model/src/arena.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
   model/src/sensors.cpp model/src/radio_medium.cpp model/src/start_placement.cpp model/src/world.cpp
-  model/src/coverage_run.cpp model/src/pheromone_field.cpp model/src/hil_frame.cpp)
+  model/src/coverage_run.cpp model/src/pheromone_field.cpp model/src/hil_frame.cpp
+  model/src/spatial_grid.cpp)
 target_include_directories(swarmsweep_world PUBLIC model/include)
 target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal swarmsweep_config)
 swarmsweep_forbid_includes(TARGET swarmsweep_world DIRS ${CMAKE_CURRENT_SOURCE_DIR}/model

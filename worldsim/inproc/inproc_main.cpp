@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
       agents = config::setup_logging("agents", agent_log, process.log_level);
       spdlog::set_default_logger(log);
     }
-    const auto record = inproc::run_inprocess(scenario, progress, 500, agents);
+    const auto record = inproc::run_inprocess(scenario, progress, 500, agents, !no_recording);
     const double wall = elapsed();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", wall}, {"steps_per_s", record.steps / std::max(1e-9, wall)}, {"backend", "inprocess"}};

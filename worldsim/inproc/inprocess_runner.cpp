@@ -6,11 +6,13 @@
 #include <spdlog/sinks/null_sink.h>
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 namespace swarmsweep::inproc {
 
 world::RunRecord run_inprocess(const config::Scenario& scenario,
                                const std::function<void(const Progress&)>& on_progress, int progress_every,
-                               std::shared_ptr<spdlog::logger> agent_logger) {
+                               std::shared_ptr<spdlog::logger> agent_logger, bool record) {
   if (!agent_logger) agent_logger = std::make_shared<spdlog::logger>("agents", std::make_shared<spdlog::sinks::null_sink_mt>());
   const auto params = config::resolved_world(scenario);
   sim::SimCapabilities capabilities;
@@ -18,9 +20,12 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
   capabilities.pheromones = params.pheromone_enabled.value_or(false);
   sim::check_devices(scenario.approach, scenario.controllers, capabilities);
   world::CoverageRun run(scenario);
-  record::Recorder recorder(run.world(), scenario.approach, scenario.seed);
-  recorder.add(run.world());
-  run.on_step = [&](const world::World& w) { recorder.add(w); };
+  std::optional<record::Recorder> recorder;
+  if (record) {
+    recorder.emplace(run.world(), scenario.approach, scenario.seed);
+    recorder->add(run.world());
+    run.on_step = [&](const world::World& w) { recorder->add(w); };
+  }
   // Controllers keep references to their robots, so agents stay where they are built.
   std::vector<std::unique_ptr<sim::SimAgent>> agents;
   for (int id = 0; id < scenario.agents; ++id) {
@@ -44,7 +49,7 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
     }
   }
   auto result = run.record();
-  result.recording = recorder.finish();
+  if (recorder) result.recording = recorder->finish();
   return result;
 }
 

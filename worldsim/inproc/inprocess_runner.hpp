@@ -17,9 +17,10 @@ struct Progress {
 };
 
 // Runs to completion or the time limit. `on_progress` is called every `progress_every` steps.
+// Without `record`, the result has no recording (and the run spends nothing on one).
 world::RunRecord run_inprocess(const config::Scenario& scenario,
                                const std::function<void(const Progress&)>& on_progress = {},
                                int progress_every = 0,
-                               std::shared_ptr<spdlog::logger> agent_logger = nullptr);
+                               std::shared_ptr<spdlog::logger> agent_logger = nullptr, bool record = true);
 
 }  // namespace swarmsweep::inproc

@@ -14,10 +14,9 @@ double wrap_angle(double rad) {
   return a;
 }
 
-Eigen::Vector2d rotate(const Eigen::Vector2d& v, double rad) {
-  const double c = std::cos(rad), s = std::sin(rad);
-  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
-}
+Rotation::Rotation(double rad) : c(std::cos(rad)), s(std::sin(rad)) {}
+
+Eigen::Vector2d rotate(const Eigen::Vector2d& v, double rad) { return Rotation(rad)(v); }
 
 Eigen::Vector2d heading_vector(double rad) { return {std::cos(rad), std::sin(rad)}; }
 

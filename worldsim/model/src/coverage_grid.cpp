@@ -7,41 +7,8 @@ namespace swarmsweep::world {
 
 std::vector<CellIndex> supercover(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                   const Eigen::Vector2d& origin, double cell_m) {
-  const Eigen::Vector2d a = (from - origin) / cell_m;
-  const Eigen::Vector2d b = (to - origin) / cell_m;
-  CellIndex c{static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y()))};
-  const CellIndex end{static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y()))};
-  std::vector<CellIndex> cells{c};
-  const Eigen::Vector2d d = b - a;
-  const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0);
-  const int sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
-  constexpr double inf = std::numeric_limits<double>::infinity();
-  // Parameter t in [0, 1] along the segment at which the next vertical / horizontal line is hit.
-  double tx = sx ? ((c.ix + (sx > 0 ? 1 : 0)) - a.x()) / d.x() : inf;
-  double ty = sy ? ((c.iy + (sy > 0 ? 1 : 0)) - a.y()) / d.y() : inf;
-  const double dtx = sx ? 1.0 / std::abs(d.x()) : inf;
-  const double dty = sy ? 1.0 / std::abs(d.y()) : inf;
-  constexpr double kCornerEps = 1e-12;
-  const int max_steps = std::abs(end.ix - c.ix) + std::abs(end.iy - c.iy);
-  for (int n = 0; n < max_steps && !(c == end); ++n) {
-    if (std::abs(tx - ty) <= kCornerEps) {
-      // Through a corner: the two side cells are touched too.
-      cells.push_back({c.ix + sx, c.iy});
-      cells.push_back({c.ix, c.iy + sy});
-      c.ix += sx;
-      c.iy += sy;
-      tx += dtx;
-      ty += dty;
-      ++n;
-    } else if (tx < ty) {
-      c.ix += sx;
-      tx += dtx;
-    } else {
-      c.iy += sy;
-      ty += dty;
-    }
-    cells.push_back(c);
-  }
+  std::vector<CellIndex> cells;
+  walk_supercover(from, to, origin, cell_m, [&](const CellIndex& c) { cells.push_back(c); });
   return cells;
 }
 
@@ -72,14 +39,6 @@ bool CoverageGrid::visit(const CellIndex& c) {
   if (!in_arena(c)) return false;
   if (visits_[index(c)]++ == 0) ++covered_;
   return true;
-}
-
-void CoverageGrid::visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                              const std::function<void(const CellIndex&)>& on_visit) {
-  const auto cells = supercover(from, to, origin_, cell_m_);
-  for (std::size_t i = 1; i < cells.size(); ++i) {
-    if (visit(cells[i]) && on_visit) on_visit(cells[i]);
-  }
 }
 
 int CoverageGrid::visits(const CellIndex& c) const { return in_grid(c) ? visits_[index(c)] : 0; }

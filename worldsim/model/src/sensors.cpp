@@ -4,11 +4,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace swarmsweep::world {
 
-Eigen::Vector3d to_body(const Eigen::Vector3d& w, double yaw) {
-  const Eigen::Vector2d h = hal::rotate(w.head<2>(), -yaw);
+Eigen::Vector3d to_body(const Eigen::Vector3d& w, double yaw) { return to_body(w, hal::Rotation(-yaw)); }
+
+Eigen::Vector3d to_body(const Eigen::Vector3d& w, const hal::Rotation& world_to_body) {
+  const Eigen::Vector2d h = world_to_body(w.head<2>());
   return {h.x(), h.y(), w.z()};
 }
 
@@ -34,61 +37,123 @@ bool segment_meets_square(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
 }
 
 template <class T>
-void keep_nearest(std::vector<std::pair<double, T>>& items, std::size_t cap, std::vector<T>& out) {
-  std::stable_sort(items.begin(), items.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  for (std::size_t i = 0; i < items.size() && i < cap; ++i) out.push_back(items[i].second);
+struct Found {
+  double distance;
+  std::size_t id;
+  T item;
+};
+
+// Nearest first, ties by id: the order a stable sort by distance of an id-ordered list gives.
+template <class T>
+void keep_nearest(std::vector<Found<T>>& items, std::size_t cap, std::vector<T>& out) {
+  const auto nearer = [](const Found<T>& x, const Found<T>& y) {
+    return x.distance < y.distance || (x.distance == y.distance && x.id < y.id);
+  };
+  const std::size_t n = std::min(cap, items.size());
+  if (n == items.size()) {
+    std::sort(items.begin(), items.end(), nearer);
+  } else {
+    std::partial_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(n), items.end(), nearer);
+  }
+  for (std::size_t i = 0; i < n; ++i) out.push_back(items[i].item);
 }
 
 }  // namespace
 
 std::vector<protocol::EdgeDetection> detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg) {
   std::vector<protocol::EdgeDetection> out;
+  detect_boundaries(arena, uav, fov_deg, out);
+  return out;
+}
+
+void detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg,
+                       std::vector<protocol::EdgeDetection>& out) {
+  out.clear();
   const double half_width = std::max(0.0, uav.position.z()) * std::tan(hal::deg2rad(fov_deg) / 2);
+  // The footprint's corners are half_width * sqrt(2) from its centre: an edge whose line is farther
+  // (with a margin far above rounding) cannot meet it, and needs no rotation into the body frame.
+  const double reach = half_width * 1.4143 + 1e-9;
   const Eigen::Vector2d p = uav.position.head<2>();
+  std::optional<hal::Rotation> to_body;
   for (const auto& e : arena.edges()) {
-    const Eigen::Vector2d a = hal::rotate(e.a - p, -uav.yaw);
-    const Eigen::Vector2d b = hal::rotate(e.b - p, -uav.yaw);
+    if (std::abs(e.signed_distance(p)) > reach) continue;
+    if (!to_body) to_body.emplace(-uav.yaw);
+    const Eigen::Vector2d a = (*to_body)(e.a - p);
+    const Eigen::Vector2d b = (*to_body)(e.b - p);
     if (!segment_meets_square(a, b, half_width)) continue;
-    const Eigen::Vector2d n = hal::rotate(e.inward_normal, -uav.yaw);
+    const Eigen::Vector2d n = (*to_body)(e.inward_normal);
     out.push_back({e.signed_distance(p), n.x(), n.y()});
     if (out.size() == protocol::kMaxEdges) break;
   }
-  return out;
+}
+
+std::vector<std::size_t> all_ids(std::size_t n) {
+  std::vector<std::size_t> ids(n);
+  for (std::size_t i = 0; i < n; ++i) ids[i] = i;
+  return ids;
 }
 
 std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
                                              double range_m, double band_m) {
-  std::vector<std::pair<double, protocol::Vec3>> found;
+  return detect_obstacles(uavs, self, range_m, band_m, all_ids(uavs.size()));
+}
+
+std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
+                                             double range_m, double band_m,
+                                             const std::vector<std::size_t>& candidates) {
+  std::vector<protocol::Vec3> out;
+  detect_obstacles(uavs, self, range_m, band_m, candidates, out);
+  return out;
+}
+
+void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, double range_m, double band_m,
+                      const std::vector<std::size_t>& candidates, std::vector<protocol::Vec3>& out) {
+  out.clear();
+  thread_local std::vector<Found<protocol::Vec3>> found;
+  found.clear();
   const auto& me = uavs[self];
-  for (std::size_t j = 0; j < uavs.size(); ++j) {
+  const hal::Rotation to_me(-me.yaw);
+  for (const std::size_t j : candidates) {
     if (j == self || !uavs[j].alive) continue;
     const Eigen::Vector3d rel = uavs[j].position - me.position;
     const double horizontal = rel.head<2>().norm();
-    if (horizontal > range_m || std::abs(rel.z()) > band_m) continue;
-    const Eigen::Vector3d b = to_body(rel, me.yaw);
-    found.push_back({horizontal, {b.x(), b.y(), b.z()}});
+    if (!(horizontal <= range_m) || std::abs(rel.z()) > band_m) continue;  // a NaN position is not seen
+    const Eigen::Vector3d b = to_body(rel, to_me);
+    found.push_back({horizontal, j, {b.x(), b.y(), b.z()}});
   }
-  std::vector<protocol::Vec3> out;
   keep_nearest(found, protocol::kMaxObstacles, out);
-  return out;
 }
 
 std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
                                                                std::size_t self, double range_m) {
-  std::vector<std::pair<double, protocol::NeighbourObservation>> found;
+  return observe_neighbours(uavs, self, range_m, all_ids(uavs.size()));
+}
+
+std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
+                                                               std::size_t self, double range_m,
+                                                               const std::vector<std::size_t>& candidates) {
+  std::vector<protocol::NeighbourObservation> out;
+  observe_neighbours(uavs, self, range_m, candidates, out);
+  return out;
+}
+
+void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, double range_m,
+                        const std::vector<std::size_t>& candidates, std::vector<protocol::NeighbourObservation>& out) {
+  out.clear();
+  thread_local std::vector<Found<protocol::NeighbourObservation>> found;
+  found.clear();
   const auto& me = uavs[self];
-  for (std::size_t j = 0; j < uavs.size(); ++j) {
+  const hal::Rotation to_me(-me.yaw);
+  for (const std::size_t j : candidates) {
     if (j == self || !uavs[j].alive) continue;
     const Eigen::Vector3d rel = uavs[j].position - me.position;
     const double distance = rel.norm();
-    if (distance > range_m) continue;
-    const Eigen::Vector3d b = to_body(rel, me.yaw);
-    found.push_back({distance, {static_cast<std::int32_t>(j), {b.x(), b.y(), b.z()},
-                                hal::wrap_angle(uavs[j].yaw - me.yaw)}});
+    if (!(distance <= range_m)) continue;  // a NaN position is not seen
+    const Eigen::Vector3d b = to_body(rel, to_me);
+    found.push_back({distance, j, {static_cast<std::int32_t>(j), {b.x(), b.y(), b.z()},
+                                   hal::wrap_angle(uavs[j].yaw - me.yaw)}});
   }
-  std::vector<protocol::NeighbourObservation> out;
   keep_nearest(found, protocol::kMaxNeighbours, out);
-  return out;
 }
 
 }  // namespace swarmsweep::world

@@ -5,6 +5,7 @@
 
 #include "swarmsweep/hal/geometry.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace swarmsweep::world {
@@ -21,6 +22,23 @@ bool finite(const protocol::Command& c) {
   return std::isfinite(c.body_vx) && std::isfinite(c.body_vy) && std::isfinite(c.yaw_rate) &&
          std::isfinite(c.altitude);
 }
+// A new step's bundle, its lists emptied but their storage kept (no allocation per UAV per step).
+void reset_keeping_capacity(protocol::SensorBundle& b) {
+  auto edges = std::move(b.edges);
+  auto obstacles = std::move(b.obstacles);
+  auto neighbours = std::move(b.neighbours);
+  auto inbox = std::move(b.inbox);
+  b = protocol::SensorBundle{};
+  edges.clear();
+  obstacles.clear();
+  neighbours.clear();
+  inbox.clear();
+  b.edges = std::move(edges);
+  b.obstacles = std::move(obstacles);
+  b.neighbours = std::move(neighbours);
+  b.inbox = std::move(inbox);
+}
+
 // Stream id of the world's own noise, apart from every agent's stream (agents use their id).
 constexpr std::uint64_t kWorldStream = 0xFFFF'FFFF'0000'0001ULL;
 }  // namespace
@@ -36,6 +54,7 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       noise_(hal::Random::derive(seed, kWorldStream)),
       uavs_(std::move(start)),
       actuation_(uavs_.size()),
+      headings_(uavs_.size()),
       was_valid_(uavs_.size(), 0),
       real_(uavs_.size(), 0),
       measured_(uavs_.size()),
@@ -43,9 +62,11 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       outboxes_(uavs_.size()),
       inboxes_(uavs_.size()),
       bundles_(uavs_.size()),
-      visits_(uavs_.size(), 0) {
+      visits_(uavs_.size(), 0),
+      near_(std::max({params.obstacle_range_m, params.relpos_range_m, params.radio_max_range_m, 1.0})) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
   // A UAV that starts valid counts its current cell (sampling is off until its first command).
+  near_.rebuild(uavs_);
   update_stats();
   sense();
 }
@@ -102,7 +123,8 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   for (int k = 0; k < substeps; ++k) substep(dt, static_cast<double>(k + 1) / substeps);
   if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
-  inboxes_ = deliver(outboxes_, uavs_, radio_, noise_);
+  near_.rebuild(uavs_);
+  inboxes_ = deliver(outboxes_, uavs_, radio_, noise_, &near_);
   update_stats();
   sense();
 }
@@ -119,7 +141,7 @@ void World::substep(double dt, double fraction) {
       u.yaw = m.yaw;
       u.yaw_rate = m.yaw_rate;
     } else {
-      integrate(u, actuation_[i].setpoint, p_.uav, dt);
+      integrate(u, actuation_[i].setpoint, p_.uav, dt, headings_[i]);
     }
     const Eigen::Vector2d after = u.position.head<2>();
     stats_.distance_flown_m += (after - before).norm();
@@ -143,11 +165,14 @@ void World::count_visit(const CellIndex& c, std::size_t uav) {
   if (pheromone_on_) pheromone_.deposit(c, p_.pheromone_deposit);
 }
 
+// Only pairs closer than the smallest separation so far can lower it, so the grid query's radius
+// shrinks with it: the same minimum as over every pair.
 void World::update_stats() {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     if (!uavs_[i].alive) continue;
-    for (std::size_t j = i + 1; j < uavs_.size(); ++j) {
-      if (!uavs_[j].alive) continue;
+    near_.candidates(uavs_[i].position.head<2>(), stats_.min_separation_m, candidates_);
+    for (const std::size_t j : candidates_) {
+      if (j <= i || !uavs_[j].alive) continue;
       stats_.min_separation_m = std::min(stats_.min_separation_m, (uavs_[i].position - uavs_[j].position).norm());
     }
   }
@@ -157,7 +182,7 @@ void World::sense() {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     auto& b = bundles_[i];
     const auto& u = uavs_[i];
-    b = protocol::SensorBundle{};
+    reset_keeping_capacity(b);
     b.agent_id = static_cast<std::int32_t>(i);
     b.step = step_;
     b.time_s = time_s();
@@ -165,13 +190,14 @@ void World::sense() {
     b.sender_positions = radio_.sender_position;
     if (!u.alive) continue;
     b.altitude = u.position.z();
-    const Eigen::Vector3d v = to_body(u.velocity, u.yaw);
+    const Eigen::Vector3d v = to_body(u.velocity, hal::Rotation(-u.yaw));
     b.body_velocity = {v.x(), v.y(), v.z()};
     b.yaw = u.yaw;
     b.yaw_rate = u.yaw_rate;
-    b.edges = detect_boundaries(arena_, u, p_.camera_fov_deg);
-    b.obstacles = detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m);
-    b.neighbours = observe_neighbours(uavs_, i, p_.relpos_range_m);
+    detect_boundaries(arena_, u, p_.camera_fov_deg, b.edges);
+    near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_);
+    detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, b.obstacles);
+    observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, b.neighbours);
     b.inbox = inboxes_[i];
     if (pheromone_on_) {
       const auto probe = [&](double angle_deg) {

@@ -4,7 +4,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <functional>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace swarmsweep::world {
@@ -14,8 +15,12 @@ struct CellIndex {
   bool operator==(const CellIndex&) const = default;
 };
 
-// Every cell a segment passes through, in order, starting with the cell of `from`. Where the
-// segment crosses a cell corner exactly, both side cells are included (supercover).
+// Calls f for every cell a segment passes through, in order, starting with the cell of `from`.
+// Where the segment crosses a cell corner exactly, both side cells are included (supercover).
+template <class F>
+void walk_supercover(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Eigen::Vector2d& origin,
+                     double cell_m, F&& f);
+// The same cells, as a list.
 std::vector<CellIndex> supercover(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
                                   const Eigen::Vector2d& origin, double cell_m);
 
@@ -30,8 +35,20 @@ class CoverageGrid {
   bool visit(const CellIndex& c);
   // Counts every cell entered on the way from `from` to `to` (not the cell of `from`), calling
   // on_visit for each counted cell.
-  void visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to,
-                  const std::function<void(const CellIndex&)>& on_visit = {});
+  template <class OnVisit>
+  void visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to, OnVisit&& on_visit) {
+    bool first = true;
+    walk_supercover(from, to, origin_, cell_m_, [&](const CellIndex& c) {
+      if (first) {
+        first = false;
+      } else if (visit(c)) {
+        on_visit(c);
+      }
+    });
+  }
+  void visit_path(const Eigen::Vector2d& from, const Eigen::Vector2d& to) {
+    visit_path(from, to, [](const CellIndex&) {});
+  }
 
   int visits(const CellIndex& c) const;
   int nx() const { return nx_; }
@@ -60,5 +77,45 @@ class CoverageGrid {
   std::size_t arena_cells_ = 0;
   std::size_t covered_ = 0;
 };
+
+template <class F>
+void walk_supercover(const Eigen::Vector2d& from, const Eigen::Vector2d& to, const Eigen::Vector2d& origin,
+                     double cell_m, F&& f) {
+  const Eigen::Vector2d a = (from - origin) / cell_m;
+  const Eigen::Vector2d b = (to - origin) / cell_m;
+  CellIndex c{static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y()))};
+  const CellIndex end{static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y()))};
+  f(c);
+  const Eigen::Vector2d d = b - a;
+  const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0);
+  const int sy = d.y() > 0 ? 1 : (d.y() < 0 ? -1 : 0);
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // Parameter t in [0, 1] along the segment at which the next vertical / horizontal line is hit.
+  double tx = sx ? ((c.ix + (sx > 0 ? 1 : 0)) - a.x()) / d.x() : inf;
+  double ty = sy ? ((c.iy + (sy > 0 ? 1 : 0)) - a.y()) / d.y() : inf;
+  const double dtx = sx ? 1.0 / std::abs(d.x()) : inf;
+  const double dty = sy ? 1.0 / std::abs(d.y()) : inf;
+  constexpr double kCornerEps = 1e-12;
+  const int max_steps = std::abs(end.ix - c.ix) + std::abs(end.iy - c.iy);
+  for (int n = 0; n < max_steps && !(c == end); ++n) {
+    if (std::abs(tx - ty) <= kCornerEps) {
+      // Through a corner: the two side cells are touched too.
+      f(CellIndex{c.ix + sx, c.iy});
+      f(CellIndex{c.ix, c.iy + sy});
+      c.ix += sx;
+      c.iy += sy;
+      tx += dtx;
+      ty += dty;
+      ++n;
+    } else if (tx < ty) {
+      c.ix += sx;
+      tx += dtx;
+    } else {
+      c.iy += sy;
+      ty += dty;
+    }
+    f(c);
+  }
+}
 
 }  // namespace swarmsweep::world

@@ -2,6 +2,7 @@
 
 #include "swarmsweep/hal/random.hpp"
 #include "swarmsweep/protocol/step_data.hpp"
+#include "swarmsweep/world/spatial_grid.hpp"
 #include "swarmsweep/world/uav_model.hpp"
 
 #include <vector>
@@ -16,9 +17,10 @@ struct RadioSettings {
 
 // Delivers every live sender's broadcasts to every other live UAV within the message's range
 // (capped at max_range_m, 3-D distance), in order of sender id then message order. Loss draws come
-// from `rng` in that same order, so delivery is deterministic for a given stream.
+// from `rng` in that same order, so delivery is deterministic for a given stream. With `grid`
+// (built on `uavs`), only the UAVs near each sender are looked at: the same result, faster.
 std::vector<std::vector<protocol::ReceivedMessage>> deliver(
     const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
-    const RadioSettings& settings, hal::Random& rng);
+    const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid = nullptr);
 
 }  // namespace swarmsweep::world

@@ -2,7 +2,11 @@
 
 #include "swarmsweep/config/scenario.hpp"
 
+#include "swarmsweep/hal/geometry.hpp"
+
 #include <Eigen/Core>
+
+#include <cstdint>
 
 namespace swarmsweep::world {
 
@@ -22,5 +26,17 @@ struct UavSetpoint {
 // acceleration, altitude tracks its target with a bounded climb rate, yaw follows the commanded
 // rate up to its bound.
 void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt);
+
+// The heading's rotation of the last yaw seen: a UAV that is not turning reuses it (recomputed
+// whenever the yaw's bits change, so the result is the same as without it).
+class HeadingCache {
+ public:
+  const hal::Rotation& of(double yaw);
+
+ private:
+  std::uint64_t bits_ = ~std::uint64_t{0};  // a NaN's bits: no yaw seen yet
+  hal::Rotation rotation_{0};
+};
+void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt, HeadingCache& heading);
 
 }  // namespace swarmsweep::world

@@ -9,6 +9,7 @@
 #include "swarmsweep/world/coverage_grid.hpp"
 #include "swarmsweep/world/pheromone_field.hpp"
 #include "swarmsweep/world/radio_medium.hpp"
+#include "swarmsweep/world/spatial_grid.hpp"
 #include "swarmsweep/world/uav_model.hpp"
 
 #include <cstdint>
@@ -86,6 +87,7 @@ class World {
   hal::Random noise_;
   std::vector<UavState> uavs_;
   std::vector<Actuation> actuation_;
+  std::vector<HeadingCache> headings_;
   std::vector<std::uint8_t> was_valid_;
   std::vector<std::uint8_t> real_;
   bool any_real_ = false;
@@ -98,6 +100,8 @@ class World {
   std::vector<int> counted_cells_;
   std::vector<std::int64_t> visits_;
   std::int64_t step_ = 0;
+  SpatialGrid near_;                     // the UAVs' positions now, for every range query
+  std::vector<std::size_t> candidates_;  // scratch for near_ queries
 };
 
 }  // namespace swarmsweep::world

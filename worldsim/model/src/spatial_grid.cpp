@@ -1,0 +1,79 @@
+#include "swarmsweep/world/spatial_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace swarmsweep::world {
+
+namespace {
+// A swarm spread far apart (one UAV far outside the arena) must not make a huge grid:
+// beyond this many cells per UAV, the cells grow instead.
+constexpr double kMaxCellsPerUav = 4;
+constexpr double kMinCells = 64;
+}  // namespace
+
+SpatialGrid::SpatialGrid(double cell_m) : base_cell_m_(cell_m), cell_m_(cell_m) {
+  if (!(cell_m > 0) || !std::isfinite(cell_m)) throw std::invalid_argument("spatial grid cell must be > 0");
+}
+
+int SpatialGrid::column(double x) const {
+  const double c = std::floor((x - origin_.x()) / cell_m_);
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+}
+
+int SpatialGrid::row(double y) const {
+  const double c = std::floor((y - origin_.y()) / cell_m_);
+  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+}
+
+void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
+  Eigen::Vector2d lo(0, 0), hi(0, 0);
+  std::size_t live = 0;
+  for (const auto& u : uavs) {
+    if (!u.alive || !u.position.head<2>().allFinite()) continue;
+    const Eigen::Vector2d p = u.position.head<2>();
+    lo = live ? lo.cwiseMin(p) : p;
+    hi = live ? hi.cwiseMax(p) : p;
+    ++live;
+  }
+  origin_ = lo;
+  const Eigen::Vector2d extent = hi - lo;
+  const double max_cells = std::max(kMinCells, kMaxCellsPerUav * static_cast<double>(live));
+  cell_m_ = std::max(base_cell_m_, std::sqrt(extent.x() * extent.y() / max_cells));
+  cell_m_ = std::max({cell_m_, extent.x() / max_cells, extent.y() / max_cells});
+  nx_ = static_cast<int>(std::floor(extent.x() / cell_m_)) + 1;
+  ny_ = static_cast<int>(std::floor(extent.y() / cell_m_)) + 1;
+  const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
+  start_.assign(cells + 1, 0);
+  cell_of_.assign(uavs.size(), -1);
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    const auto& u = uavs[i];
+    if (!u.alive || !u.position.head<2>().allFinite()) continue;
+    cell_of_[i] = row(u.position.y()) * nx_ + column(u.position.x());
+    ++start_[static_cast<std::size_t>(cell_of_[i]) + 1];
+  }
+  for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
+  ids_.resize(live);
+  std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+  for (std::size_t i = 0; i < uavs.size(); ++i) {
+    if (cell_of_[i] >= 0) ids_[fill[static_cast<std::size_t>(cell_of_[i])]++] = i;  // ascending within a cell
+  }
+}
+
+void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std::size_t>& out) const {
+  out.clear();
+  if (ids_.empty() || !(r >= 0) || !p.allFinite()) return;
+  const int x0 = column(p.x() - r), x1 = column(p.x() + r);
+  const int y0 = row(p.y() - r), y1 = row(p.y() + r);
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const auto c = static_cast<std::size_t>(y * nx_ + x);
+      out.insert(out.end(), ids_.begin() + static_cast<std::ptrdiff_t>(start_[c]),
+                 ids_.begin() + static_cast<std::ptrdiff_t>(start_[c + 1]));
+    }
+  }
+  if (x1 > x0 || y1 > y0) std::sort(out.begin(), out.end());
+}
+
+}  // namespace swarmsweep::world
