@@ -10,7 +10,17 @@ namespace swarmsweep::world {
 std::vector<std::vector<protocol::ReceivedMessage>> deliver(
     const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
     const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid) {
-  std::vector<std::vector<protocol::ReceivedMessage>> inboxes(uavs.size());
+  std::vector<std::vector<protocol::ReceivedMessage>> inboxes;
+  deliver(outboxes, uavs, settings, rng, grid, inboxes);
+  return inboxes;
+}
+
+void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
+             const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid,
+             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes) {
+  inboxes.resize(uavs.size());
+  thread_local std::vector<std::size_t> used;  // messages in inboxes[r] so far; the rest is old storage
+  used.assign(uavs.size(), 0);
   const std::vector<std::size_t> everyone = grid ? std::vector<std::size_t>{} : all_ids(uavs.size());
   std::vector<std::size_t> near;
   for (std::size_t s = 0; s < outboxes.size() && s < uavs.size(); ++s) {
@@ -24,20 +34,22 @@ std::vector<std::vector<protocol::ReceivedMessage>> deliver(
         const Eigen::Vector3d rel = uavs[s].position - uavs[r].position;
         if (rel.norm() > range) continue;
         if (settings.loss_probability > 0 && rng.bernoulli(settings.loss_probability)) continue;
-        if (inboxes[r].size() >= protocol::kMaxInbox) continue;
-        protocol::ReceivedMessage m;
+        if (used[r] >= protocol::kMaxInbox) continue;
+        auto& inbox = inboxes[r];
+        if (used[r] == inbox.size()) inbox.emplace_back();
+        protocol::ReceivedMessage& m = inbox[used[r]++];
         m.sender = static_cast<std::int32_t>(s);
-        m.payload = message.payload;
+        m.payload.assign(message.payload.begin(), message.payload.end());
+        m.has_position = settings.sender_position;
+        m.position = {};
         if (settings.sender_position) {
           const Eigen::Vector3d b = to_body(rel, uavs[r].yaw);
-          m.has_position = true;
           m.position = {b.x(), b.y(), b.z()};
         }
-        inboxes[r].push_back(std::move(m));
       }
     }
   }
-  return inboxes;
+  for (std::size_t r = 0; r < uavs.size(); ++r) inboxes[r].resize(used[r]);
 }
 
 }  // namespace swarmsweep::world

@@ -23,6 +23,7 @@ bool finite(const protocol::Command& c) {
          std::isfinite(c.altitude);
 }
 // A new step's bundle, its lists emptied but their storage kept (no allocation per UAV per step).
+// The inbox keeps its messages, to be overwritten in place.
 void reset_keeping_capacity(protocol::SensorBundle& b) {
   auto edges = std::move(b.edges);
   auto obstacles = std::move(b.obstacles);
@@ -32,7 +33,6 @@ void reset_keeping_capacity(protocol::SensorBundle& b) {
   edges.clear();
   obstacles.clear();
   neighbours.clear();
-  inbox.clear();
   b.edges = std::move(edges);
   b.obstacles = std::move(obstacles);
   b.neighbours = std::move(neighbours);
@@ -124,7 +124,7 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
   near_.rebuild(uavs_);
-  inboxes_ = deliver(outboxes_, uavs_, radio_, noise_, &near_);
+  deliver(outboxes_, uavs_, radio_, noise_, &near_, inboxes_);
   update_stats();
   sense();
 }
@@ -188,7 +188,10 @@ void World::sense() {
     b.time_s = time_s();
     b.period_s = period_s_;
     b.sender_positions = radio_.sender_position;
-    if (!u.alive) continue;
+    if (!u.alive) {
+      b.inbox.clear();
+      continue;
+    }
     b.altitude = u.position.z();
     const Eigen::Vector3d v = to_body(u.velocity, hal::Rotation(-u.yaw));
     b.body_velocity = {v.x(), v.y(), v.z()};

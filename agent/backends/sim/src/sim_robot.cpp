@@ -106,12 +106,15 @@ class Radio : public hal::Radio {
   std::size_t max_payload_bytes() const override { return protocol::kRadioPayload; }
   void load(const protocol::SensorBundle& b) {
     outbox.clear();
-    received_.clear();
     sender_positions_ = b.sender_positions;
-    for (const auto& m : b.inbox) {
-      hal::RadioMessage r{m.sender, m.payload, std::nullopt};
-      if (m.has_position) r.sender_position = eig(m.position);
-      received_.push_back(std::move(r));
+    // Element by element, so that each message's payload reuses the storage of the last step's.
+    received_.resize(b.inbox.size());
+    for (std::size_t i = 0; i < b.inbox.size(); ++i) {
+      const auto& m = b.inbox[i];
+      auto& r = received_[i];
+      r.sender = m.sender;
+      r.payload.assign(m.payload.begin(), m.payload.end());
+      r.sender_position = m.has_position ? std::optional<Eigen::Vector3d>(eig(m.position)) : std::nullopt;
     }
   }
   std::vector<protocol::Broadcast> outbox;

@@ -22,5 +22,9 @@ struct RadioSettings {
 std::vector<std::vector<protocol::ReceivedMessage>> deliver(
     const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
     const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid = nullptr);
+// The same into `inboxes`, whose messages' storage is reused.
+void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
+             const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid,
+             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes);
 
 }  // namespace swarmsweep::world
