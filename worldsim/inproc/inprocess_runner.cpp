@@ -18,8 +18,9 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
   sim::SimCapabilities capabilities;
   capabilities.sender_positions = params.radio_sender_position.value_or(false);
   capabilities.pheromones = params.pheromone_enabled.value_or(false);
-  sim::check_devices(scenario.approach, scenario.controllers, capabilities);
+  const auto asked = sim::check_devices(scenario.approach, scenario.controllers, capabilities);
   world::CoverageRun run(scenario);
+  run.world().set_relative_positioning(asked.relative_positioning);
   std::optional<record::Recorder> recorder;
   if (record) {
     recorder.emplace(run.world(), scenario.approach, scenario.seed);

@@ -14,12 +14,12 @@ void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
   app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
   app.add_option("--seed", seed, "run seed");
-  app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 1000));
+  app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 10000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
   app.add_option("--real-ids", real_ids, "hardware in the loop: these agents fly real autopilots (added to hil.vehicles, "
                                          "each starting where the simulator would start it)")
       ->delimiter(',')
-      ->check(CLI::Range(0, 999));
+      ->check(CLI::Range(0, 9999));
 }
 
 void ProcessOptions::add_to(CLI::App& app, bool with_dds_profile) {

@@ -360,8 +360,8 @@ Scenario from_node(const YAML::Node& root) {
 }  // namespace
 
 void validate(const Scenario& s) {
-  if (s.agents < 1 || s.agents > 1000) {
-    throw ConfigError("config: agents: must be within [1, 1000], got " + std::to_string(s.agents));
+  if (s.agents < 1 || s.agents > 10000) {
+    throw ConfigError("config: agents: must be within [1, 10000], got " + std::to_string(s.agents));
   }
   const auto& known = controllers::paper_approaches();
   if (std::find(known.begin(), known.end(), s.approach) == known.end()) {

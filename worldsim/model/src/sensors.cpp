@@ -36,26 +36,22 @@ bool segment_meets_square(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
   return true;
 }
 
-template <class T>
 struct Found {
   double distance;
   std::size_t id;
-  T item;
 };
 
-// Nearest first, ties by id: the order a stable sort by distance of an id-ordered list gives.
-template <class T>
-void keep_nearest(std::vector<Found<T>>& items, std::size_t cap, std::vector<T>& out) {
-  const auto nearer = [](const Found<T>& x, const Found<T>& y) {
+// The `cap` nearest, nearest first, ties by id: the order a stable sort by distance of an
+// id-ordered list gives, whatever order `found` came in.
+void keep_nearest(std::vector<Found>& found, std::size_t cap) {
+  const auto nearer = [](const Found& x, const Found& y) {
     return x.distance < y.distance || (x.distance == y.distance && x.id < y.id);
   };
-  const std::size_t n = std::min(cap, items.size());
-  if (n == items.size()) {
-    std::sort(items.begin(), items.end(), nearer);
-  } else {
-    std::partial_sort(items.begin(), items.begin() + static_cast<std::ptrdiff_t>(n), items.end(), nearer);
+  if (found.size() > cap) {
+    std::nth_element(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(cap), found.end(), nearer);
+    found.resize(cap);
   }
-  for (std::size_t i = 0; i < n; ++i) out.push_back(items[i].item);
+  std::sort(found.begin(), found.end(), nearer);
 }
 
 }  // namespace
@@ -109,19 +105,23 @@ std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, 
 void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, double range_m, double band_m,
                       const std::vector<std::size_t>& candidates, std::vector<protocol::Vec3>& out) {
   out.clear();
-  thread_local std::vector<Found<protocol::Vec3>> found;
+  thread_local std::vector<Found> found;
   found.clear();
   const auto& me = uavs[self];
-  const hal::Rotation to_me(-me.yaw);
   for (const std::size_t j : candidates) {
     if (j == self || !uavs[j].alive) continue;
     const Eigen::Vector3d rel = uavs[j].position - me.position;
     const double horizontal = rel.head<2>().norm();
     if (!(horizontal <= range_m) || std::abs(rel.z()) > band_m) continue;  // a NaN position is not seen
-    const Eigen::Vector3d b = to_body(rel, to_me);
-    found.push_back({horizontal, j, {b.x(), b.y(), b.z()}});
+    found.push_back({horizontal, j});
   }
-  keep_nearest(found, protocol::kMaxObstacles, out);
+  keep_nearest(found, protocol::kMaxObstacles);
+  if (found.empty()) return;
+  const hal::Rotation to_me(-me.yaw);
+  for (const auto& f : found) {
+    const Eigen::Vector3d b = to_body(uavs[f.id].position - me.position, to_me);
+    out.push_back({b.x(), b.y(), b.z()});
+  }
 }
 
 std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
@@ -140,20 +140,23 @@ std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector
 void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, double range_m,
                         const std::vector<std::size_t>& candidates, std::vector<protocol::NeighbourObservation>& out) {
   out.clear();
-  thread_local std::vector<Found<protocol::NeighbourObservation>> found;
+  thread_local std::vector<Found> found;
   found.clear();
   const auto& me = uavs[self];
-  const hal::Rotation to_me(-me.yaw);
   for (const std::size_t j : candidates) {
     if (j == self || !uavs[j].alive) continue;
-    const Eigen::Vector3d rel = uavs[j].position - me.position;
-    const double distance = rel.norm();
+    const double distance = (uavs[j].position - me.position).norm();
     if (!(distance <= range_m)) continue;  // a NaN position is not seen
-    const Eigen::Vector3d b = to_body(rel, to_me);
-    found.push_back({distance, j, {static_cast<std::int32_t>(j), {b.x(), b.y(), b.z()},
-                                   hal::wrap_angle(uavs[j].yaw - me.yaw)}});
+    found.push_back({distance, j});
   }
-  keep_nearest(found, protocol::kMaxNeighbours, out);
+  keep_nearest(found, protocol::kMaxNeighbours);
+  if (found.empty()) return;
+  const hal::Rotation to_me(-me.yaw);
+  for (const auto& f : found) {
+    const auto& other = uavs[f.id];
+    const Eigen::Vector3d b = to_body(other.position - me.position, to_me);
+    out.push_back({static_cast<std::int32_t>(f.id), {b.x(), b.y(), b.z()}, hal::wrap_angle(other.yaw - me.yaw)});
+  }
 }
 
 }  // namespace swarmsweep::world

@@ -61,7 +61,7 @@ void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
   }
 }
 
-void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std::size_t>& out) const {
+void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std::size_t>& out, bool sorted) const {
   out.clear();
   if (ids_.empty() || !(r >= 0) || !p.allFinite()) return;
   const int x0 = column(p.x() - r), x1 = column(p.x() + r);
@@ -73,7 +73,7 @@ void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std
                  ids_.begin() + static_cast<std::ptrdiff_t>(start_[c + 1]));
     }
   }
-  if (x1 > x0 || y1 > y0) std::sort(out.begin(), out.end());
+  if (sorted && (x1 > x0 || y1 > y0)) std::sort(out.begin(), out.end());
 }
 
 }  // namespace swarmsweep::world

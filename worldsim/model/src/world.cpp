@@ -170,7 +170,7 @@ void World::count_visit(const CellIndex& c, std::size_t uav) {
 void World::update_stats() {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     if (!uavs_[i].alive) continue;
-    near_.candidates(uavs_[i].position.head<2>(), stats_.min_separation_m, candidates_);
+    near_.candidates(uavs_[i].position.head<2>(), stats_.min_separation_m, candidates_, false);
     for (const std::size_t j : candidates_) {
       if (j <= i || !uavs_[j].alive) continue;
       stats_.min_separation_m = std::min(stats_.min_separation_m, (uavs_[i].position - uavs_[j].position).norm());
@@ -198,9 +198,10 @@ void World::sense() {
     b.yaw = u.yaw;
     b.yaw_rate = u.yaw_rate;
     detect_boundaries(arena_, u, p_.camera_fov_deg, b.edges);
-    near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_);
+    // Unsorted: obstacles and neighbours are ordered by distance, then id, whatever the input order.
+    near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_, false);
     detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, b.obstacles);
-    observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, b.neighbours);
+    if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, b.neighbours);
     b.inbox = inboxes_[i];
     if (pheromone_on_) {
       const auto probe = [&](double angle_deg) {

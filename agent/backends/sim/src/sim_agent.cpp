@@ -4,8 +4,8 @@
 
 namespace swarmsweep::sim {
 
-void check_devices(const std::string& approach, const controllers::ControllerParams& params,
-                   const SimCapabilities& capabilities) {
+DeviceSet check_devices(const std::string& approach, const controllers::ControllerParams& params,
+                        const SimCapabilities& capabilities) {
   SimRobot robot(0, 0, std::make_shared<spdlog::logger>("check", std::make_shared<spdlog::sinks::null_sink_mt>()),
                  capabilities.devices, capabilities.backend);
   protocol::SensorBundle bundle;
@@ -14,6 +14,7 @@ void check_devices(const std::string& approach, const controllers::ControllerPar
   bundle.pheromone.available = capabilities.pheromones;
   robot.load(bundle);
   controllers::make_controller(approach, params)->init(robot);
+  return robot.asked();
 }
 
 SimAgent::SimAgent(int id, const std::string& approach, const controllers::ControllerParams& params,
@@ -26,6 +27,7 @@ protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
   if (!initialised_) {
     // Devices exist only once the first bundle says which the scenario grants (e.g. pheromones).
     controller_->init(robot_);
+    robot_.seal();
     initialised_ = true;
   }
   controller_->step();

@@ -183,16 +183,28 @@ protocol::Command SimRobot::command() const {
 hal::FlightController& SimRobot::flight() { return devices_->flight; }
 hal::SamplingPayload& SimRobot::payload() { return devices_->payload; }
 const hal::Clock& SimRobot::clock() const { return devices_->clock; }
+void SimRobot::ask(bool DeviceSet::*device, const char* name) const {
+  if (asked_.*device) return;
+  if (sealed_) throw std::logic_error(std::string("the controller asked for the ") + name + " after init()");
+  asked_.*device = true;
+}
+
 const hal::BoundaryCamera* SimRobot::boundary_camera() const {
+  ask(&DeviceSet::boundary_camera, "boundary camera");
   return offered_.boundary_camera ? &devices_->camera : nullptr;
 }
 const hal::ObstacleSensor* SimRobot::obstacle_sensor() const {
+  ask(&DeviceSet::obstacle_sensor, "obstacle sensor");
   return offered_.obstacle_sensor ? &devices_->obstacles : nullptr;
 }
 const hal::RelativePositioning* SimRobot::relative_positioning() const {
+  ask(&DeviceSet::relative_positioning, "relative-positioning sensor");
   return offered_.relative_positioning ? &devices_->positioning : nullptr;
 }
-hal::Radio* SimRobot::radio() { return offered_.radio ? &devices_->radio : nullptr; }
+hal::Radio* SimRobot::radio() {
+  ask(&DeviceSet::radio, "radio");
+  return offered_.radio ? &devices_->radio : nullptr;
+}
 const hal::PheromoneSensor* SimRobot::pheromone_sensor() const {
   return devices_->pheromone_available ? &devices_->pheromone : nullptr;
 }

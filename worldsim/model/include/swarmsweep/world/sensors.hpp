@@ -24,7 +24,8 @@ void detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg,
 // at most protocol::kMaxObstacles.
 std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
                                              double range_m, double band_m);
-// The same, looking only at `candidates` (ascending ids, a superset of those in range).
+// The same, looking only at `candidates` (a superset of those in range, in any order); ties in
+// distance go to the lower id, as in a scan of every UAV. The `out` forms reuse its storage.
 std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
                                              double range_m, double band_m,
                                              const std::vector<std::size_t>& candidates);
@@ -39,8 +40,6 @@ std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector
                                                                const std::vector<std::size_t>& candidates);
 void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, double range_m,
                         const std::vector<std::size_t>& candidates, std::vector<protocol::NeighbourObservation>& out);
-void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, double range_m, double band_m,
-                      const std::vector<std::size_t>& candidates, std::vector<protocol::Vec3>& out);
 
 // 0, 1, ..., n - 1: every UAV a candidate (brute force).
 std::vector<std::size_t> all_ids(std::size_t n);

@@ -20,8 +20,9 @@ class SpatialGrid {
   explicit SpatialGrid(double cell_m);
 
   void rebuild(const std::vector<UavState>& uavs);
-  // Live UAVs whose horizontal distance to p may be <= r, ascending ids, into `out` (cleared).
-  void candidates(const Eigen::Vector2d& p, double r, std::vector<std::size_t>& out) const;
+  // Live UAVs whose horizontal distance to p may be <= r, into `out` (cleared): ascending ids, or
+  // in no particular order with `sorted` false (for callers that order what they find themselves).
+  void candidates(const Eigen::Vector2d& p, double r, std::vector<std::size_t>& out, bool sorted = true) const;
 
   double cell_m() const { return cell_m_; }
 

@@ -50,6 +50,11 @@ class World {
   void set_measured(std::size_t id, const UavState& measured);
   bool is_real(std::size_t id) const { return real_[id] != 0; }
 
+  // Relative positioning off: bundles from the next step on carry no neighbours, unless the
+  // scenario adds noise to them (then they are still drawn, to keep the world's noise stream).
+  // For controllers that never asked for that sensor; the costliest one in a crowded swarm.
+  void set_relative_positioning(bool on) { neighbours_on_ = on || p_.relpos_noise_m > 0; }
+
   const std::vector<UavState>& uavs() const { return uavs_; }
   const Arena& arena() const { return arena_; }
   const CoverageGrid& coverage() const { return grid_; }
@@ -83,6 +88,7 @@ class World {
   CoverageGrid grid_;
   PheromoneField pheromone_;
   bool pheromone_on_;
+  bool neighbours_on_ = true;
   RadioSettings radio_;
   hal::Random noise_;
   std::vector<UavState> uavs_;

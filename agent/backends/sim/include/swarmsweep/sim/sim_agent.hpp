@@ -20,8 +20,9 @@ struct SimCapabilities {
 
 // Initialises a throwaway controller against a sim robot with these capabilities, so that a
 // missing device is reported at start-up (throws hal::MissingDevice) rather than at the first step.
-void check_devices(const std::string& approach, const controllers::ControllerParams& params,
-                   const SimCapabilities& capabilities);
+// Returns the devices the controller asked for.
+DeviceSet check_devices(const std::string& approach, const controllers::ControllerParams& params,
+                        const SimCapabilities& capabilities);
 
 class SimAgent {
  public:

@@ -37,7 +37,15 @@ class SimRobot : public hal::Robot {
   hal::Radio* radio() override;
   const hal::PheromoneSensor* pheromone_sensor() const override;
 
+  // The devices the controller has asked for so far (their accessors called).
+  const DeviceSet& asked() const { return asked_; }
+  // From now on, asking for a device not asked for before throws std::logic_error: the simulator
+  // may leave the sensors nobody asked for at start-up unsimulated, so a controller must require()
+  // its devices in init(), never first in step().
+  void seal() { sealed_ = true; }
+
  private:
+  void ask(bool DeviceSet::*device, const char* name) const;
   struct Devices;
   int id_;
   DeviceSet offered_;
@@ -45,6 +53,8 @@ class SimRobot : public hal::Robot {
   hal::Random random_;
   std::shared_ptr<spdlog::logger> logger_;
   std::unique_ptr<Devices> devices_;
+  mutable DeviceSet asked_{false, false, false, false};
+  bool sealed_ = false;
 };
 
 }  // namespace swarmsweep::sim
