@@ -161,6 +161,7 @@ for id in "${!REAL_PID[@]}"; do
 done
 REAL_PID=()
 stop_sitl
+wait_agents || true
 wait 2>/dev/null || true
 if ((world_status != 0)); then
   echo "hil.sh: the world simulator failed (exit ${world_status}): $(tail -n 1 "${RUN_DIR}/logs/worldsim.stderr" 2>/dev/null); logs in ${RUN_DIR}/logs" >&2

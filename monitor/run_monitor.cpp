@@ -19,7 +19,7 @@ using Clock = std::chrono::steady_clock;
 
 struct RunMonitor::Impl {
   Impl(int domain, std::shared_ptr<spdlog::logger> l)
-      : log(std::move(l)), participant(domain, "swarmsweep-monitor") {
+      : log(std::move(l)), participant(domain, "swarmsweep-monitor", 0, dds::kMonitorParticipantId) {
     progress_reader = participant.reader(participant.topic<msg::RunProgressPubSubType>(dds::topics::kProgress),
                                          dds::stream_reader_qos());
     result_reader = participant.reader(participant.topic<msg::RunResultPubSubType>(dds::topics::kResult),

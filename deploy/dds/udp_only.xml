@@ -9,6 +9,8 @@
       <transport_descriptor>
         <transport_id>swarmsweep_udp</transport_id>
         <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
     <participant profile_name="swarmsweep_udp_only" is_default_profile="true">

@@ -67,7 +67,7 @@ monitor_status=0
 run_monitor --no-plots "${monitor_args[@]}" || monitor_status=$?
 world_status=0
 wait "${WORLD_PID}" || world_status=$?
-wait || true
+wait_agents || true
 if ((world_status != 0)); then
   echo "${me}: the world simulator failed (exit ${world_status}): $(tail -n 1 "${RUN_DIR}/logs/worldsim.stderr" 2>/dev/null); logs in ${RUN_DIR}/logs" >&2
   exit 1

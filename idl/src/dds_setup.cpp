@@ -25,6 +25,8 @@ std::string topics::perception(int agent_id, const std::string& kind) {
 std::string topics::telemetry(int agent_id) { return "swarmsweep/telemetry/" + std::to_string(agent_id); }
 
 namespace {
+constexpr std::uint32_t kSocketBufferBytes = 4u << 20;
+
 // Shared memory (Fast DDS's SHM transport and data sharing) is off unless
 // SWARMSWEEP_DDS_SHARED_MEMORY=1. A peer killed while it holds one of their interprocess locks
 // makes Fast DDS 2.9 throw boost::interprocess_exception in the survivors, from threads of its
@@ -129,7 +131,7 @@ void load_profiles(const std::string& xml_file) {
   }
 }
 
-Participant::Participant(int domain, const std::string& name, double lease_s) {
+Participant::Participant(int domain, const std::string& name, double lease_s, int participant_id) {
   if (domain < 0 || domain > 232) {
     throw std::invalid_argument("DDS domain " + std::to_string(domain) + " is outside 0..232");
   }
@@ -144,11 +146,24 @@ Participant::Participant(int domain, const std::string& name, double lease_s) {
   }
   // A profile file that names its own transports (udp_only.xml, a discovery server's) keeps them.
   auto& transport = qos.transport();
+  // The OS default (about 200 KB) overflowed when a hundred agents announced themselves at once:
+  // thousands of discovery datagrams dropped, each costing a heartbeat period to repair. Linux caps
+  // the request at net.core.rmem_max / wmem_max.
+  if (transport.listen_socket_buffer_size == 0) transport.listen_socket_buffer_size = kSocketBufferBytes;
+  if (transport.send_socket_buffer_size == 0) transport.send_socket_buffer_size = kSocketBufferBytes;
   if (!shared_memory_enabled() && transport.use_builtin_transports && transport.user_transports.empty()) {
     transport.use_builtin_transports = false;
-    transport.user_transports.push_back(std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
+    auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+    udp->receiveBufferSize = kSocketBufferBytes;
+    udp->sendBufferSize = kSocketBufferBytes;
+    transport.user_transports.push_back(udp);
   }
-  participant_ = factory->create_participant(domain, qos);
+  if (participant_id >= 0) {
+    qos.wire_protocol().participant_id = participant_id;
+    participant_ = factory->create_participant(domain, qos);
+    qos.wire_protocol().participant_id = -1;
+  }
+  if (!participant_) participant_ = factory->create_participant(domain, qos);
   if (!participant_) {
     bool secured = false;
     for (const auto& p : qos.properties().properties()) secured = secured || p.name().rfind("dds.sec.", 0) == 0;

@@ -53,6 +53,7 @@ YAML
   timeout 60 tail --pid="${agent_pid}" -f /dev/null || fail "${name}: the real agent did not land and exit within 60 s"
   wait "${agent_pid}" || real_status=$?
   kill "${fake_pid}" 2>/dev/null || true
+  wait_agents || true
   wait 2>/dev/null || true
 }
 

@@ -33,7 +33,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
   Impl(const config::Scenario& s, std::shared_ptr<spdlog::logger> l)
-      : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s),
+      : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s, dds::kWorldParticipantId),
         answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)) {
     const int n = s.agents;
     if (!s.hil.vehicles.empty()) hil.emplace(participant, s, log);

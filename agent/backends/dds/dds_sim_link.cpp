@@ -24,7 +24,7 @@ using eprosima::fastrtps::types::ReturnCode_t;
 struct DdsSimLink::Impl : fdds::DataReaderListener {
   Impl(const SimLinkOptions& o, StepFunction f, std::shared_ptr<spdlog::logger> l)
       : options(o), step_fn(std::move(f)), log(std::move(l)),
-        participant(o.domain, "swarmsweep-agent-" + std::to_string(o.id)) {
+        participant(o.domain, "swarmsweep-agent-" + std::to_string(o.id), 0, dds::agent_participant_id(o.id)) {
     auto writer_qos = dds::lockstep_writer_qos();
     // Liveliness announcements go to every participant: a short lease costs lockstep throughput.
     writer_qos.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
@@ -174,6 +174,7 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
   impl_->announce(msg::AGENT_READY);
   const auto start = Clock::now();
   auto joined = start;
+  auto announced = start;
   for (;;) {
     auto& m = *impl_;
     std::unique_lock lock(m.mutex);
@@ -194,6 +195,14 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     const double since = std::chrono::duration<double>(Clock::now() - (m.heard_world ? m.last_heard : start)).count();
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;
+    if (!m.heard_world && Clock::now() - announced > std::chrono::seconds(1)) {
+      // Again, until the world answers: a swarm of a hundred starting at once showed one READY in
+      // a hundred never reaching a world that had matched its writer.
+      announced = Clock::now();
+      lock.unlock();
+      m.announce(msg::AGENT_READY);
+      lock.lock();
+    }
     if (m.heard_world || std::chrono::duration<double>(Clock::now() - joined).count() <= options_.rejoin_after_s) {
       continue;
     }

@@ -77,7 +77,8 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
   const auto options_of_session = session_options(v);
   autopilot::Session session(mavlink::open_link(mavlink::parse_link_url(v.mavlink)), options_of_session, log,
                              std::move(signer), std::move(verifier));
-  dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id));
+  dds::Participant participant(s.lockstep.domain, "swarmsweep-vehicle-" + std::to_string(options.agent_id), 0,
+                               dds::agent_participant_id(options.agent_id));
   const bool in_the_loop = s.hil.real(options.agent_id);
   PerceptionLink perception(participant, options.agent_id, s.agents, v.devices, v.perception_max_age_s, !in_the_loop);
   std::optional<HilLink> hil;

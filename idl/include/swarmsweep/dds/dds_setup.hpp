@@ -52,12 +52,21 @@ fdds::DataReaderQos stream_reader_qos();
 // Throws std::runtime_error with a one-line reason when the file cannot be loaded.
 void load_profiles(const std::string& xml_file);
 
+// RTPS participant ids of a run's processes on one machine. Fast DDS 2.9 picks the first free id
+// itself, but with a hundred agents starting at once about one in a hundred then never
+// communicated, and past about a hundred and two agents none did; ids from the agent id avoid that.
+inline constexpr int kWorldParticipantId = 0;
+inline constexpr int kMonitorParticipantId = 1;
+inline int agent_participant_id(int agent_id) { return agent_id + 2; }
+
 class Participant {
  public:
   // lease_s > 0: other participants drop this one, and unmatch its endpoints, that long after
   // its process is gone (Fast DDS's default is 20 s). Fast DDS 2.9 reports a killed writer's
   // lost liveliness only then, whatever the writer's own lease (eProsima/Fast-DDS#4373).
-  explicit Participant(int domain, const std::string& name, double lease_s = 0);
+  // participant_id >= 0: this participant's RTPS participant id (its ports), instead of the first
+  // free one; if those ports are taken it falls back to the first free one.
+  explicit Participant(int domain, const std::string& name, double lease_s = 0, int participant_id = -1);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
