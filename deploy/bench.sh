@@ -1,42 +1,113 @@
 #!/usr/bin/env bash
-# Lockstep throughput: steps per second with one agent process per UAV over DDS, and with the
-# in-process runner, on this machine. Prints figures; never fails on a slow machine.
-# Usage: deploy/bench.sh [--agents 25] [--repeat 3] [--sim-s 400]
+# Benchmark: lockstep steps per second with one agent process per UAV over DDS, against the OS
+# floor (plain pipes, measured in the same run), and the in-process runner, at several swarm sizes.
+# The arena and start strip grow with the swarm (deploy/lib/scaled_scenario.py). Prints a table,
+# writes the figures as JSON and a log-log PNG. Never fails on a slow machine.
+# Usage: deploy/bench.sh [--agents 25,50,100,200] [--inprocess 25,100,1000,4000] [--repeat 3]
+#                        [--steps 2000] [--json FILE] [--png FILE] [--no-setup]
+#   --agents     DDS swarm sizes (default 25; "" for none)
+#   --inprocess  in-process swarm sizes, RB (default 25,100,1000; "" for none); at 25 also RB with
+#                its recording and SoNS-RW
+#   --repeat     DDS runs per size, median reported (default 3)
+#   --steps      lockstep steps per run (default 2000)
+#   --json, --png  outputs (default runs/bench-<date-time>.json and .png)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "${root}/deploy/lib/launch.sh"
-agents=25 repeat=3 sim_s=400
+agents="25" inprocess="25,100,1000" repeat=3 steps=2000 json="" png="" setup=yes
+usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
 while (($#)); do
   case "$1" in
-    -h | --help) sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
-    --agents) agents="$2"; shift 2 ;;
-    --repeat) repeat="$2"; shift 2 ;;
-    --sim-s) sim_s="$2"; shift 2 ;;
-    *) echo "bench.sh: unknown option '$1'" >&2; exit 2 ;;
+    -h | --help) usage; exit 0 ;;
+    --agents) agents="${2-}"; shift 2 ;;
+    --inprocess) inprocess="${2-}"; shift 2 ;;
+    --repeat) repeat="${2-}"; shift 2 ;;
+    --steps) steps="${2-}"; shift 2 ;;
+    --json) json="${2-}"; shift 2 ;;
+    --png) png="${2-}"; shift 2 ;;
+    --no-setup) setup=no; shift ;;
+    *) echo "bench.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-"${root}/deploy/setup.sh" >/dev/null
+sizes_ok() { [[ -z "$1" || "$1" =~ ^[0-9]+(,[0-9]+)*$ ]]; }
+sizes_ok "${agents}" || { echo "bench.sh: --agents needs a comma-separated list of sizes, got '${agents}'" >&2; exit 2; }
+sizes_ok "${inprocess}" || { echo "bench.sh: --inprocess needs a comma-separated list of sizes, got '${inprocess}'" >&2; exit 2; }
+[[ "${repeat}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --repeat needs a positive integer" >&2; exit 2; }
+[[ "${steps}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --steps needs a positive integer" >&2; exit 2; }
+stamp="$(date +%Y%m%d-%H%M%S)"
+json="${json:-${root}/runs/bench-${stamp}.json}"
+png="${png:-${json%.json}.png}"
+mkdir -p "$(dirname "${json}")" "$(dirname "${png}")"
+[ "${setup}" = no ] || "${root}/deploy/setup.sh" >/dev/null
 work="$(mktemp -d)"
 trap 'stop_all; rm -rf "${work}"' EXIT
-config="${work}/bench.yaml"
-printf 'agents: %s\nworld:\n  max_time_s: %s\nlockstep:\n  linger_s: 0\n' "${agents}" "${sim_s}" > "${config}"
+trap 'echo; echo "bench.sh: interrupted"; exit 130' INT TERM
+figures="${work}/figures.jsonl"
+: > "${figures}"
+sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz control
+record() { echo "$1" >> "${figures}"; }
 
-inproc=$("$(bin_of inproc_run)" --config "${config}" --quiet --out "${work}/inproc" | head -n 1)
-ips=$(/usr/bin/python3 -c "import json;print(round(json.load(open('${work}/inproc/metrics.json'))['timing']['steps_per_s']))")
-echo "in-process runner, ${agents} UAVs: ${ips} steps/s"
+# peak_rss_kb PID...: the largest VmHWM among these processes (0 if all are gone).
+peak_rss_kb() {
+  local p m=0 v
+  for p in "$@"; do
+    v=$(awk '/^VmHWM:/ {print $2}' "/proc/${p}/status" 2>/dev/null || echo 0)
+    ((v > m)) && m=${v}
+  done
+  echo "${m}"
+}
 
-rates=()
-for ((r = 1; r <= repeat; r++)); do
-  RUN_DIR="${work}/dds${r}"
-  DOMAIN=$(free_domain)
-  start_world --config "${config}"
-  start_agents "${agents}" --config "${config}"
-  wait "${WORLD_PID}"
-  wait
-  line=$(grep -h 'lockstep: ' "${RUN_DIR}/logs/worldsim.log" | tail -n 1)
-  rate=$(sed -E 's/.* = ([0-9]+) steps\/s.*/\1/' <<<"${line}")
-  rates+=("${rate}")
-  echo "lockstep over DDS, ${agents} agent processes, run ${r}: ${line#*lockstep: }"
+IFS=',' read -r -a dds_sizes <<< "${agents}"
+for n in "${dds_sizes[@]}"; do
+  config="${work}/scenario_${n}.yaml"
+  python3 "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --linger-s 0 --out "${config}"
+  for ((r = 1; r <= repeat; r++)); do
+    floor=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" --json)
+    record "{\"kind\": \"pipe_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${floor}}"
+    RUN_DIR="${work}/dds_${n}_${r}"
+    DOMAIN=$(free_domain)
+    AGENT_PIDS=()
+    start_world --config "${config}"
+    start_agents "${n}" --config "${config}"
+    world_rss=0 agent_rss=0
+    while kill -0 "${WORLD_PID}" 2>/dev/null; do
+      w=$(peak_rss_kb "${WORLD_PID}"); ((w > world_rss)) && world_rss=${w}
+      a=$(peak_rss_kb "${AGENT_PIDS[@]}"); ((a > agent_rss)) && agent_rss=${a}
+      sleep 0.5
+    done
+    status=0
+    wait "${WORLD_PID}" || status=$?
+    wait_agents || true
+    log="${RUN_DIR}/logs/worldsim.log"
+    line=$(grep -h 'lockstep: ' "${log}" | tail -n 1 || true)
+    rate=$(sed -nE 's/.* = ([0-9]+) steps\/s.*/\1/p' <<<"${line}")
+    start_t=$(head -n 1 "${log}" | sed -E 's/^\[([0-9:.]+)\].*/\1/')
+    go_t=$(grep -h 'lockstep starts' "${log}" | head -n 1 | sed -E 's/^\[([0-9:.]+)\].*/\1/')
+    joined=$(grep -ho 'lockstep starts with [0-9]*' "${log}" | grep -o '[0-9]*$' || echo 0)
+    record "{\"kind\": \"dds\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}}"
+    echo "bench.sh: ${n} agent processes, run ${r}/${repeat}: ${line#*lockstep: } (pipes: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s), ${joined} joined"
+  done
 done
-median=$(printf '%s\n' "${rates[@]}" | sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}')
-echo "lockstep over DDS, ${agents} agent processes: median ${median} steps/s over ${repeat} runs ($(nproc) cores)"
+
+IFS=',' read -r -a inproc_sizes <<< "${inprocess}"
+inproc_run() {  # inproc_run N APPROACH RECORDING
+  local n="$1" approach="$2" recording="$3" config="${work}/inproc_${1}.yaml" out="${work}/inproc_${1}_${2}_${3}"
+  python3 "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --out "${config}"
+  local flags=(--no-plots --quiet)
+  [ "${recording}" = yes ] || flags+=(--no-recording)
+  /usr/bin/time -f '%M' -o "${out}.rss" "$(bin_of inproc_run)" --config "${config}" --approach "${approach}" \
+    --out "${out}" "${flags[@]}" > /dev/null
+  local rate
+  rate=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['timing']['steps_per_s'])" "${out}/metrics.json")
+  record "{\"kind\": \"inprocess\", \"agents\": ${n}, \"approach\": \"${approach}\", \"recording\": $([ "${recording}" = yes ] && echo true || echo false), \"steps_per_s\": ${rate}, \"rss_kb\": $(cat "${out}.rss")}"
+  echo "bench.sh: in-process, ${n} UAVs, ${approach}$([ "${recording}" = yes ] && echo ', recording'): $(printf '%.0f' "${rate}") steps/s"
+}
+for n in "${inproc_sizes[@]}"; do
+  inproc_run "${n}" rb no
+  if ((n == 25)); then
+    inproc_run "${n}" rb yes
+    inproc_run "${n}" sons-rw no
+  fi
+done
+
+python3 "${root}/deploy/lib/bench_report.py" "${figures}" --json "${json}" --png "${png}" --steps "${steps}"

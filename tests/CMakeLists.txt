@@ -47,6 +47,12 @@ foreach(script ${integration_scripts})
   add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
 endforeach()
+# Beyond the paper's swarm: 50 agent processes equal the in-process run; 100 join and run (label
+# scale, to leave out with -LE scale).
+add_test(NAME integration.scale.equal.50 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} equal 50 177)
+add_test(NAME integration.scale.join.100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} join 100 178)
+set_tests_properties(integration.scale.equal.50 integration.scale.join.100 PROPERTIES
+                     LABELS "integration;scale" TIMEOUT 400 RUN_SERIAL TRUE)
 set(domain 160)
 foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw)
   add_test(NAME integration.dds_matches_inprocess.${approach}

@@ -37,3 +37,7 @@ target_link_libraries(inproc_run PRIVATE swarmsweep_inproc swarmsweep_report CLI
 add_library(swarmsweep_result_wire STATIC report/src/result_wire.cpp)
 target_link_libraries(swarmsweep_result_wire PUBLIC swarmsweep_report swarmsweep_idl)
 
+
+# The OS floor of a one-process-per-agent lockstep (plain pipes), for deploy/bench.sh.
+add_executable(pipe_floor bench/pipe_floor.cpp)
+target_link_libraries(pipe_floor PRIVATE CLI11::CLI11)

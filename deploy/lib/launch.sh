@@ -21,6 +21,7 @@ bin_of() {
     agent) echo "${BUILD_DIR}/agent/agent" ;;
     monitor) echo "${BUILD_DIR}/monitor/monitor" ;;
     inproc_run) echo "${BUILD_DIR}/worldsim/inproc_run" ;;
+    pipe_floor) echo "${BUILD_DIR}/worldsim/pipe_floor" ;;
     perception_publish) echo "${BUILD_DIR}/agent/perception_publish" ;;
     agent_replay) echo "${BUILD_DIR}/agent/agent_replay" ;;
     command_injector) echo "${BUILD_DIR}/tests/command_injector" ;;

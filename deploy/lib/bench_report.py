@@ -1,0 +1,131 @@
+"""Summarises deploy/bench.sh's measurements: a table on stdout, the figures as JSON, a PNG.
+
+Usage: bench_report.py FIGURES.jsonl --json OUT.json --png OUT.png [--steps N]
+"""
+import argparse
+import json
+import os
+import platform
+import statistics
+import subprocess
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def seconds(hms: str) -> float:
+    t = datetime.strptime(hms, "%H:%M:%S.%f")
+    return t.hour * 3600 + t.minute * 60 + t.second + t.microsecond / 1e6
+
+
+def machine() -> dict:
+    model = ""
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        rev = subprocess.run(["git", "-C", str(ROOT), "rev-parse", "--short", "HEAD"], capture_output=True,
+                             text=True, check=False).stdout.strip()
+    except OSError:
+        rev = ""
+    return {"cpu": model, "cores": os.cpu_count(), "kernel": platform.release(), "git_revision": rev,
+            "date": datetime.now().isoformat(timespec="seconds")}
+
+
+def summarise(rows: list[dict]) -> dict:
+    dds, inproc = {}, []
+    for r in rows:
+        if r["kind"] in ("dds", "pipe_floor"):
+            dds.setdefault(r["agents"], {"dds": [], "pipe_floor": []})[r["kind"]].append(r)
+        elif r["kind"] == "inprocess":
+            inproc.append(r)
+    sizes = []
+    for n in sorted(dds):
+        runs, floors = dds[n]["dds"], dds[n]["pipe_floor"]
+        ok = [r for r in runs if r["exit"] == 0 and r["joined"] == n]
+        rates = [r["steps_per_s"] for r in ok]
+        floor = statistics.median(f["result"]["steps_per_s"] for f in floors) if floors else 0
+        joins = [seconds(r["lockstep_start"]) - seconds(r["world_start"]) for r in ok if r["lockstep_start"]]
+        rate = statistics.median(rates) if rates else 0
+        sizes.append({
+            "agents": n, "runs": len(runs), "runs_all_joined": len(ok),
+            "dds_steps_per_s": rate, "dds_steps_per_s_runs": [r["steps_per_s"] for r in runs],
+            "pipe_floor_steps_per_s": floor, "ratio_to_floor": rate / floor if floor else 0,
+            "join_s": statistics.median(joins) if joins else None,
+            "world_rss_mb": max((r["world_rss_kb"] for r in runs), default=0) / 1024,
+            "agent_rss_mb": max((r["agent_rss_kb"] for r in runs), default=0) / 1024,
+        })
+    inprocess = [{"agents": r["agents"], "approach": r["approach"], "recording": r["recording"],
+                  "steps_per_s": r["steps_per_s"], "rss_mb": r["rss_kb"] / 1024} for r in inproc]
+    return {"machine": machine(), "dds": sizes, "inprocess": inprocess}
+
+
+def print_table(s: dict) -> None:
+    m = s["machine"]
+    print(f"bench on {m['cpu']} ({m['cores']} cores), kernel {m['kernel']}, revision {m['git_revision']}")
+    if s["dds"]:
+        print(f"{'agents':>7} {'DDS steps/s':>12} {'pipe floor':>11} {'ratio':>6} {'join s':>7} {'world MB':>9} "
+              f"{'agent MB':>9} {'runs ok':>8}")
+        for d in s["dds"]:
+            join = f"{d['join_s']:.1f}" if d["join_s"] is not None else "-"
+            print(f"{d['agents']:>7} {d['dds_steps_per_s']:>12.0f} {d['pipe_floor_steps_per_s']:>11.0f} "
+                  f"{d['ratio_to_floor']:>6.0%} {join:>7} {d['world_rss_mb']:>9.1f} {d['agent_rss_mb']:>9.1f} "
+                  f"{d['runs_all_joined']:>4}/{d['runs']}")
+    if s["inprocess"]:
+        print(f"{'UAVs':>7} {'in-process':>22} {'steps/s':>10} {'RSS MB':>7}")
+        for r in s["inprocess"]:
+            what = r["approach"] + (", recording" if r["recording"] else "")
+            print(f"{r['agents']:>7} {what:>22} {r['steps_per_s']:>10.0f} {r['rss_mb']:>7.1f}")
+
+
+def plot(s: dict, png: Path) -> None:
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    if s["dds"]:
+        n = [d["agents"] for d in s["dds"]]
+        ax.plot(n, [d["pipe_floor_steps_per_s"] for d in s["dds"]], "k--o", label="pipe floor (OS, same run)")
+        ax.plot(n, [max(d["dds_steps_per_s"], 1e-3) for d in s["dds"]], "C0-o", label="lockstep over DDS")
+    rb = sorted((r for r in s["inprocess"] if r["approach"] == "rb" and not r["recording"]), key=lambda r: r["agents"])
+    if rb:
+        ax.plot([r["agents"] for r in rb], [r["steps_per_s"] for r in rb], "C2-s", label="in-process, RB")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("UAVs (agent processes over DDS)")
+    ax.set_ylabel("control steps per second")
+    m = s["machine"]
+    ax.set_title(f"swarmsweep lockstep throughput, {m['cores']} cores ({m['git_revision']})", fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(png, dpi=110)
+
+
+def main(argv):
+    p = argparse.ArgumentParser(prog="bench_report.py", description=__doc__.splitlines()[0])
+    p.add_argument("figures", type=Path)
+    p.add_argument("--json", type=Path, required=True)
+    p.add_argument("--png", type=Path, required=True)
+    p.add_argument("--steps", type=int, default=0)
+    a = p.parse_args(argv)
+    rows = [json.loads(line) for line in a.figures.read_text().splitlines() if line.strip()]
+    s = summarise(rows)
+    s["steps_per_run"] = a.steps
+    s["raw"] = rows
+    print_table(s)
+    a.json.write_text(json.dumps(s, indent=2) + "\n")
+    plot(s, a.png)
+    print(f"bench: figures {a.json}, plot {a.png}")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
