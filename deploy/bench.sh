@@ -5,6 +5,7 @@
 # writes the figures as JSON and a log-log PNG. Never fails on a slow machine.
 # Usage: deploy/bench.sh [--agents 25,50,100,200] [--inprocess 25,100,1000,4000] [--repeat 3]
 #                        [--steps 2000] [--json FILE] [--png FILE] [--no-setup]
+#   (the raw measurements go to FILE's .jsonl beside it as they are made)
 #   --agents     DDS swarm sizes (default 25; "" for none)
 #   --inprocess  in-process swarm sizes, RB (default 25,100,1000; "" for none); at 25 also RB with
 #                its recording and SoNS-RW
@@ -14,8 +15,9 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "${root}/deploy/lib/launch.sh"
+py=/usr/bin/python3  # Debian's, which has Debian's matplotlib (a python3 earlier on PATH may not)
 agents="25" inprocess="25,100,1000" repeat=3 steps=2000 json="" png="" setup=yes
-usage() { sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
@@ -42,7 +44,7 @@ mkdir -p "$(dirname "${json}")" "$(dirname "${png}")"
 work="$(mktemp -d)"
 trap 'stop_all; rm -rf "${work}"' EXIT
 trap 'echo; echo "bench.sh: interrupted"; exit 130' INT TERM
-figures="${work}/figures.jsonl"
+figures="${json%.json}.jsonl"  # every measurement as it is made, kept even if the report fails
 : > "${figures}"
 sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz control
 record() { echo "$1" >> "${figures}"; }
@@ -60,7 +62,7 @@ peak_rss_kb() {
 IFS=',' read -r -a dds_sizes <<< "${agents}"
 for n in "${dds_sizes[@]}"; do
   config="${work}/scenario_${n}.yaml"
-  python3 "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --linger-s 0 --out "${config}"
+  "${py}" "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --linger-s 0 --out "${config}"
   for ((r = 1; r <= repeat; r++)); do
     floor=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" --json)
     record "{\"kind\": \"pipe_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${floor}}"
@@ -92,13 +94,13 @@ done
 IFS=',' read -r -a inproc_sizes <<< "${inprocess}"
 inproc_run() {  # inproc_run N APPROACH RECORDING
   local n="$1" approach="$2" recording="$3" config="${work}/inproc_${1}.yaml" out="${work}/inproc_${1}_${2}_${3}"
-  python3 "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --out "${config}"
+  "${py}" "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --out "${config}"
   local flags=(--no-plots --quiet)
   [ "${recording}" = yes ] || flags+=(--no-recording)
   /usr/bin/time -f '%M' -o "${out}.rss" "$(bin_of inproc_run)" --config "${config}" --approach "${approach}" \
     --out "${out}" "${flags[@]}" > /dev/null
   local rate
-  rate=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['timing']['steps_per_s'])" "${out}/metrics.json")
+  rate=$("${py}" -c "import json,sys; print(json.load(open(sys.argv[1]))['timing']['steps_per_s'])" "${out}/metrics.json")
   record "{\"kind\": \"inprocess\", \"agents\": ${n}, \"approach\": \"${approach}\", \"recording\": $([ "${recording}" = yes ] && echo true || echo false), \"steps_per_s\": ${rate}, \"rss_kb\": $(cat "${out}.rss")}"
   echo "bench.sh: in-process, ${n} UAVs, ${approach}$([ "${recording}" = yes ] && echo ', recording'): $(printf '%.0f' "${rate}") steps/s"
 }
@@ -110,4 +112,4 @@ for n in "${inproc_sizes[@]}"; do
   fi
 done
 
-python3 "${root}/deploy/lib/bench_report.py" "${figures}" --json "${json}" --png "${png}" --steps "${steps}"
+"${py}" "${root}/deploy/lib/bench_report.py" "${figures}" --json "${json}" --png "${png}" --steps "${steps}"

@@ -58,6 +58,7 @@ std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(
   msg::RunProgress progress;
   msg::RunResult result;
   fdds::SampleInfo info;
+  bool heard = false;
   while (!stop) {
     if (m.result_reader->wait_for_unread_message(eprosima::fastrtps::Duration_t(0, 100'000'000))) {
       while (m.result_reader->take_next_sample(&result, &info) == ReturnCode_t::RETCODE_OK) {
@@ -69,7 +70,10 @@ std::optional<report::ReceivedResult> RunMonitor::wait(const std::function<void(
       fresh = fresh || info.valid_data;
       if (info.valid_data) m.last_step = progress.step();
     }
-    if (m.world_gone()) {
+    heard = heard || fresh;
+    // Only once the world has reported: while hundreds of agents join through one discovery
+    // server, the world's short lease can run out here and come back.
+    if (heard && m.world_gone()) {
       m.world_lost = true;
       return std::nullopt;
     }

@@ -13,6 +13,7 @@ BUILD_DIR="${BUILD_DIR:-${SWARMSWEEP_ROOT}/build}"
 WORLD_PID=""
 MONITOR_PID=""
 DISCOVERY_PID=""
+DISCOVERY_PROFILE=""
 declare -a AGENT_PIDS=()
 
 bin_of() {
@@ -42,6 +43,7 @@ start_discovery() {
     >"${RUN_DIR}/logs/discovery_server.log" 2>&1 &
   DISCOVERY_PID=$!
   export SWARMSWEEP_DDS_PROFILE="${RUN_DIR}/logs/discovery_client.xml"
+  DISCOVERY_PROFILE="${SWARMSWEEP_DDS_PROFILE}"
 }
 
 # start_world ARGS...: the world simulator in the background.
@@ -102,6 +104,9 @@ stop_discovery() {
   kill -TERM "${DISCOVERY_PID}" 2>/dev/null || true
   wait "${DISCOVERY_PID}" 2>/dev/null || true
   DISCOVERY_PID=""
+  # The next run (bench.sh runs several) gets a server, and a profile, of its own.
+  [ "${SWARMSWEEP_DDS_PROFILE:-}" != "${DISCOVERY_PROFILE}" ] || unset SWARMSWEEP_DDS_PROFILE
+  DISCOVERY_PROFILE=""
 }
 
 # wait_for_log FILE PATTERN TIMEOUT_S: waits until FILE contains PATTERN; fails on timeout.

@@ -65,6 +65,9 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
     if (status.current_count_change >= 0 || status.current_count > 0) return;
     std::lock_guard lock(mutex);
+    // Before the first step it is not fatal: with 200 agents joining through one discovery server,
+    // the world's short lease ran out at agents while the server was busy, and came back.
+    if (!heard_world) return;
     world_lost = true;
     cv.notify_all();
   }
