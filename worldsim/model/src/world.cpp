@@ -55,6 +55,7 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       uavs_(std::move(start)),
       actuation_(uavs_.size()),
       headings_(uavs_.size()),
+      sense_headings_(uavs_.size()),
       was_valid_(uavs_.size(), 0),
       real_(uavs_.size(), 0),
       measured_(uavs_.size()),
@@ -193,7 +194,7 @@ void World::sense() {
       continue;
     }
     b.altitude = u.position.z();
-    const Eigen::Vector3d v = to_body(u.velocity, hal::Rotation(-u.yaw));
+    const Eigen::Vector3d v = to_body(u.velocity, sense_headings_[i].of(-u.yaw));
     b.body_velocity = {v.x(), v.y(), v.z()};
     b.yaw = u.yaw;
     b.yaw_rate = u.yaw_rate;

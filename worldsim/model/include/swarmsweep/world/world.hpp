@@ -93,7 +93,8 @@ class World {
   hal::Random noise_;
   std::vector<UavState> uavs_;
   std::vector<Actuation> actuation_;
-  std::vector<HeadingCache> headings_;
+  std::vector<HeadingCache> headings_;        // integration: body to world
+  std::vector<HeadingCache> sense_headings_;  // sensing: world to body (the rotation by -yaw)
   std::vector<std::uint8_t> was_valid_;
   std::vector<std::uint8_t> real_;
   bool any_real_ = false;
