@@ -1,0 +1,106 @@
+"""The benchmark's parts: the scaled scenario, the pipe-floor tool, the report, and bench.sh's
+refusal of bad input (the measurements themselves are benchmarks, not tests)."""
+import json
+import re
+import subprocess
+import sys
+import tempfile
+import unittest
+from pathlib import Path
+
+from experiment_util import BUILD, PYTHON, ROOT
+
+sys.path.insert(0, str(ROOT / "deploy" / "lib"))
+import scaled_scenario  # noqa: E402
+
+BENCH = ROOT / "deploy" / "bench.sh"
+REPORT = ROOT / "deploy" / "lib" / "bench_report.py"
+
+
+def numbers(text, key):
+    return [float(x) for x in re.findall(key + r": ([-0-9.]+)", text)]
+
+
+class ScaledScenario(unittest.TestCase):
+    def test_25_uavs_get_the_papers_40_m_arena(self):
+        self.assertEqual(numbers(scaled_scenario.scenario(25, None, None), "size_m"), [40.0])
+
+    def test_the_strip_holds_4_square_metres_per_uav_inside_the_arena(self):
+        for n in (25, 100, 1000, 4000):
+            text = scaled_scenario.scenario(n, 10, 0)
+            side = numbers(text, "size_m")[0]
+            (x0,), (x1,), (y0,), (y1,) = (numbers(text, k) for k in ("x_min", "x_max", "y_min", "y_max"))
+            self.assertAlmostEqual((x1 - x0) * (y1 - y0), 4.0 * n, delta=0.01 * n)
+            self.assertTrue(-side / 2 < x0 < x1 < side / 2 and -side / 2 < y0 < y1 < side / 2, text)
+
+    def test_the_world_accepts_it_at_every_size(self):
+        for n in (25, 1000):
+            with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+                f.write(scaled_scenario.scenario(n, 10, 0))
+                f.flush()
+                out = subprocess.run([str(BUILD / "worldsim" / "worldsim"), "--config", f.name, "--print", "agents"],
+                                     capture_output=True, text=True, timeout=60)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertEqual(out.stdout.strip(), str(n))
+
+
+class PipeFloor(unittest.TestCase):
+    def test_it_times_a_lockstep_of_plain_pipes(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--agents", "3", "--steps", "200", "--json"],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        r = json.loads(out.stdout)
+        self.assertEqual((r["agents"], r["steps"]), (3, 200))
+        self.assertGreater(r["steps_per_s"], 0)
+
+    def test_it_refuses_no_processes(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--agents", "0"], capture_output=True, text=True)
+        self.assertNotEqual(out.returncode, 0)
+
+
+class Report(unittest.TestCase):
+    def test_it_summarises_runs_into_json_and_a_png(self):
+        rows = [
+            {"kind": "pipe_floor", "agents": 25, "run": 1, "result": {"steps_per_s": 3000.0}},
+            {"kind": "pipe_floor", "agents": 25, "run": 2, "result": {"steps_per_s": 2000.0}},
+            {"kind": "dds", "agents": 25, "run": 1, "exit": 0, "steps_per_s": 600, "joined": 25,
+             "world_start": "10:00:00.000", "lockstep_start": "10:00:02.500", "world_rss_kb": 20480, "agent_rss_kb": 10240},
+            {"kind": "dds", "agents": 25, "run": 2, "exit": 1, "steps_per_s": 0, "joined": 0,
+             "world_start": "10:01:00.000", "lockstep_start": "", "world_rss_kb": 0, "agent_rss_kb": 0},
+            {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 50000.0, "rss_kb": 6000},
+        ]
+        with tempfile.TemporaryDirectory() as d:
+            jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
+            jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
+            r = subprocess.run([PYTHON, str(REPORT), str(jsonl), "--json", str(out), "--png", str(png)],
+                               capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            s = json.loads(out.read_text())
+            self.assertGreater(png.stat().st_size, 1000)
+        dds = s["dds"][0]
+        self.assertEqual((dds["runs"], dds["runs_all_joined"]), (2, 1))  # the failed run is not in the median
+        self.assertEqual(dds["dds_steps_per_s"], 600)
+        self.assertEqual(dds["pipe_floor_steps_per_s"], 2500)
+        self.assertAlmostEqual(dds["ratio_to_floor"], 0.24)
+        self.assertAlmostEqual(dds["join_s"], 2.5)
+        self.assertEqual(s["inprocess"][0]["steps_per_s"], 50000.0)
+        self.assertIn("25", r.stdout)
+
+
+class BadInput(unittest.TestCase):
+    def check_refused(self, *args):
+        r = subprocess.run(["bash", str(BENCH), "--no-setup", *args], capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
+        self.assertEqual(len(r.stderr.strip().splitlines()), 1, r.stderr)
+        self.assertIn("bench.sh:", r.stderr)
+
+    def test_bad_sizes_options_and_counts_are_refused_in_one_line(self):
+        self.check_refused("--agents", "25,x")
+        self.check_refused("--inprocess", "-3")
+        self.check_refused("--repeat", "0")
+        self.check_refused("--steps", "many")
+        self.check_refused("--frobnicate")
+
+
+if __name__ == "__main__":
+    unittest.main()
