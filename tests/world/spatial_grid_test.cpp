@@ -117,10 +117,15 @@ TEST(SpatialGrid, SensingThroughTheGridEqualsBruteForce) {
     SpatialGrid grid(10);
     grid.rebuild(uavs);
     std::vector<std::size_t> near;
+    std::vector<protocol::Vec3> obstacles;
+    std::vector<protocol::NeighbourObservation> neighbours;
     for (std::size_t i = 0; i < uavs.size(); ++i) {
-      grid.candidates(uavs[i].position.head<2>(), 10, near);
-      ASSERT_EQ(detect_obstacles(uavs, i, 2.5, 0.5, near), detect_obstacles(uavs, i, 2.5, 0.5));
-      ASSERT_EQ(observe_neighbours(uavs, i, 10, near), observe_neighbours(uavs, i, 10));
+      grid.candidates(uavs[i].position.head<2>(), 10, near, false);  // unsorted, as the world asks
+      const hal::Rotation to_me(-uavs[i].yaw);
+      detect_obstacles(uavs, i, 2.5, 0.5, near, to_me, obstacles);
+      observe_neighbours(uavs, i, 10, near, to_me, neighbours);
+      ASSERT_EQ(obstacles, detect_obstacles(uavs, i, 2.5, 0.5));
+      ASSERT_EQ(neighbours, observe_neighbours(uavs, i, 10));
     }
   }
 }

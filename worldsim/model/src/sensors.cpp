@@ -91,19 +91,14 @@ std::vector<std::size_t> all_ids(std::size_t n) {
 
 std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
                                              double range_m, double band_m) {
-  return detect_obstacles(uavs, self, range_m, band_m, all_ids(uavs.size()));
-}
-
-std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
-                                             double range_m, double band_m,
-                                             const std::vector<std::size_t>& candidates) {
   std::vector<protocol::Vec3> out;
-  detect_obstacles(uavs, self, range_m, band_m, candidates, out);
+  detect_obstacles(uavs, self, range_m, band_m, all_ids(uavs.size()), hal::Rotation(-uavs[self].yaw), out);
   return out;
 }
 
 void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, double range_m, double band_m,
-                      const std::vector<std::size_t>& candidates, std::vector<protocol::Vec3>& out) {
+                      const std::vector<std::size_t>& candidates, const hal::Rotation& to_me,
+                      std::vector<protocol::Vec3>& out) {
   out.clear();
   thread_local std::vector<Found> found;
   found.clear();
@@ -116,8 +111,6 @@ void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, doubl
     found.push_back({horizontal, j});
   }
   keep_nearest(found, protocol::kMaxObstacles);
-  if (found.empty()) return;
-  const hal::Rotation to_me(-me.yaw);
   for (const auto& f : found) {
     const Eigen::Vector3d b = to_body(uavs[f.id].position - me.position, to_me);
     out.push_back({b.x(), b.y(), b.z()});
@@ -126,19 +119,14 @@ void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, doubl
 
 std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
                                                                std::size_t self, double range_m) {
-  return observe_neighbours(uavs, self, range_m, all_ids(uavs.size()));
-}
-
-std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
-                                                               std::size_t self, double range_m,
-                                                               const std::vector<std::size_t>& candidates) {
   std::vector<protocol::NeighbourObservation> out;
-  observe_neighbours(uavs, self, range_m, candidates, out);
+  observe_neighbours(uavs, self, range_m, all_ids(uavs.size()), hal::Rotation(-uavs[self].yaw), out);
   return out;
 }
 
 void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, double range_m,
-                        const std::vector<std::size_t>& candidates, std::vector<protocol::NeighbourObservation>& out) {
+                        const std::vector<std::size_t>& candidates, const hal::Rotation& to_me,
+                        std::vector<protocol::NeighbourObservation>& out) {
   out.clear();
   thread_local std::vector<Found> found;
   found.clear();
@@ -150,8 +138,6 @@ void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, dou
     found.push_back({distance, j});
   }
   keep_nearest(found, protocol::kMaxNeighbours);
-  if (found.empty()) return;
-  const hal::Rotation to_me(-me.yaw);
   for (const auto& f : found) {
     const auto& other = uavs[f.id];
     const Eigen::Vector3d b = to_body(other.position - me.position, to_me);

@@ -194,15 +194,16 @@ void World::sense() {
       continue;
     }
     b.altitude = u.position.z();
-    const Eigen::Vector3d v = to_body(u.velocity, sense_headings_[i].of(-u.yaw));
+    const hal::Rotation& to_me = sense_headings_[i].of(-u.yaw);
+    const Eigen::Vector3d v = to_body(u.velocity, to_me);
     b.body_velocity = {v.x(), v.y(), v.z()};
     b.yaw = u.yaw;
     b.yaw_rate = u.yaw_rate;
     detect_boundaries(arena_, u, p_.camera_fov_deg, b.edges);
     // Unsorted: obstacles and neighbours are ordered by distance, then id, whatever the input order.
     near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_, false);
-    detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, b.obstacles);
-    if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, b.neighbours);
+    detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, to_me, b.obstacles);
+    if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, to_me, b.neighbours);
     b.inbox = inboxes_[i];
     if (pheromone_on_) {
       const auto probe = [&](double angle_deg) {

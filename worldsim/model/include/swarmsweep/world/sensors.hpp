@@ -24,22 +24,20 @@ void detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg,
 // at most protocol::kMaxObstacles.
 std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
                                              double range_m, double band_m);
-// The same, looking only at `candidates` (a superset of those in range, in any order); ties in
-// distance go to the lower id, as in a scan of every UAV. The `out` forms reuse its storage.
-std::vector<protocol::Vec3> detect_obstacles(const std::vector<UavState>& uavs, std::size_t self,
-                                             double range_m, double band_m,
-                                             const std::vector<std::size_t>& candidates);
+// The same into `out` (its storage reused), looking only at `candidates` (a superset of those in
+// range, in any order; ties in distance go to the lower id, as in a scan of every UAV), with
+// `world_to_body` the rotation by -yaw of `self`'s heading.
 void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, double range_m, double band_m,
-                      const std::vector<std::size_t>& candidates, std::vector<protocol::Vec3>& out);
+                      const std::vector<std::size_t>& candidates, const hal::Rotation& world_to_body,
+                      std::vector<protocol::Vec3>& out);
 
 // Live UAVs other than `self` within `range_m` (3-D), nearest first, at most kMaxNeighbours.
 std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
                                                                std::size_t self, double range_m);
-std::vector<protocol::NeighbourObservation> observe_neighbours(const std::vector<UavState>& uavs,
-                                                               std::size_t self, double range_m,
-                                                               const std::vector<std::size_t>& candidates);
+// The same as detect_obstacles' second form.
 void observe_neighbours(const std::vector<UavState>& uavs, std::size_t self, double range_m,
-                        const std::vector<std::size_t>& candidates, std::vector<protocol::NeighbourObservation>& out);
+                        const std::vector<std::size_t>& candidates, const hal::Rotation& world_to_body,
+                        std::vector<protocol::NeighbourObservation>& out);
 
 // 0, 1, ..., n - 1: every UAV a candidate (brute force).
 std::vector<std::size_t> all_ids(std::size_t n);
