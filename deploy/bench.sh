@@ -49,14 +49,13 @@ figures="${json%.json}.jsonl"  # every measurement as it is made, kept even if t
 sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz control
 record() { echo "$1" >> "${figures}"; }
 
-# peak_rss_kb PID...: the largest VmHWM among these processes (0 if all are gone).
+# peak_rss_kb PID...: the largest VmHWM among these processes (0 if all are gone). One awk for
+# all of them: a process per agent per sample would take CPU from the lockstep being measured.
 peak_rss_kb() {
-  local p m=0 v
-  for p in "$@"; do
-    v=$(awk '/^VmHWM:/ {print $2}' "/proc/${p}/status" 2>/dev/null || echo 0)
-    ((v > m)) && m=${v}
-  done
-  echo "${m}"
+  local files=() p
+  for p in "$@"; do [ -r "/proc/${p}/status" ] && files+=("/proc/${p}/status"); done
+  ((${#files[@]})) || { echo 0; return; }
+  awk '/^VmHWM:/ { if ($2 > m) m = $2 } END { print m + 0 }' "${files[@]}" 2>/dev/null || echo 0
 }
 
 IFS=',' read -r -a dds_sizes <<< "${agents}"
