@@ -12,6 +12,8 @@ Formation::Formation(std::vector<FormationNode> nodes) : nodes_(std::move(nodes)
     if (p < 0 || p >= static_cast<int>(i)) throw std::invalid_argument("formation nodes must follow their parents");
     children_[static_cast<std::size_t>(p)].push_back(static_cast<int>(i));
   }
+  subtrees_.reserve(nodes_.size());
+  for (int n = 0; n < size(); ++n) subtrees_.push_back(breadth_first_below(n));
 }
 
 Formation Formation::caterpillar(const CaterpillarParams& p) {
@@ -58,7 +60,7 @@ bool Formation::is_ancestor(int ancestor, int n) const {
   return false;
 }
 
-std::vector<int> Formation::subtree(int n) const {
+std::vector<int> Formation::breadth_first_below(int n) const {
   std::vector<int> out;
   std::vector<int> frontier = children(n);
   while (!frontier.empty()) {

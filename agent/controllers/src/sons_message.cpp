@@ -21,6 +21,12 @@ bool get(const hal::Payload& in, std::size_t& at, T& value) {
 
 hal::Payload SonsMessage::encode() const {
   hal::Payload out;
+  encode(out);
+  return out;
+}
+
+void SonsMessage::encode(hal::Payload& out) const {
+  out.clear();
   put(out, kKind);
   put(out, node);
   put(out, parent);
@@ -37,25 +43,30 @@ hal::Payload SonsMessage::encode() const {
     put(out, assignments[i].first);
     put(out, assignments[i].second);
   }
-  return out;
 }
 
 std::optional<SonsMessage> SonsMessage::decode(const hal::Payload& in) {
   SonsMessage m;
+  if (!decode(in, m)) return std::nullopt;
+  return m;
+}
+
+bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
+  m.assignments.clear();
   std::size_t at = 0;
   std::uint8_t kind = 0, n = 0;
-  if (!get(in, at, kind) || kind != kKind) return std::nullopt;
+  if (!get(in, at, kind) || kind != kKind) return false;
   if (!get(in, at, m.node) || !get(in, at, m.parent) || !get(in, at, m.sons_rank) || !get(in, at, m.brain) ||
       !get(in, at, m.vx) || !get(in, at, m.vy) || !get(in, at, m.yaw_rate) || !get(in, at, m.flags) ||
       !get(in, at, m.subtree_count) || !get(in, at, n)) {
-    return std::nullopt;
+    return false;
   }
   for (std::uint8_t i = 0; i < n; ++i) {
     std::pair<std::int16_t, std::int8_t> a;
-    if (!get(in, at, a.first) || !get(in, at, a.second)) return std::nullopt;
+    if (!get(in, at, a.first) || !get(in, at, a.second)) return false;
     m.assignments.push_back(a);
   }
-  return m;
+  return true;
 }
 
 }  // namespace swarmsweep::controllers

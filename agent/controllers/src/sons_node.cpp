@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 
 namespace swarmsweep::controllers {
 
@@ -75,8 +74,8 @@ void SonsNode::listen() {
   higher_member_ = -1;
   contested_ = false;
   for (const auto& m : radio_->received()) {
-    const auto msg = SonsMessage::decode(m.payload);
-    if (!msg) continue;
+    if (!SonsMessage::decode(m.payload, heard_message_)) continue;
+    const SonsMessage* msg = &heard_message_;
     if (msg->brain != brain_ && msg->brain != me && outranks(msg->sons_rank, msg->brain)) {
       higher_heard_step_ = now;
       contested_ = true;
@@ -187,36 +186,48 @@ void SonsNode::allocate() {
   subtree_count_ = 1;
   if (node_ < 0) return;
   const auto now = robot_->clock().step();
-  // Who holds which node of our SoNS, as far as we hear.
-  std::map<int, int> holder{{node_, robot_->id()}};
+  // Who holds which node of our SoNS, as far as we hear (by node; -1: no one). Tables by node,
+  // not maps: this runs every step on every node.
+  const int nodes = formation_.size();
+  holder_.assign(static_cast<std::size_t>(nodes), -1);
+  holder_[node_] = robot_->id();
   for (const auto& [id, h] : heard_) {
-    if (h.brain == brain_ && h.node >= 0 && now - h.step <= 1 && !children_.count(id)) holder.emplace(h.node, id);
+    if (h.brain == brain_ && h.node >= 0 && h.node < nodes && now - h.step <= 1 && !children_.count(id) &&
+        holder_[h.node] < 0) {
+      holder_[h.node] = id;
+    }
   }
-  const auto subtree = formation_.subtree(node_);
-  const std::set<int> mine(subtree.begin(), subtree.end());
+  const auto held = [this](int n) { return n >= 0 && holder_[n] >= 0; };
+  const auto& subtree = formation_.subtree(node_);
+  mine_.assign(static_cast<std::size_t>(nodes), 0);
+  for (int n : subtree) mine_[n] = 1;
   // Children keep their node while it is below us, reachable, and not claimed twice.
-  std::set<int> taken;
+  taken_.assign(static_cast<std::size_t>(nodes), 0);
   for (auto& [id, c] : children_) {
     if (c.node < 0) continue;
+    if (c.node >= nodes || !mine_[c.node]) {
+      c.node = -1;
+      continue;
+    }
     const int parent_node = formation_.node(c.node).parent;
-    const bool reachable = parent_node == node_ || holder.count(parent_node);
-    const bool conflict = taken.count(c.node) || (holder.count(c.node) && holder[c.node] != id);
-    if (!mine.count(c.node) || !reachable || conflict) c.node = -1;
-    else taken.insert(c.node);
+    const bool reachable = parent_node == node_ || held(parent_node);
+    const bool conflict = taken_[c.node] || (held(c.node) && holder_[c.node] != id);
+    if (!reachable || conflict) c.node = -1;
+    else taken_[c.node] = 1;
   }
-  std::vector<int> free_nodes;
+  free_nodes_.clear();
   std::size_t unreachable_free = 0;
   for (int n : subtree) {
-    if (taken.count(n) || holder.count(n)) continue;
+    if (taken_[n] || held(n)) continue;
     const int parent_node = formation_.node(n).parent;
-    if (parent_node == node_ || holder.count(parent_node) || taken.count(parent_node)) free_nodes.push_back(n);
+    if (parent_node == node_ || held(parent_node) || taken_[parent_node]) free_nodes_.push_back(n);
     else ++unreachable_free;
   }
   // Greedy minimum distance, shallowest nodes first, so that parents are filled before children.
   for (;;) {
     double best = std::numeric_limits<double>::infinity();
     int best_child = -1, best_node = -1, best_depth = std::numeric_limits<int>::max();
-    for (int n : free_nodes) {
+    for (int n : free_nodes_) {
       const int d = formation_.depth(n);
       if (d > best_depth) continue;
       const Eigen::Vector2d target = formation_.offset_from(node_, n);
@@ -238,7 +249,7 @@ void SonsNode::allocate() {
     }
     if (best_child < 0) break;
     children_[best_child].node = best_node;
-    free_nodes.erase(std::find(free_nodes.begin(), free_nodes.end(), best_node));
+    free_nodes_.erase(std::find(free_nodes_.begin(), free_nodes_.end(), best_node));
   }
   std::size_t unassigned = 0;
   subtree_settled_ = own_settled_ || is_brain();
@@ -247,8 +258,8 @@ void SonsNode::allocate() {
     else ++unassigned;
     subtree_settled_ = subtree_settled_ && c.node >= 0 && c.settled;
   }
-  recruiting_ = free_nodes.size() + unreachable_free > unassigned;
-  full_ = free_nodes.size() + unreachable_free == 0;
+  recruiting_ = free_nodes_.size() + unreachable_free > unassigned;
+  full_ = free_nodes_.size() + unreachable_free == 0;
   if (is_brain()) {
     const bool complete = subtree_count_ >= formation_.size() && subtree_settled_;
     const bool independent = now - higher_heard_step_ > p_.independence_steps;
@@ -315,7 +326,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
                      std::abs(state.altitude - formation_.node(node_).altitude) <= p_.settle_tolerance_m;
   robot_->payload().set_active(valid && go_ && !paused_);
 
-  SonsMessage msg;
+  SonsMessage& msg = said_;
+  msg.assignments.clear();
   msg.node = static_cast<std::int8_t>(node_);
   msg.parent = static_cast<std::int16_t>(parent_);
   msg.sons_rank = sons_rank_;
@@ -331,7 +343,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   // only when no node below us is left for them.
   // A node still waiting for its own place cannot place anyone: its children go and find recruiters.
   const bool full = full_ || node_ < 0;
-  std::vector<std::pair<std::int16_t, std::int8_t>> all;
+  auto& all = assignment_list_;
+  all.clear();
   for (const auto& [id, c] : children_) {
     const std::int8_t node = c.node >= 0 ? static_cast<std::int8_t>(c.node) : (full ? SonsMessage::kReleased : SonsMessage::kUnassigned);
     all.emplace_back(static_cast<std::int16_t>(id), node);
@@ -340,7 +353,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
     msg.assignments.push_back(all[(assignment_cursor_ + k) % all.size()]);
   }
   assignment_cursor_ = all.empty() ? 0 : (assignment_cursor_ + SonsMessage::kMaxAssignments) % all.size();
-  radio_->broadcast(msg.encode(), 10.0);
+  msg.encode(said_bytes_);
+  radio_->broadcast(said_bytes_, 10.0);
 }
 
 void SonsNode::keep_formation(const BrainMotion&) {

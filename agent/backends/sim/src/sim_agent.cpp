@@ -23,6 +23,12 @@ SimAgent::SimAgent(int id, const std::string& approach, const controllers::Contr
     : robot_(id, run_seed, std::move(logger), devices, std::move(backend)), controller_(controllers::make_controller(approach, params)) {}
 
 protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
+  protocol::Command command;
+  step(bundle, command);
+  return command;
+}
+
+void SimAgent::step(const protocol::SensorBundle& bundle, protocol::Command& command) {
   robot_.load(bundle);
   if (!initialised_) {
     // Devices exist only once the first bundle says which the scenario grants (e.g. pheromones).
@@ -31,10 +37,9 @@ protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
     initialised_ = true;
   }
   controller_->step();
-  auto command = robot_.command();
+  robot_.command(command);
   telemetry_ = controller_->telemetry();
   command.parent = telemetry_.parent;
-  return command;
 }
 
 }  // namespace swarmsweep::sim

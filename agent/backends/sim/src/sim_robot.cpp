@@ -96,16 +96,20 @@ class Radio : public hal::Radio {
       throw std::length_error("radio payload of " + std::to_string(payload.size()) + " bytes exceeds " +
                               std::to_string(protocol::kRadioPayload));
     }
-    if (outbox.size() >= protocol::kMaxOutbox) {
+    if (sent >= protocol::kMaxOutbox) {
       throw std::length_error("more than " + std::to_string(protocol::kMaxOutbox) + " broadcasts in one step");
     }
-    outbox.push_back({range_m, payload});
+    // In place over the last step's broadcasts, keeping their payloads' storage.
+    if (sent == outbox.size()) outbox.emplace_back();
+    outbox[sent].range = range_m;
+    outbox[sent].payload.assign(payload.begin(), payload.end());
+    ++sent;
   }
   const std::vector<hal::RadioMessage>& received() const override { return received_; }
   bool reports_sender_position() const override { return sender_positions_; }
   std::size_t max_payload_bytes() const override { return protocol::kRadioPayload; }
   void load(const protocol::SensorBundle& b) {
-    outbox.clear();
+    sent = 0;
     sender_positions_ = b.sender_positions;
     // Element by element, so that each message's payload reuses the storage of the last step's.
     received_.resize(b.inbox.size());
@@ -117,7 +121,8 @@ class Radio : public hal::Radio {
       r.sender_position = m.has_position ? std::optional<Eigen::Vector3d>(eig(m.position)) : std::nullopt;
     }
   }
-  std::vector<protocol::Broadcast> outbox;
+  std::vector<protocol::Broadcast> outbox;  // the first `sent` are this step's
+  std::size_t sent = 0;
 
  private:
   std::vector<hal::RadioMessage> received_;
@@ -173,11 +178,27 @@ void SimRobot::load(const protocol::SensorBundle& b) {
 }
 
 protocol::Command SimRobot::command() const {
-  protocol::Command c = devices_->flight.cmd;
+  protocol::Command c;
+  command(c);
+  return c;
+}
+
+void SimRobot::command(protocol::Command& c) const {
+  const auto& flight = devices_->flight.cmd;
+  c.agent_id = flight.agent_id;
+  c.body_vx = flight.body_vx;
+  c.body_vy = flight.body_vy;
+  c.yaw_rate = flight.yaw_rate;
+  c.altitude = flight.altitude;
+  c.parent = flight.parent;
   c.step = devices_->clock.step();
   c.sampling = devices_->payload.active();
-  c.outbox = devices_->radio.outbox;
-  return c;
+  const auto& radio = devices_->radio;
+  c.outbox.resize(radio.sent);
+  for (std::size_t i = 0; i < radio.sent; ++i) {
+    c.outbox[i].range = radio.outbox[i].range;
+    c.outbox[i].payload.assign(radio.outbox[i].payload.begin(), radio.outbox[i].payload.end());
+  }
 }
 
 hal::FlightController& SimRobot::flight() { return devices_->flight; }

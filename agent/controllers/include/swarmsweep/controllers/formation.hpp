@@ -36,7 +36,7 @@ class Formation {
   int depth(int n) const;
   bool is_ancestor(int ancestor, int n) const;  // strict
   // Every node below n, shallowest first.
-  std::vector<int> subtree(int n) const;
+  const std::vector<int>& subtree(int n) const { return subtrees_[static_cast<std::size_t>(n)]; }
   // Position of descendant m in the frame of its ancestor n (n == m gives zero).
   Eigen::Vector2d offset_from(int n, int m) const;
   // Half the extent of the formation across the direction of travel (the farthest node from the root).
@@ -45,8 +45,11 @@ class Formation {
   double sampling_width() const { return sampling_width_; }
 
  private:
+  std::vector<int> breadth_first_below(int n) const;
+
   std::vector<FormationNode> nodes_;
   std::vector<std::vector<int>> children_;
+  std::vector<std::vector<int>> subtrees_;
   double sampling_width_ = 0;
 };
 

@@ -28,7 +28,11 @@ struct SonsMessage {
   std::vector<std::pair<std::int16_t, std::int8_t>> assignments;  // child id -> formation node
 
   hal::Payload encode() const;
+  // The same bytes into `out`, keeping its storage (a node broadcasts every step).
+  void encode(hal::Payload& out) const;
   static std::optional<SonsMessage> decode(const hal::Payload& payload);
+  // Decodes into `out`, keeping its assignments' storage; false (out unspecified) if not a SoNS message.
+  static bool decode(const hal::Payload& payload, SonsMessage& out);
 };
 
 }  // namespace swarmsweep::controllers

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "swarmsweep/controllers/formation.hpp"
+#include "swarmsweep/controllers/sons_message.hpp"
 #include "swarmsweep/hal/robot.hpp"
 
 #include <limits>
@@ -115,6 +116,12 @@ class SonsNode {
   bool subtree_settled_ = false;
   Eigen::Vector2d commanded_velocity_{0, 0};
   double commanded_yaw_rate_ = 0;
+  // Storage reused step to step (no allocation per message).
+  SonsMessage heard_message_, said_;
+  hal::Payload said_bytes_;
+  std::vector<int> holder_, free_nodes_;  // allocate(): agent holding each node as heard; nodes to fill
+  std::vector<char> mine_, taken_;        // allocate(): nodes below ours; nodes our children keep
+  std::vector<std::pair<std::int16_t, std::int8_t>> assignment_list_;
 };
 
 }  // namespace swarmsweep::controllers

@@ -35,6 +35,8 @@ class SimAgent {
   SimAgent& operator=(const SimAgent&) = delete;
 
   protocol::Command step(const protocol::SensorBundle& bundle);
+  // The same into `command`, keeping its storage (the in-process runner steps thousands of agents).
+  void step(const protocol::SensorBundle& bundle, protocol::Command& command);
   // What the controller reported at the last step (not part of the command's setpoint).
   const controllers::Telemetry& telemetry() const { return telemetry_; }
   int id() const { return robot_.id(); }

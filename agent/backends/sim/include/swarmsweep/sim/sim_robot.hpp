@@ -23,6 +23,8 @@ class SimRobot : public hal::Robot {
   void load(const protocol::SensorBundle& bundle);
   // Ends a step: the setpoints in force and the broadcasts made during it.
   protocol::Command command() const;
+  // The same into `out`, keeping its outbox's storage.
+  void command(protocol::Command& out) const;
 
   int id() const override { return id_; }
   std::string backend() const override { return backend_; }
