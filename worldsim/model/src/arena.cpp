@@ -12,6 +12,15 @@ Arena::Arena(std::vector<Eigen::Vector2d> vertices) : vertices_(std::move(vertic
     const Eigen::Vector2d d = (b - a).normalized();
     edges_.push_back({a, b, Eigen::Vector2d(-d.y(), d.x())});
   }
+  box_ = true;
+  for (const auto& e : edges_) {
+    const Eigen::Vector2d& n = e.inward_normal;
+    if (n.x() == 0 && n.y() == 1) box_lo_.y() = e.a.y();
+    else if (n.x() == 0 && n.y() == -1) box_hi_.y() = e.a.y();
+    else if (n.y() == 0 && n.x() == 1) box_lo_.x() = e.a.x();
+    else if (n.y() == 0 && n.x() == -1) box_hi_.x() = e.a.x();
+    else box_ = false;
+  }
 }
 
 Arena Arena::square(double side_m) {
@@ -20,6 +29,7 @@ Arena Arena::square(double side_m) {
 }
 
 bool Arena::contains(const Eigen::Vector2d& p) const {
+  if (box_) return !(p.x() < box_lo_.x() || p.x() > box_hi_.x() || p.y() < box_lo_.y() || p.y() > box_hi_.y());
   for (const auto& e : edges_) {
     if (e.signed_distance(p) < 0) return false;
   }

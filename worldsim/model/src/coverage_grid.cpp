@@ -30,7 +30,7 @@ CoverageGrid::CoverageGrid(const Arena& arena, double cell_m) : origin_(arena.mi
 
 CellIndex CoverageGrid::cell_of(const Eigen::Vector2d& p) const {
   const Eigen::Vector2d q = (p - origin_) / cell_m_;
-  return {static_cast<int>(std::floor(q.x())), static_cast<int>(std::floor(q.y()))};
+  return {floor_to_int(q.x()), floor_to_int(q.y())};
 }
 
 bool CoverageGrid::in_arena(const CellIndex& c) const { return in_grid(c) && inside_[index(c)]; }

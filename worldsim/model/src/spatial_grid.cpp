@@ -17,14 +17,13 @@ SpatialGrid::SpatialGrid(double cell_m) : base_cell_m_(cell_m), cell_m_(cell_m) 
   if (!(cell_m > 0) || !std::isfinite(cell_m)) throw std::invalid_argument("spatial grid cell must be > 0");
 }
 
+// Clamped first, then truncated: the same as the floor clamped, without libm's floor.
 int SpatialGrid::column(double x) const {
-  const double c = std::floor((x - origin_.x()) / cell_m_);
-  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(nx_ - 1)));
+  return static_cast<int>(std::clamp((x - origin_.x()) / cell_m_, 0.0, static_cast<double>(nx_ - 1)));
 }
 
 int SpatialGrid::row(double y) const {
-  const double c = std::floor((y - origin_.y()) / cell_m_);
-  return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(ny_ - 1)));
+  return static_cast<int>(std::clamp((y - origin_.y()) / cell_m_, 0.0, static_cast<double>(ny_ - 1)));
 }
 
 void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {

@@ -34,7 +34,8 @@ void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limi
   Eigen::Vector2d v = s.velocity.head<2>();
   const Eigen::Vector2d dv = target - v;
   const double max_dv = limits.max_accel_m_s2 * dt;
-  v += dv.norm() > max_dv ? Eigen::Vector2d(dv * (max_dv / dv.norm())) : dv;
+  const double dv_norm = dv.norm();
+  v += dv_norm > max_dv ? Eigen::Vector2d(dv * (max_dv / dv_norm)) : dv;
 
   const double dz = sp.altitude - s.position.z();
   const double vz = std::clamp(dz / dt, -limits.max_climb_m_s, limits.max_climb_m_s);

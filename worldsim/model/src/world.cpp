@@ -23,7 +23,7 @@ bool finite(const protocol::Command& c) {
          std::isfinite(c.altitude);
 }
 // A new step's bundle, its lists emptied but their storage kept (no allocation per UAV per step).
-// The inbox keeps its messages, to be overwritten in place.
+// The inbox is swapped with the delivered one just after.
 void reset_keeping_capacity(protocol::SensorBundle& b) {
   auto edges = std::move(b.edges);
   auto obstacles = std::move(b.obstacles);
@@ -151,10 +151,13 @@ void World::substep(double dt, double fraction) {
       stats_.max_outside_m = std::max(stats_.max_outside_m, distance_outside(arena_, after));
     }
     const bool valid = sampling_valid(i);
-    if (valid && was_valid_[i]) {
-      grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });
-    } else if (valid && grid_.visit(grid_.cell_of(after))) {
-      count_visit(grid_.cell_of(after), i);
+    if (valid) {
+      const CellIndex cell = grid_.cell_of(after);
+      if (!was_valid_[i]) {
+        if (grid_.visit(cell)) count_visit(cell, i);
+      } else if (!(grid_.cell_of(before) == cell)) {  // a sub-step mostly stays in its cell, entering none
+        grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });
+      }
     }
     was_valid_[i] = valid;
   }
@@ -204,7 +207,7 @@ void World::sense() {
     near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_, false);
     detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, to_me, b.obstacles);
     if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, to_me, b.neighbours);
-    b.inbox = inboxes_[i];
+    b.inbox.swap(inboxes_[i]);  // deliver() overwrites the old messages in place next step
     if (pheromone_on_) {
       const auto probe = [&](double angle_deg) {
         const double a = u.yaw + hal::deg2rad(angle_deg);

@@ -27,6 +27,10 @@ class Arena {
  private:
   std::vector<Eigen::Vector2d> vertices_;
   std::vector<ArenaEdge> edges_;
+  // Every edge's normal exactly (0, +-1) or (+-1, 0): contains() compares with the box's sides,
+  // which gives the sign of each signed_distance() exactly (the world asks it every sub-step).
+  bool box_ = false;
+  Eigen::Vector2d box_lo_{0, 0}, box_hi_{0, 0};
 };
 
 }  // namespace swarmsweep::world

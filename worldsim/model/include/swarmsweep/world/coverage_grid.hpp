@@ -15,6 +15,13 @@ struct CellIndex {
   bool operator==(const CellIndex&) const = default;
 };
 
+// static_cast<int>(std::floor(v)) for v within int's range, without libm's call (no SSE4.1 on
+// the baseline x86-64): the world asks it twice per UAV per sub-step.
+inline int floor_to_int(double v) {
+  const int t = static_cast<int>(v);
+  return t - (v < t);
+}
+
 // Calls f for every cell a segment passes through, in order, starting with the cell of `from`.
 // Where the segment crosses a cell corner exactly, both side cells are included (supercover).
 template <class F>
@@ -83,8 +90,8 @@ void walk_supercover(const Eigen::Vector2d& from, const Eigen::Vector2d& to, con
                      double cell_m, F&& f) {
   const Eigen::Vector2d a = (from - origin) / cell_m;
   const Eigen::Vector2d b = (to - origin) / cell_m;
-  CellIndex c{static_cast<int>(std::floor(a.x())), static_cast<int>(std::floor(a.y()))};
-  const CellIndex end{static_cast<int>(std::floor(b.x())), static_cast<int>(std::floor(b.y()))};
+  CellIndex c{floor_to_int(a.x()), floor_to_int(a.y())};
+  const CellIndex end{floor_to_int(b.x()), floor_to_int(b.y())};
   f(c);
   const Eigen::Vector2d d = b - a;
   const int sx = d.x() > 0 ? 1 : (d.x() < 0 ? -1 : 0);
