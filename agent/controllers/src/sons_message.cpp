@@ -10,13 +10,6 @@ void put(hal::Payload& out, T value) {
   std::memcpy(bytes, &value, sizeof(T));
   out.insert(out.end(), bytes, bytes + sizeof(T));
 }
-template <class T>
-bool get(const hal::Payload& in, std::size_t& at, T& value) {
-  if (at + sizeof(T) > in.size()) return false;
-  std::memcpy(&value, in.data() + at, sizeof(T));
-  at += sizeof(T);
-  return true;
-}
 }  // namespace
 
 hal::Payload SonsMessage::encode() const {
@@ -51,19 +44,37 @@ std::optional<SonsMessage> SonsMessage::decode(const hal::Payload& in) {
   return m;
 }
 
+static_assert(SonsMessage::kFixedBytes == sizeof(SonsMessage::kKind) + sizeof(SonsMessage::node) +
+                                             sizeof(SonsMessage::parent) + sizeof(SonsMessage::sons_rank) +
+                                             sizeof(SonsMessage::brain) + 3 * sizeof(float) + 2 + 1);
+
 bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
   m.assignments.clear();
+  // The fixed part's length is checked once, then read field by field (every node decodes every
+  // neighbour's message every step).
   std::size_t at = 0;
+  const auto read = [&](auto& value) {
+    std::memcpy(&value, in.data() + at, sizeof value);
+    at += sizeof value;
+  };
   std::uint8_t kind = 0, n = 0;
-  if (!get(in, at, kind) || kind != kKind) return false;
-  if (!get(in, at, m.node) || !get(in, at, m.parent) || !get(in, at, m.sons_rank) || !get(in, at, m.brain) ||
-      !get(in, at, m.vx) || !get(in, at, m.vy) || !get(in, at, m.yaw_rate) || !get(in, at, m.flags) ||
-      !get(in, at, m.subtree_count) || !get(in, at, n)) {
-    return false;
-  }
+  if (in.size() < kFixedBytes || in[0] != kKind) return false;
+  read(kind);
+  read(m.node);
+  read(m.parent);
+  read(m.sons_rank);
+  read(m.brain);
+  read(m.vx);
+  read(m.vy);
+  read(m.yaw_rate);
+  read(m.flags);
+  read(m.subtree_count);
+  read(n);
+  if (in.size() < kFixedBytes + n * kAssignmentBytes) return false;
   for (std::uint8_t i = 0; i < n; ++i) {
     std::pair<std::int16_t, std::int8_t> a;
-    if (!get(in, at, a.first) || !get(in, at, a.second)) return false;
+    read(a.first);
+    read(a.second);
     m.assignments.push_back(a);
   }
   return true;

@@ -1,5 +1,6 @@
 #include "swarmsweep/world/coverage_grid.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -61,9 +62,19 @@ std::vector<int> CoverageGrid::arena_visits() const {
 }
 
 std::vector<int> CoverageGrid::arena_visits_in(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const {
+  // Only the rows and columns near [lo, hi) are looked at (one more on each side than the centres
+  // could need), each still by the exact test on its centre: the same cells as a scan of all.
+  const auto index_near = [&](double v, double o, int n) {
+    return floor_to_int(std::clamp((v - o) / cell_m_ - 0.5, -2.0, static_cast<double>(n) + 1));
+  };
+  const auto first = [&](double v, double o, int n) { return std::max(0, index_near(v, o, n) - 1); };
+  const auto last = [&](double v, double o, int n) { return std::min(n - 1, index_near(v, o, n) + 1); };
   std::vector<int> out;
-  for (int iy = 0; iy < ny_; ++iy) {
-    for (int ix = 0; ix < nx_; ++ix) {
+  if (!(lo.x() < hi.x() && lo.y() < hi.y())) return out;
+  const int x0 = first(lo.x(), origin_.x(), nx_), x1 = last(hi.x(), origin_.x(), nx_);
+  const int y0 = first(lo.y(), origin_.y(), ny_), y1 = last(hi.y(), origin_.y(), ny_);
+  for (int iy = y0; iy <= y1; ++iy) {
+    for (int ix = x0; ix <= x1; ++ix) {
       const auto centre = cell_centre({ix, iy});
       if (!inside_[index({ix, iy})]) continue;
       if (centre.x() >= lo.x() && centre.x() < hi.x() && centre.y() >= lo.y() && centre.y() < hi.y()) {

@@ -12,7 +12,9 @@ namespace swarmsweep::controllers {
 
 struct SonsMessage {
   static constexpr std::uint8_t kKind = 0x53;  // 'S'
-  static constexpr std::size_t kMaxAssignments = 7;  // 25 + 3 per assignment <= 48 bytes
+  static constexpr std::size_t kFixedBytes = 25;      // kind to the assignment count
+  static constexpr std::size_t kAssignmentBytes = 3;  // child id (int16), node (int8)
+  static constexpr std::size_t kMaxAssignments = 7;   // 25 + 3 per assignment <= 48 bytes
   // Settled: the whole sub-tree. Contested: this node or one below it hears a higher-ranked SoNS.
   enum Flags : std::uint8_t { Go = 1, Paused = 2, Recruiting = 4, Settled = 8, Contested = 16 };
 
