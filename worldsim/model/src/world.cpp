@@ -64,7 +64,7 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       inboxes_(uavs_.size()),
       bundles_(uavs_.size()),
       visits_(uavs_.size(), 0),
-      near_(std::max({params.obstacle_range_m, params.relpos_range_m, params.radio_max_range_m, 1.0})) {
+      near_(std::max(params.obstacle_range_m, 1.0)) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
   // A UAV that starts valid counts its current cell (sampling is off until its first command).
   near_.rebuild(uavs_);
@@ -204,7 +204,8 @@ void World::sense() {
     b.yaw_rate = u.yaw_rate;
     detect_boundaries(arena_, u, p_.camera_fov_deg, b.edges);
     // Unsorted: obstacles and neighbours are ordered by distance, then id, whatever the input order.
-    near_.candidates(u.position.head<2>(), std::max(p_.obstacle_range_m, p_.relpos_range_m), candidates_, false);
+    const double sensed_m = neighbours_on_ ? std::max(p_.obstacle_range_m, p_.relpos_range_m) : p_.obstacle_range_m;
+    near_.candidates(u.position.head<2>(), sensed_m, candidates_, false);
     detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, to_me, b.obstacles);
     if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, to_me, b.neighbours);
     b.inbox.swap(inboxes_[i]);  // deliver() overwrites the old messages in place next step

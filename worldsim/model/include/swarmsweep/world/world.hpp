@@ -107,7 +107,8 @@ class World {
   std::vector<int> counted_cells_;
   std::vector<std::int64_t> visits_;
   std::int64_t step_ = 0;
-  SpatialGrid near_;                     // the UAVs' positions now, for every range query
+  SpatialGrid near_;                     // the UAVs' positions now, for every range query; cells of the
+                                         // obstacle range, the query every UAV makes every step
   std::vector<std::size_t> candidates_;  // scratch for near_ queries
 };
 
