@@ -4,12 +4,7 @@
 
 namespace swarmsweep::hal {
 
-double deg2rad(double deg) { return deg * M_PI / 180.0; }
-double rad2deg(double rad) { return rad * 180.0 / M_PI; }
-
-double wrap_angle(double rad) {
-  // Already in range: what the fmod below would return (fmod is exact), without its cost.
-  if (rad > -M_PI && rad <= M_PI) return rad;
+double wrap_angle_slow(double rad) {
   double a = std::fmod(rad, 2.0 * M_PI);
   if (a <= -M_PI) a += 2.0 * M_PI;
   if (a > M_PI) a -= 2.0 * M_PI;

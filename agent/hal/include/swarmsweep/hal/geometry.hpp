@@ -2,12 +2,16 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace swarmsweep::hal {
 
-double deg2rad(double deg);
-double rad2deg(double rad);
-// Wraps an angle to (-pi, pi].
-double wrap_angle(double rad);
+// Inline: the world calls these for every UAV every sub-step.
+inline double deg2rad(double deg) { return deg * M_PI / 180.0; }
+inline double rad2deg(double rad) { return rad * 180.0 / M_PI; }
+double wrap_angle_slow(double rad);  // wrap_angle for an angle out of range
+// Wraps an angle to (-pi, pi]. Already in range: what fmod would return (fmod is exact), without its cost.
+inline double wrap_angle(double rad) { return rad > -M_PI && rad <= M_PI ? rad : wrap_angle_slow(rad); }
 // A counter-clockwise rotation by `rad`, its cosine and sine computed once for many vectors.
 struct Rotation {
   explicit Rotation(double rad);
