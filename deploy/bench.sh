@@ -9,7 +9,7 @@
 #   --agents     DDS swarm sizes (default 25; "" for none)
 #   --inprocess  in-process swarm sizes, RB (default 25,100,1000; "" for none); at 25 also RB with
 #                its recording and SoNS-RW
-#   --repeat     DDS runs per size, median reported (default 3)
+#   --repeat     runs per size, DDS and in-process, median reported (default 3)
 #   --steps      lockstep steps per run (default 2000)
 #   --json, --png  outputs (default runs/bench-<date-time>.json and .png)
 set -euo pipefail
@@ -104,11 +104,13 @@ inproc_run() {  # inproc_run N APPROACH RECORDING
   echo "bench.sh: in-process, ${n} UAVs, ${approach}$([ "${recording}" = yes ] && echo ', recording'): $(printf '%.0f' "${rate}") steps/s"
 }
 for n in "${inproc_sizes[@]}"; do
-  inproc_run "${n}" rb no
-  if ((n == 25)); then
-    inproc_run "${n}" rb yes
-    inproc_run "${n}" sons-rw no
-  fi
+  for ((r = 1; r <= repeat; r++)); do
+    inproc_run "${n}" rb no
+    if ((n == 25)); then
+      inproc_run "${n}" rb yes
+      inproc_run "${n}" sons-rw no
+    fi
+  done
 done
 
 "${py}" "${root}/deploy/lib/bench_report.py" "${figures}" --json "${json}" --png "${png}" --steps "${steps}"

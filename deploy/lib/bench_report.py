@@ -66,8 +66,14 @@ def summarise(rows: list[dict]) -> dict:
             "world_rss_mb": max((r["world_rss_kb"] for r in runs), default=0) / 1024,
             "agent_rss_mb": max((r["agent_rss_kb"] for r in runs), default=0) / 1024,
         })
-    inprocess = [{"agents": r["agents"], "approach": r["approach"], "recording": r["recording"],
-                  "steps_per_s": r["steps_per_s"], "rss_mb": r["rss_kb"] / 1024} for r in inproc]
+    # In-process: the median of the runs of one size, approach and recording (a VM's rate varies).
+    groups = {}
+    for r in inproc:
+        groups.setdefault((r["agents"], r["approach"], r["recording"]), []).append(r)
+    inprocess = [{"agents": n, "approach": a, "recording": rec, "runs": len(g),
+                  "steps_per_s": statistics.median(r["steps_per_s"] for r in g),
+                  "steps_per_s_runs": [r["steps_per_s"] for r in g],
+                  "rss_mb": max(r["rss_kb"] for r in g) / 1024} for (n, a, rec), g in groups.items()]
     return {"machine": machine(), "dds": sizes, "inprocess": inprocess}
 
 

@@ -68,6 +68,9 @@ class Report(unittest.TestCase):
             {"kind": "dds", "agents": 25, "run": 2, "exit": 1, "steps_per_s": 0, "joined": 0,
              "world_start": "10:01:00.000", "lockstep_start": "", "world_rss_kb": 0, "agent_rss_kb": 0},
             {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 50000.0, "rss_kb": 6000},
+            {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 30000.0, "rss_kb": 7000},
+            {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 70000.0, "rss_kb": 6500},
+            {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": True, "steps_per_s": 20000.0, "rss_kb": 9000},
         ]
         with tempfile.TemporaryDirectory() as d:
             jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
@@ -83,7 +86,9 @@ class Report(unittest.TestCase):
         self.assertEqual(dds["pipe_floor_steps_per_s"], 2500)
         self.assertAlmostEqual(dds["ratio_to_floor"], 0.24)
         self.assertAlmostEqual(dds["join_s"], 2.5)
-        self.assertEqual(s["inprocess"][0]["steps_per_s"], 50000.0)
+        plain, recording = s["inprocess"]  # one entry per size, approach and recording: the runs' median
+        self.assertEqual((plain["runs"], plain["steps_per_s"], plain["rss_mb"]), (3, 50000.0, 7000 / 1024))
+        self.assertEqual((recording["runs"], recording["recording"], recording["steps_per_s"]), (1, True, 20000.0))
         self.assertIn("25", r.stdout)
 
 
