@@ -560,6 +560,23 @@ TEST_F(SamplingChild, PayloadOffWhileTheBrainPrepares) {
   EXPECT_TRUE(uav.sampling);
 }
 
+TEST_F(SamplingChild, IgnoresAnAssignmentToANodeOutsideItsFormation) {
+  // A parent with another formation (a misconfigured UAV) assigns node 99 of 25: the child keeps its
+  // own node and goes on keeping formation.
+  SonsMessage m;
+  m.node = 0;
+  m.parent = -1;
+  m.sons_rank = 0xFFFFFFFFu;
+  m.brain = 0;
+  m.flags = SonsMessage::Go;
+  m.assignments.emplace_back(5, 99);
+  uav.inbox = {{0, m.encode(), std::nullopt}};
+  uav.neighbour_list = {{0, {0, 1.5, 2.5}, 0}};
+  controller.step();
+  EXPECT_EQ(controller.node().node(), 5);
+  EXPECT_TRUE(uav.sampling);
+}
+
 TEST_F(SamplingChild, DoesNotSampleBeforeGo) {
   step(SonsMessage::Recruiting);
   EXPECT_FALSE(uav.sampling);

@@ -98,7 +98,7 @@ void SonsNode::listen() {
       for (const auto& [child, node] : msg->assignments) {
         if (child != me) continue;
         if (node == SonsMessage::kReleased) become_brain("released by its parent");
-        else node_ = node;
+        else if (node < formation_.size()) node_ = node;  // a node outside our formation is not ours
       }
     }
     if (msg->parent == me) {
@@ -296,7 +296,8 @@ void SonsNode::act(const BrainMotion& brain_motion) {
         // until its formation is full, while a member at the end of the line may not.
         const auto it = heard_.find(higher_member_);
         // Only a settled member's pose says where its brain is; an unsettled one may face anywhere.
-        const bool placed = it != heard_.end() && it->second.node >= 0 && (it->second.flags & SonsMessage::Settled);
+        const bool placed = it != heard_.end() && it->second.node >= 0 && it->second.node < formation_.size() &&
+                            (it->second.flags & SonsMessage::Settled);
         Eigen::Vector2d to = pose->position.head<2>();
         if (placed) to -= hal::rotate(formation_.offset_from(0, it->second.node), pose->yaw);
         commanded_velocity_ = approach(to);
