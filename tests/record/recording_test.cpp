@@ -44,6 +44,29 @@ TEST(Recording, TheLastFrameHoldsTheRunsCoverage) {
   EXPECT_DOUBLE_EQ(static_cast<double>(covered) / decoded.header.arena_cells, run.covered_fraction);
 }
 
+TEST(Recording, TheHeaderAloneDecodesAsTheWholeRecordingsDoes) {
+  const auto run = short_run(300);
+  EXPECT_EQ(decode_header(run.bytes), run.expected.header);
+  // A header longer than the first piece inflated (a 300 m arena of 1 m cells: 90,000 cells).
+  Recording big;
+  big.header.agents = 2;
+  big.header.nx = big.header.ny = 300;
+  big.header.cell_m = 1;
+  big.header.inside.assign(90000, 1);
+  big.header.arena_cells = 90000;
+  big.header.real_vehicles = {1};
+  big.frames.resize(3);
+  for (auto& f : big.frames) f.uavs.resize(2);
+  const auto bytes = encode(big);
+  ASSERT_GT(header_json(big.header).dump().size(), std::size_t{1} << 16);
+  EXPECT_EQ(decode_header(bytes), big.header);
+  EXPECT_EQ(decode(bytes).header, big.header);
+  EXPECT_THROW(decode_header({}), RecordingError);
+  auto cut = bytes;
+  cut.resize(200);
+  EXPECT_THROW(decode_header(cut), RecordingError);
+}
+
 TEST(Recording, DamagedBytesAreRefusedWithAReason) {
   auto bytes = short_run(50).bytes;
   EXPECT_THROW(decode({}), RecordingError);

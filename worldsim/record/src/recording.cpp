@@ -105,7 +105,9 @@ std::vector<std::uint8_t> gzip(const std::vector<std::uint8_t>& raw) {
   return out;
 }
 
-std::vector<std::uint8_t> gunzip(const std::vector<std::uint8_t>& packed) {
+// The whole stream, or (stop_after) at least its first stop_after bytes when it has them.
+std::vector<std::uint8_t> gunzip(const std::vector<std::uint8_t>& packed,
+                                 std::size_t stop_after = std::numeric_limits<std::size_t>::max()) {
   z_stream z{};
   if (inflateInit2(&z, 15 + 16) != Z_OK) throw RecordingError("zlib: inflateInit2 failed");
   std::vector<std::uint8_t> out;
@@ -122,6 +124,7 @@ std::vector<std::uint8_t> gunzip(const std::vector<std::uint8_t>& packed) {
       throw RecordingError("recording: not a gzip stream, or a damaged one");
     }
     out.insert(out.end(), chunk, chunk + (sizeof chunk - z.avail_out));
+    if (out.size() >= stop_after) break;
     if (out.size() > kMaxRawBytes) {
       inflateEnd(&z);
       throw RecordingError("recording: more than " + std::to_string(kMaxRawBytes >> 20) + " MiB uncompressed");
@@ -237,20 +240,45 @@ std::vector<std::uint8_t> encode(const Recording& r) {
   return e.finish();
 }
 
-Recording decode(const std::vector<std::uint8_t>& bytes) {
-  const auto raw = gunzip(bytes);
-  Reader r(raw);
+namespace {
+// The magic and the header, from the start of the uncompressed bytes; a header longer than
+// max_bytes is implausible.
+Header read_header(Reader& r, const std::vector<std::uint8_t>& raw, std::size_t max_bytes) {
   if (raw.size() < kMagicSize || std::memcmp(raw.data(), kMagic, kMagicSize) != 0) {
     throw RecordingError("recording: not a swarmsweep recording (bad magic)");
   }
   for (std::size_t i = 0; i < kMagicSize; ++i) r.byte();
-  Recording out;
-  const auto header_size = r.count(raw.size());
+  const auto header_size = r.count(max_bytes);
   try {
-    out.header = header_from_json(nlohmann::json::parse(r.string(header_size)));
+    return header_from_json(nlohmann::json::parse(r.string(header_size)));
   } catch (const nlohmann::json::exception& e) {
     throw RecordingError(std::string("recording: bad header: ") + e.what());
   }
+}
+}  // namespace
+
+Header decode_header(const std::vector<std::uint8_t>& bytes) {
+  // Inflate a first piece; if the header is longer than that, inflate as much as it says.
+  constexpr std::size_t kFirst = 1 << 16;
+  auto raw = gunzip(bytes, kFirst);
+  if (raw.size() >= kFirst) {
+    Reader probe(raw);
+    if (raw.size() < kMagicSize || std::memcmp(raw.data(), kMagic, kMagicSize) != 0) {
+      throw RecordingError("recording: not a swarmsweep recording (bad magic)");
+    }
+    for (std::size_t i = 0; i < kMagicSize; ++i) probe.byte();
+    const std::size_t needed = kMagicSize + 10 + probe.count(kMaxRawBytes);
+    if (needed > raw.size()) raw = gunzip(bytes, needed);
+  }
+  Reader r(raw);
+  return read_header(r, raw, kMaxRawBytes);
+}
+
+Recording decode(const std::vector<std::uint8_t>& bytes) {
+  const auto raw = gunzip(bytes);
+  Reader r(raw);
+  Recording out;
+  out.header = read_header(r, raw, raw.size());
   const auto agents = static_cast<std::size_t>(out.header.agents);
   const std::size_t grid_cells = out.header.inside.size();
   std::vector<UavFrame> previous(agents);

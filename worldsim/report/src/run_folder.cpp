@@ -45,8 +45,8 @@ nlohmann::json metrics_json(const world::RunRecord& r) {
 namespace {
 // Hardware in the loop: each real vehicle's track in the arena frame, from the recording.
 void write_tracks(const std::filesystem::path& dir, const std::vector<std::uint8_t>& recording) {
+  if (record::decode_header(recording).real_vehicles.empty()) return;
   const auto r = record::decode(recording);
-  if (r.header.real_vehicles.empty()) return;
   std::ofstream out(dir / "tracks.csv");
   out << "id,step,t_s,x,y,z,yaw,sampling,alive\n";
   for (const auto& f : r.frames) {

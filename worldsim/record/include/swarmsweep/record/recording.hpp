@@ -90,6 +90,8 @@ class Encoder {
 // The compressed bytes of a recording, and back. decode throws RecordingError on bad data.
 std::vector<std::uint8_t> encode(const Recording& r);
 Recording decode(const std::vector<std::uint8_t>& bytes);
+// Only the header, inflating no more than it needs (the frames can be megabytes).
+Header decode_header(const std::vector<std::uint8_t>& bytes);
 
 void write_file(const std::filesystem::path& file, const std::vector<std::uint8_t>& bytes);
 Recording read_file(const std::filesystem::path& file);
