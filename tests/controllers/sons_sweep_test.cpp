@@ -516,14 +516,19 @@ class SamplingChild : public ::testing::Test {
   FakeUav uav{5, 9};
   SonsController controller{SonsParams{}, std::make_unique<RandomWalkSweep>(SonsRwParams{}, 1.0, kRadius)};
 
-  // The brain's heartbeat as received by the child, sender agent 0.
-  static hal::RadioMessage from_brain(std::uint8_t flags, bool assign) {
+  // The brain's heartbeat (sender agent 0), assigning nothing.
+  static SonsMessage brain_message(std::uint8_t flags) {
     SonsMessage m;
     m.node = 0;
     m.parent = -1;
     m.sons_rank = 0xFFFFFFFFu;
     m.brain = 0;
     m.flags = flags;
+    return m;
+  }
+  // The same as received by the child.
+  static hal::RadioMessage from_brain(std::uint8_t flags, bool assign) {
+    auto m = brain_message(flags);
     if (assign) m.assignments.emplace_back(5, 5);  // agent 5 -> node 5 (brain's sampling UAV at -1.5 m)
     return {0, m.encode(), std::nullopt};
   }
@@ -563,12 +568,7 @@ TEST_F(SamplingChild, PayloadOffWhileTheBrainPrepares) {
 TEST_F(SamplingChild, IgnoresAnAssignmentToANodeOutsideItsFormation) {
   // A parent with another formation (a misconfigured UAV) assigns node 99 of 25: the child keeps its
   // own node and goes on keeping formation.
-  SonsMessage m;
-  m.node = 0;
-  m.parent = -1;
-  m.sons_rank = 0xFFFFFFFFu;
-  m.brain = 0;
-  m.flags = SonsMessage::Go;
+  auto m = brain_message(SonsMessage::Go);
   m.assignments.emplace_back(5, 99);
   uav.inbox = {{0, m.encode(), std::nullopt}};
   uav.neighbour_list = {{0, {0, 1.5, 2.5}, 0}};
@@ -585,12 +585,7 @@ TEST_F(SamplingChild, DoesNotSampleBeforeGo) {
 TEST_F(SamplingChild, FollowsTheBrainsRotationAtTheSamplingSpeedLimit) {
   // The brain rotates at align_rate while the child samples: the child's commanded speed (its
   // tangential feed-forward) stays within the sampling limit.
-  SonsMessage m;
-  m.node = 0;
-  m.parent = -1;
-  m.sons_rank = 0xFFFFFFFFu;
-  m.brain = 0;
-  m.flags = SonsMessage::Go;
+  auto m = brain_message(SonsMessage::Go);
   m.yaw_rate = static_cast<float>(1 / 9.5);
   m.assignments.emplace_back(5, 5);
   uav.inbox = {{0, m.encode(), std::nullopt}};
