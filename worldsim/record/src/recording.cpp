@@ -241,13 +241,17 @@ std::vector<std::uint8_t> encode(const Recording& r) {
 }
 
 namespace {
-// The magic and the header, from the start of the uncompressed bytes; a header longer than
-// max_bytes is implausible.
-Header read_header(Reader& r, const std::vector<std::uint8_t>& raw, std::size_t max_bytes) {
+// The magic, from the start of the uncompressed bytes.
+void skip_magic(Reader& r, const std::vector<std::uint8_t>& raw) {
   if (raw.size() < kMagicSize || std::memcmp(raw.data(), kMagic, kMagicSize) != 0) {
     throw RecordingError("recording: not a swarmsweep recording (bad magic)");
   }
   for (std::size_t i = 0; i < kMagicSize; ++i) r.byte();
+}
+
+// The magic and the header; a header longer than max_bytes is implausible.
+Header read_header(Reader& r, const std::vector<std::uint8_t>& raw, std::size_t max_bytes) {
+  skip_magic(r, raw);
   const auto header_size = r.count(max_bytes);
   try {
     return header_from_json(nlohmann::json::parse(r.string(header_size)));
@@ -263,10 +267,7 @@ Header decode_header(const std::vector<std::uint8_t>& bytes) {
   auto raw = gunzip(bytes, kFirst);
   if (raw.size() >= kFirst) {
     Reader probe(raw);
-    if (raw.size() < kMagicSize || std::memcmp(raw.data(), kMagic, kMagicSize) != 0) {
-      throw RecordingError("recording: not a swarmsweep recording (bad magic)");
-    }
-    for (std::size_t i = 0; i < kMagicSize; ++i) probe.byte();
+    skip_magic(probe, raw);
     const std::size_t needed = kMagicSize + 10 + probe.count(kMaxRawBytes);
     if (needed > raw.size()) raw = gunzip(bytes, needed);
   }

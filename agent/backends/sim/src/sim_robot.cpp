@@ -184,21 +184,13 @@ protocol::Command SimRobot::command() const {
 }
 
 void SimRobot::command(protocol::Command& c) const {
-  const auto& flight = devices_->flight.cmd;
-  c.agent_id = flight.agent_id;
-  c.body_vx = flight.body_vx;
-  c.body_vy = flight.body_vy;
-  c.yaw_rate = flight.yaw_rate;
-  c.altitude = flight.altitude;
-  c.parent = flight.parent;
+  auto outbox = std::move(c.outbox);  // kept, so that its payloads' storage is reused
+  c = devices_->flight.cmd;
   c.step = devices_->clock.step();
   c.sampling = devices_->payload.active();
   const auto& radio = devices_->radio;
-  c.outbox.resize(radio.sent);
-  for (std::size_t i = 0; i < radio.sent; ++i) {
-    c.outbox[i].range = radio.outbox[i].range;
-    c.outbox[i].payload.assign(radio.outbox[i].payload.begin(), radio.outbox[i].payload.end());
-  }
+  outbox.assign(radio.outbox.begin(), radio.outbox.begin() + static_cast<std::ptrdiff_t>(radio.sent));
+  c.outbox = std::move(outbox);
 }
 
 hal::FlightController& SimRobot::flight() { return devices_->flight; }
