@@ -15,6 +15,9 @@ add_library(swarmsweep_controllers STATIC
   controllers/src/sons_message.cpp
   controllers/src/sons_node.cpp
   controllers/src/sons_sweep.cpp
+  controllers/src/edge_memory.cpp
+  controllers/src/swept_memory.cpp
+  controllers/src/adaptive_walk.cpp
   controllers/src/controller_factory.cpp)
 target_include_directories(swarmsweep_controllers PUBLIC controllers/include)
 target_link_libraries(swarmsweep_controllers PUBLIC swarmsweep_hal)

@@ -1,6 +1,6 @@
 # The paper's setup (Jamshidpey & Liu), every key with its default. Copy and edit for your own
 # scenario; a key left out keeps its default. SI units and seconds throughout (SPEC section 7).
-approach: rb            # rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw
+approach: rb            # rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw | sons-arw (beyond the paper)
 agents: 25
 seed: 1
 
@@ -62,6 +62,9 @@ world:
     rw_brain_y: -20
     rw_heading_min_deg: 90
     rw_heading_max_deg: 180
+    arw_brain_x: 10     # sons-arw (beyond the paper): SoNS-BS's pose, the whole line inside (at
+    arw_brain_y: -19.5  # SoNS-RW's corner, half the line starts outside)
+    arw_heading_deg: 90
 
 lockstep:
   domain: 0             # DDS domain of the run (one per run)
@@ -194,3 +197,22 @@ controllers:
     overshoot_m: 0.95   # cross the boundary by more than this before turning
     reverse_exclusion_deg: 30
     preparation_speed_m_s: 3.0  # farthest node's speed while rotating with sampling paused
+  sons_arw:             # beyond the paper: the adaptive SoNS random walk (docs/REPRODUCTION.md)
+    keep_inside: true   # every node reports the edges it sees; legs end and turns keep the whole line inside
+    inside_margin_m: 0.5     # ... no node closer than this to an edge (the centre of the edge's cells)
+    pivot_turns: true   # turn about either end of the line too (the end at the edge stays put)
+    turn_tip_speed_m_s: 3.0  # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
+    pause_lead_steps: 4 # hold still this long before a paused turn
+    sample_near_pivot: true  # in a paused turn, nodes slow enough for the sampling rule keep sampling
+    edge_strips: true   # at an edge not swept along yet, the next leg runs along it, one end at the edge
+    fresh_heading: true # of the random headings, take the leg that sweeps the most fresh ground per second
+    heading_candidates: 12
+    reverse_exclusion_deg: 30   # no new heading this close to the way back
+    memory_cell_m: 1.0  # the brain's memory of where the line has been (its odometry frame)
+    memory_horizon_s: 300   # ground swept this long ago is fresh again
+    lookahead_m: 40     # a leg's fresh ground is counted this far at most
+    min_leg_m: 2.0      # a heading whose leg would end sooner is not taken
+    overshoot_m: 0.95   # keep_inside false: end a leg as SoNS-RW does, the brain this far out
+    edge_match_deg: 10  # two sightings this close in angle and line are one edge
+    edge_match_m: 1.5
+    max_accel_m_s2: 2.0 # the formation's braking, to end a leg in time

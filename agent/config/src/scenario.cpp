@@ -139,6 +139,9 @@ void read_world(YamlSection w, WorldParams& p) {
   sons.get("rw_brain_y", p.sons_start.rw_brain_y);
   sons.get("rw_heading_min_deg", p.sons_start.rw_heading_min_deg);
   sons.get("rw_heading_max_deg", p.sons_start.rw_heading_max_deg);
+  sons.get("arw_brain_x", p.sons_start.arw_brain_x);
+  sons.get("arw_brain_y", p.sons_start.arw_brain_y);
+  sons.get("arw_heading_deg", p.sons_start.arw_heading_deg);
   sons.finish();
   w.finish();
 }
@@ -320,6 +323,32 @@ void read_sons(YamlSection r, controllers::SonsParams& p) {
   r.finish();
 }
 
+void read_sons_arw(YamlSection r, controllers::SonsArwParams& p) {
+  r.get("keep_inside", p.keep_inside);
+  read_non_negative(r, "inside_margin_m", p.inside_margin_m);
+  r.get("pivot_turns", p.pivot_turns);
+  read_positive(r, "turn_tip_speed_m_s", p.turn_tip_speed_m_s);
+  r.get("pause_lead_steps", p.pause_lead_steps);
+  require_range(r, "pause_lead_steps", p.pause_lead_steps, 0, 1000);
+  r.get("sample_near_pivot", p.sample_near_pivot);
+  r.get("edge_strips", p.edge_strips);
+  r.get("fresh_heading", p.fresh_heading);
+  r.get("heading_candidates", p.heading_candidates);
+  require_range(r, "heading_candidates", p.heading_candidates, 1, 1000);
+  r.get("reverse_exclusion_deg", p.reverse_exclusion_deg);
+  require_range(r, "reverse_exclusion_deg", p.reverse_exclusion_deg, 0, 89);
+  read_positive(r, "memory_cell_m", p.memory_cell_m);
+  read_non_negative(r, "memory_horizon_s", p.memory_horizon_s);
+  read_positive(r, "lookahead_m", p.lookahead_m);
+  read_non_negative(r, "min_leg_m", p.min_leg_m);
+  read_non_negative(r, "overshoot_m", p.overshoot_m);
+  r.get("edge_match_deg", p.edge_match_deg);
+  require_range(r, "edge_match_deg", p.edge_match_deg, 0, 89);
+  read_positive(r, "edge_match_m", p.edge_match_m);
+  read_positive(r, "max_accel_m_s2", p.max_accel_m_s2);
+  r.finish();
+}
+
 Scenario from_node(const YAML::Node& root) {
   Scenario s;
   YamlSection top(root, "");
@@ -351,6 +380,7 @@ Scenario from_node(const YAML::Node& root) {
   require_range(rw, "reverse_exclusion_deg", s.controllers.sons_rw.reverse_exclusion_deg, 0, 89);
   read_positive(rw, "preparation_speed_m_s", s.controllers.sons_rw.preparation_speed_m_s);
   rw.finish();
+  read_sons_arw(ctl.section("sons_arw"), s.controllers.sons_arw);
   ctl.finish();
   top.finish();
   validate(s);
@@ -363,10 +393,10 @@ void validate(const Scenario& s) {
   if (s.agents < 1 || s.agents > 10000) {
     throw ConfigError("config: agents: must be within [1, 10000], got " + std::to_string(s.agents));
   }
-  const auto& known = controllers::paper_approaches();
+  const auto& known = controllers::available_approaches();
   if (std::find(known.begin(), known.end(), s.approach) == known.end()) {
     throw ConfigError("config: approach: unknown approach '" + s.approach +
-                      "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm)");
+                      "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm, sons-arw)");
   }
   for (const auto& v : s.hil.vehicles) {
     if (v.id >= s.agents) {

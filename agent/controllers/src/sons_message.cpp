@@ -1,5 +1,6 @@
 #include "swarmsweep/controllers/sons_message.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace swarmsweep::controllers {
@@ -28,13 +29,20 @@ void SonsMessage::encode(hal::Payload& out) const {
   put(out, vx);
   put(out, vy);
   put(out, yaw_rate);
-  put(out, flags);
+  const std::size_t e = std::min(edges.size(), kMaxEdges);
+  put(out, static_cast<std::uint8_t>((flags & ~kEdgeCountMask) | (e << kEdgeCountShift)));
   put(out, subtree_count);
-  const auto n = static_cast<std::uint8_t>(std::min(assignments.size(), kMaxAssignments));
+  const auto n = static_cast<std::uint8_t>(std::min(assignments.size(), max_assignments(e)));
   put(out, n);
   for (std::size_t i = 0; i < n; ++i) {
     put(out, assignments[i].first);
     put(out, assignments[i].second);
+  }
+  for (std::size_t i = 0; i < e; ++i) {
+    const double cm = std::clamp(std::round(edges[i].distance * 100), -32767.0, 32767.0);
+    const double turn = std::atan2(edges[i].inward_normal.y(), edges[i].inward_normal.x()) / (2 * M_PI);
+    put(out, static_cast<std::int16_t>(cm));
+    put(out, static_cast<std::uint16_t>(static_cast<std::int32_t>(std::lround(turn * 65536)) & 0xFFFF));
   }
 }
 
@@ -50,6 +58,7 @@ static_assert(SonsMessage::kFixedBytes == sizeof(SonsMessage::kKind) + sizeof(So
 
 bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
   m.assignments.clear();
+  m.edges.clear();
   // The fixed part's length is checked once, then read field by field (every node decodes every
   // neighbour's message every step).
   std::size_t at = 0;
@@ -70,12 +79,22 @@ bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
   read(m.flags);
   read(m.subtree_count);
   read(n);
-  if (in.size() < kFixedBytes + n * kAssignmentBytes) return false;
+  const std::size_t e = (m.flags & kEdgeCountMask) >> kEdgeCountShift;
+  m.flags &= ~kEdgeCountMask;
+  if (e > kMaxEdges || in.size() < kFixedBytes + n * kAssignmentBytes + e * kEdgeBytes) return false;
   for (std::uint8_t i = 0; i < n; ++i) {
     std::pair<std::int16_t, std::int8_t> a;
     read(a.first);
     read(a.second);
     m.assignments.push_back(a);
+  }
+  for (std::size_t i = 0; i < e; ++i) {
+    std::int16_t cm = 0;
+    std::uint16_t turn = 0;
+    read(cm);
+    read(turn);
+    const double angle = turn * (2 * M_PI / 65536);
+    m.edges.push_back({cm / 100.0, {std::cos(angle), std::sin(angle)}});
   }
   return true;
 }

@@ -73,9 +73,11 @@ void SonsNode::listen() {
   double nearest_higher = std::numeric_limits<double>::infinity();
   higher_member_ = -1;
   contested_ = false;
+  member_edges_.clear();
   for (const auto& m : radio_->received()) {
     if (!SonsMessage::decode(m.payload, heard_message_)) continue;
     const SonsMessage* msg = &heard_message_;
+    if (!msg->edges.empty() && is_brain() && msg->brain == brain_) gather_edges(m.sender, *msg);
     if (msg->brain != brain_ && msg->brain != me && outranks(msg->sons_rank, msg->brain)) {
       higher_heard_step_ = now;
       contested_ = true;
@@ -130,6 +132,20 @@ void SonsNode::listen() {
     if (contested_child_ < 0) contested_child_ = id;
   }
   if (contested_) higher_heard_step_ = now;
+}
+
+void SonsNode::gather_edges(int sender, const SonsMessage& msg) {
+  const auto pose = seen(sender);
+  if (!pose) return;
+  // The report is a step old and the sender has flown its command since: a turning line's ends
+  // move 0.3 m and 1 degree in a step.
+  const double dt = robot_->clock().period_s();
+  const Eigen::Vector2d moved = dt * Eigen::Vector2d(msg.vx, msg.vy);
+  for (const auto& e : msg.edges) {
+    const double distance_now = e.distance + e.inward_normal.dot(moved);
+    const Eigen::Vector2d n = hal::rotate(e.inward_normal, pose->yaw - msg.yaw_rate * dt);
+    member_edges_.push_back({distance_now - n.dot(pose->position.head<2>()), n});
+  }
 }
 
 void SonsNode::check_parent() {
@@ -325,10 +341,16 @@ void SonsNode::act(const BrainMotion& brain_motion) {
   // at its cap does not flicker on and off (each switch-on counts the current cell again).
   const bool valid = sampler && state.body_velocity.head<2>().norm() <= p_.speed_m_s * (1 + 2 * p_.sampling_speed_margin) &&
                      std::abs(state.altitude - formation_.node(node_).altitude) <= p_.settle_tolerance_m;
-  robot_->payload().set_active(valid && go_ && !paused_);
+  robot_->payload().set_active(valid && go_ && (!paused_ || p_.sample_while_paused_if_slow));
 
   SonsMessage& msg = said_;
   msg.assignments.clear();
+  msg.edges.clear();
+  if (p_.report_edges) {
+    for (const auto& e : robot_->boundary_camera()->detections()) msg.edges.push_back(e);
+    std::sort(msg.edges.begin(), msg.edges.end(), [](const auto& a, const auto& b) { return a.distance < b.distance; });
+    if (msg.edges.size() > SonsMessage::kMaxEdges) msg.edges.resize(SonsMessage::kMaxEdges);
+  }
   msg.node = static_cast<std::int8_t>(node_);
   msg.parent = static_cast<std::int16_t>(parent_);
   msg.sons_rank = sons_rank_;
@@ -350,10 +372,11 @@ void SonsNode::act(const BrainMotion& brain_motion) {
     const std::int8_t node = c.node >= 0 ? static_cast<std::int8_t>(c.node) : (full ? SonsMessage::kReleased : SonsMessage::kUnassigned);
     all.emplace_back(static_cast<std::int16_t>(id), node);
   }
-  for (std::size_t k = 0; k < std::min(all.size(), SonsMessage::kMaxAssignments); ++k) {
+  const std::size_t per_message = SonsMessage::max_assignments(msg.edges.size());
+  for (std::size_t k = 0; k < std::min(all.size(), per_message); ++k) {
     msg.assignments.push_back(all[(assignment_cursor_ + k) % all.size()]);
   }
-  assignment_cursor_ = all.empty() ? 0 : (assignment_cursor_ + SonsMessage::kMaxAssignments) % all.size();
+  assignment_cursor_ = all.empty() ? 0 : (assignment_cursor_ + per_message) % all.size();
   msg.encode(said_bytes_);
   radio_->broadcast(said_bytes_, 10.0);
 }

@@ -13,9 +13,8 @@ using hal::wrap_angle;
 
 namespace {
 constexpr double kHeadingTolerance = 0.5 * M_PI / 180;
+}  // namespace
 
-// The detection of an edge we are flying out of (inward normal against `direction`), if any,
-// that we have crossed by more than `margin`.
 const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vector2d& direction, double margin) {
   const hal::BoundaryDetection* found = nullptr;
   for (const auto& e : robot.boundary_camera()->detections()) {
@@ -24,7 +23,6 @@ const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vecto
   }
   return found;
 }
-}  // namespace
 
 BoustrophedonSweep::BoustrophedonSweep(const SonsBsParams& p, double speed_m_s, double shift_m)
     : p_(p), speed_(speed_m_s), shift_m_(shift_m) {}
@@ -135,7 +133,10 @@ void SonsController::init(hal::Robot& robot) {
 void SonsController::step() {
   node_.update_hierarchy();
   BrainMotion motion;
-  if (node_.is_brain() && node_.go()) motion = behaviour_->step(*robot_);
+  if (node_.is_brain() && node_.go()) {
+    behaviour_->hear(node_.member_edges());
+    motion = behaviour_->step(*robot_);
+  }
   node_.act(motion);
 }
 

@@ -1,5 +1,6 @@
 #include "swarmsweep/world/coverage_run.hpp"
 
+#include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/hal/geometry.hpp"
 #include "swarmsweep/world/metrics.hpp"
@@ -17,12 +18,22 @@ constexpr std::uint64_t kPlacementStream = 0xFFFF'FFFF'0000'0002ULL;
 namespace {
 std::vector<UavState> simulated_start(const config::Scenario& s) {
   auto rng = hal::Random::derive(s.seed, kPlacementStream);
-  const bool sons = s.approach == "sons-bs" || s.approach == "sons-rw";
-  if (!sons || !s.world.sons_start.formed) return decentralised_start(s.world.start, s.agents, rng);
+  if (!controllers::is_sons(s.approach) || !s.world.sons_start.formed) {
+    return decentralised_start(s.world.start, s.agents, rng);
+  }
   const auto& st = s.world.sons_start;
-  const bool bs = s.approach == "sons-bs";
-  const double yaw = hal::deg2rad(bs ? st.bs_heading_deg : rng.uniform(st.rw_heading_min_deg, st.rw_heading_max_deg));
-  const Eigen::Vector2d brain = bs ? Eigen::Vector2d(st.bs_brain_x, st.bs_brain_y) : Eigen::Vector2d(st.rw_brain_x, st.rw_brain_y);
+  double yaw = 0;
+  Eigen::Vector2d brain;
+  if (s.approach == "sons-bs") {
+    yaw = hal::deg2rad(st.bs_heading_deg);
+    brain = {st.bs_brain_x, st.bs_brain_y};
+  } else if (s.approach == "sons-rw") {
+    yaw = hal::deg2rad(rng.uniform(st.rw_heading_min_deg, st.rw_heading_max_deg));
+    brain = {st.rw_brain_x, st.rw_brain_y};
+  } else {
+    yaw = hal::deg2rad(st.arw_heading_deg);
+    brain = {st.arw_brain_x, st.arw_brain_y};
+  }
   return formed_start(controllers::Formation::caterpillar(s.controllers.sons.formation), brain, yaw, s.agents);
 }
 }  // namespace

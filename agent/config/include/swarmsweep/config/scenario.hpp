@@ -39,6 +39,7 @@ struct SonsStart {
   bool formed = true;
   double bs_brain_x = 10, bs_brain_y = -19.5, bs_heading_deg = 90;
   double rw_brain_x = 20, rw_brain_y = -20, rw_heading_min_deg = 90, rw_heading_max_deg = 180;
+  double arw_brain_x = 10, arw_brain_y = -19.5, arw_heading_deg = 90;
 };
 
 struct WorldParams {

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "swarmsweep/controllers/adaptive_walk.hpp"
 #include "swarmsweep/controllers/controller.hpp"
 #include "swarmsweep/controllers/density_reduction.hpp"
 #include "swarmsweep/controllers/pheromone_mobility.hpp"
@@ -21,6 +22,7 @@ struct ControllerParams {
   SonsParams sons;
   SonsBsParams sons_bs;
   SonsRwParams sons_rw;
+  SonsArwParams sons_arw;
 };
 
 // The approaches this build can run, by their command-line names.
@@ -28,6 +30,8 @@ const std::vector<std::string>& available_approaches();
 // The paper's approaches, including any this build does not have yet.
 const std::vector<std::string>& paper_approaches();
 bool is_available(const std::string& approach);
+// The approaches flown as one SoNS: sons-bs, sons-rw and sons-arw.
+bool is_sons(const std::string& approach);
 // Throws std::invalid_argument with a one-line reason unless the approach is available.
 void require_available(const std::string& approach);
 

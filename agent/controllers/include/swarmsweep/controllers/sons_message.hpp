@@ -1,7 +1,10 @@
 // The one radio message every SoNS node broadcasts each step (at most 48 bytes).
 #pragma once
 
+#include "swarmsweep/hal/boundary_camera.hpp"
 #include "swarmsweep/hal/radio.hpp"
+
+#include <algorithm>
 
 #include <cstdint>
 #include <optional>
@@ -14,9 +17,15 @@ struct SonsMessage {
   static constexpr std::uint8_t kKind = 0x53;  // 'S'
   static constexpr std::size_t kFixedBytes = 25;      // kind to the assignment count
   static constexpr std::size_t kAssignmentBytes = 3;  // child id (int16), node (int8)
+  static constexpr std::size_t kMaxBytes = 48;       // the radio's payload
   static constexpr std::size_t kMaxAssignments = 7;   // 25 + 3 per assignment <= 48 bytes
+  static constexpr std::size_t kEdgeBytes = 4;        // distance (int16, cm), normal (uint16, 2 pi / 65536)
+  static constexpr std::size_t kMaxEdges = 2;
   // Settled: the whole sub-tree. Contested: this node or one below it hears a higher-ranked SoNS.
+  // The two bits above them count the edge reports (sons-arw only; 0 for the paper's methods).
   enum Flags : std::uint8_t { Go = 1, Paused = 2, Recruiting = 4, Settled = 8, Contested = 16 };
+  static constexpr int kEdgeCountShift = 5;
+  static constexpr std::uint8_t kEdgeCountMask = 0x60;
 
   std::int8_t node = -1;     // formation node held, -1 none
   std::int16_t parent = -1;  // parent's agent id, -1 none (a brain)
@@ -28,6 +37,13 @@ struct SonsMessage {
   static constexpr std::int8_t kUnassigned = -1;  // wait for a node
   static constexpr std::int8_t kReleased = -2;    // no room below this parent: leave it
   std::vector<std::pair<std::int16_t, std::int8_t>> assignments;  // child id -> formation node
+  // Arena edges this node's camera sees, in its own body frame (sons-arw: the brain keeps the whole
+  // line inside with them). At most kMaxEdges; the encoder sends the count in the flags.
+  std::vector<hal::BoundaryDetection> edges;
+  // How many assignments fit beside `edge_count` edge reports.
+  static constexpr std::size_t max_assignments(std::size_t edge_count) {
+    return std::min(kMaxAssignments, (kMaxBytes - kFixedBytes - kEdgeBytes * edge_count) / kAssignmentBytes);
+  }
 
   hal::Payload encode() const;
   // The same bytes into `out`, keeping its storage (a node broadcasts every step).

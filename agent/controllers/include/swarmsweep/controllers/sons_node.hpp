@@ -29,6 +29,10 @@ struct SonsParams {
   int independence_steps = 50;      // a brain that has not heard a higher-ranked SoNS this long may set off
   double allocation_radius_m = 0.5;  // a child this close to a free node gets it at once
   int allocation_patience_steps = 10;  // otherwise it waits this long for a better-placed child
+  // sons-arw only (both false for the paper's methods, whose messages and sampling they would change):
+  bool report_edges = false;  // every node broadcasts the edges its camera sees; the brain gathers them
+  bool sample_while_paused_if_slow = false;  // a paused sampling node still samples while its own
+                                             // speed and altitude meet the sampling rule
 };
 
 // What the brain's behaviour asks of the whole SoNS for this step.
@@ -56,6 +60,9 @@ class SonsNode {
   double formation_error_m() const { return formation_error_m_; }
   int subtree_count() const { return subtree_count_; }
   std::map<int, int> child_nodes() const;  // child id -> assigned node
+  // With report_edges, at the brain: the edges its members reported this step, in the brain's body
+  // frame (distance = the brain's signed distance to the edge's line). Its own camera's are not in it.
+  const std::vector<hal::BoundaryDetection>& member_edges() const { return member_edges_; }
 
  private:
   struct Heard {
@@ -79,6 +86,7 @@ class SonsNode {
   bool outranks(std::uint32_t rank, int brain) const;
   std::optional<hal::NeighbourPose> seen(int id) const;
   void listen();
+  void gather_edges(int sender, const SonsMessage& msg);
   void check_parent();
   void join_or_hand_over();
   void allocate();
@@ -122,6 +130,7 @@ class SonsNode {
   std::vector<int> holder_, free_nodes_;  // allocate(): agent holding each node as heard; nodes to fill
   std::vector<char> mine_, taken_;        // allocate(): nodes below ours; nodes our children keep
   std::vector<std::pair<std::int16_t, std::int8_t>> assignment_list_;
+  std::vector<hal::BoundaryDetection> member_edges_;
 };
 
 }  // namespace swarmsweep::controllers

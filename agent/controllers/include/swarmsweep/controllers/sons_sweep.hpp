@@ -26,8 +26,14 @@ struct SonsRwParams {
 class SweepBehaviour {
  public:
   virtual ~SweepBehaviour() = default;
+  // Before each step: the edges the brain's members reported (SonsParams::report_edges), in its body frame.
+  virtual void hear(const std::vector<hal::BoundaryDetection>& /*member_edges*/) {}
   virtual BrainMotion step(hal::Robot& robot) = 0;
 };
+
+// The detection of an edge we are flying out of (inward normal against `direction`, body frame),
+// if any, that we have crossed by more than `margin`: the deepest such.
+const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vector2d& direction, double margin);
 
 class BoustrophedonSweep : public SweepBehaviour {
  public:

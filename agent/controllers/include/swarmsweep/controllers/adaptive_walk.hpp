@@ -1,0 +1,114 @@
+// sons-arw, beyond the paper: the adaptive SoNS random walk that the paper leaves for future work.
+// The brain steers the whole line with what the HAL gives it and its members report: their
+// cameras' edges, its own odometry and yaw. Four rules, each with a switch for the ablation:
+//  - keep_inside: a leg ends before any node comes within inside_margin_m of an edge met, and a
+//    turn keeps every node inside (the paper's SoNS-RW turns with half its line outside);
+//  - pivot_turns: a turn may rotate the line about either end, so that the end at the edge stays
+//    put and the line swings inwards (about the brain, half the line would swing out);
+//  - edge_strips: at an edge not swept along yet, the next leg runs along it with one end of the
+//    line at the edge, so that edges and corners never wait for a leg to end there;
+//  - fresh_heading: of heading_candidates random headings, the leg that sweeps the most ground
+//    not swept for memory_horizon_s, per second of turn and leg, wins.
+#pragma once
+
+#include "swarmsweep/controllers/edge_memory.hpp"
+#include "swarmsweep/controllers/formation.hpp"
+#include "swarmsweep/controllers/sons_sweep.hpp"
+#include "swarmsweep/controllers/swept_memory.hpp"
+
+#include <optional>
+#include <vector>
+
+namespace swarmsweep::controllers {
+
+struct SonsArwParams {
+  bool keep_inside = true;
+  double inside_margin_m = 0.5;   // the centre of the edge's cell row: it is still swept
+  bool pivot_turns = true;
+  double turn_tip_speed_m_s = 3.0;  // speed of the node farthest from the pivot; above the
+                                    // sampling speed the turn pauses sampling
+  int pause_lead_steps = 4;         // hold still this long before a paused turn (as SoNS-RW)
+  bool sample_near_pivot = true;    // in a paused turn, nodes still slow enough keep sampling
+  bool edge_strips = true;
+  bool fresh_heading = true;
+  int heading_candidates = 12;
+  double reverse_exclusion_deg = 30;  // no new heading this close to the way back
+  double memory_cell_m = 1.0;
+  double memory_horizon_s = 300;  // ground swept this long ago counts as fresh again
+  double lookahead_m = 40;        // a leg's ground is scored this far at most (no edge known beyond)
+  double min_leg_m = 2.0;         // a heading whose leg would end sooner is not taken
+  double overshoot_m = 0.95;      // keep_inside off: the leg ends once the brain is this far out (SoNS-RW)
+  double edge_match_deg = 10;     // sightings this close in angle and line are one edge
+  double edge_match_m = 1.5;
+  double max_accel_m_s2 = 2.0;    // the formation's braking, for ending a leg in time
+};
+
+class AdaptiveWalkSweep : public SweepBehaviour {
+ public:
+  enum class Phase { Leg, Pause, Turn };
+  struct Pose {
+    Eigen::Vector2d position{0, 0};  // the brain's, odometry frame
+    double yaw = 0;
+  };
+  // One way to start a new leg: rotate the line about a node, then fly along body +x or -x.
+  struct Turn {
+    Eigen::Vector2d pivot{0, 0};  // body frame (the brain is 0)
+    double rotation = 0;          // rad, counter-clockwise positive
+    int travel = +1;
+    double heading = 0;  // the new leg's direction, odometry frame
+    bool strip = false;
+    double time_s = 0, leg_m = 0, fresh = 0;
+    double value(double speed) const { return fresh / (time_s + leg_m / speed + 1e-9); }
+  };
+
+  AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, const Formation& formation);
+  void hear(const std::vector<hal::BoundaryDetection>& member_edges) override { heard_ = &member_edges; }
+  BrainMotion step(hal::Robot& robot) override;
+
+  Phase phase() const { return phase_; }
+  const Pose& pose() const { return pose_; }
+  const EdgeMemory& edges() const { return edges_; }
+  EdgeMemory& edges() { return edges_; }
+  SweptMemory& swept() { return swept_; }
+  Eigen::Vector2d node_position(const Pose& pose, int node) const;
+  // Whether rotating by `rotation` about `pivot` keeps every node at least min(its clearance now,
+  // inside_margin_m) inside every edge met.
+  bool keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
+  // How far the line can fly along `direction` before a node comes within the margin of an edge met.
+  double room_ahead(const Pose& from, const Eigen::Vector2d& direction) const;
+  // The new leg after a leg along `travel` (odometry frame) ended at edge `met`: a strip along it,
+  // or the best of the random headings; none if no heading leaves room for a leg.
+  std::optional<Turn> plan(const Pose& from, const Eigen::Vector2d& travel, std::optional<std::size_t> met,
+                           double time_s, hal::Random& rng);
+
+ private:
+  std::optional<Turn> best_turn_to(const Pose& from, double heading, double time_s) const;
+  double fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m, double time_s) const;
+  Pose turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
+  double far_radius(const Eigen::Vector2d& pivot) const;
+  bool turn_paused() const { return p_.turn_tip_speed_m_s > speed_ * (1 + 1e-9); }
+  std::optional<std::size_t> edge_ahead(hal::Robot& robot, const Eigen::Vector2d& travel) const;
+  void remember(hal::Robot& robot);
+  BrainMotion advance(hal::Robot& robot);
+  BrainMotion leg_motion() const;
+  BrainMotion start_leg_or_turn(hal::Robot& robot, const Eigen::Vector2d& travel, std::optional<std::size_t> met);
+
+  SonsArwParams p_;
+  double speed_;
+  std::vector<Eigen::Vector2d> offsets_;   // every node's place in the brain's body frame
+  std::vector<Eigen::Vector2d> sampling_;  // the sampling nodes' places
+  std::vector<Eigen::Vector2d> pivots_;    // the brain, then the line's two ends
+  EdgeMemory edges_;
+  SweptMemory swept_;
+  const std::vector<hal::BoundaryDetection>* heard_ = nullptr;
+  Pose pose_;
+  Phase phase_ = Phase::Leg;
+  double leg_heading_ = 0;  // odometry frame
+  bool started_ = false;
+  Turn turn_;
+  int pause_steps_ = 0;
+  bool sampling_paused_ = false;
+  double period_s_ = 0.1;
+};
+
+}  // namespace swarmsweep::controllers

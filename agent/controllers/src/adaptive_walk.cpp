@@ -1,0 +1,299 @@
+#include "swarmsweep/controllers/adaptive_walk.hpp"
+
+#include "swarmsweep/hal/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace swarmsweep::controllers {
+
+using hal::heading_vector;
+using hal::rotate;
+using hal::wrap_angle;
+
+namespace {
+constexpr double kHeadingTolerance = 0.5 * M_PI / 180;
+constexpr double kCheckStep = 2 * M_PI / 180;  // a turn's path is checked every 2 degrees
+// A leg this close to parallel to an edge (the sine of 0.06 degrees) runs along it: the reported
+// edges' quantisation alone tilts them by up to a hundredth of a degree.
+constexpr double kParallel = 1e-3;
+}  // namespace
+
+AdaptiveWalkSweep::AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, const Formation& formation)
+    : p_(p), speed_(speed_m_s), edges_(p.edge_match_deg, p.edge_match_m), swept_(p.memory_cell_m, p.memory_horizon_s) {
+  int left = 0, right = 0;
+  for (int n = 0; n < formation.size(); ++n) {
+    offsets_.push_back(formation.offset_from(0, n));
+    if (formation.node(n).role == NodeRole::Sampling) sampling_.push_back(offsets_.back());
+    if (offsets_.back().y() > offsets_[left].y()) left = n;
+    if (offsets_.back().y() < offsets_[right].y()) right = n;
+  }
+  pivots_ = {Eigen::Vector2d::Zero()};
+  if (p_.pivot_turns) pivots_.insert(pivots_.end(), {offsets_[left], offsets_[right]});
+}
+
+Eigen::Vector2d AdaptiveWalkSweep::node_position(const Pose& pose, int node) const {
+  return pose.position + rotate(offsets_[static_cast<std::size_t>(node)], pose.yaw);
+}
+
+AdaptiveWalkSweep::Pose AdaptiveWalkSweep::turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const {
+  return {from.position + rotate(pivot, from.yaw) - rotate(pivot, from.yaw + rotation), wrap_angle(from.yaw + rotation)};
+}
+
+double AdaptiveWalkSweep::far_radius(const Eigen::Vector2d& pivot) const {
+  double r = 1e-3;
+  for (const auto& o : offsets_) r = std::max(r, (o - pivot).norm());
+  return r;
+}
+
+bool AdaptiveWalkSweep::keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const {
+  const int checks = std::max(1, static_cast<int>(std::ceil(std::abs(rotation) / kCheckStep)));
+  for (std::size_t k = 0; k < offsets_.size(); ++k) {
+    const Eigen::Vector2d start = node_position(from, static_cast<int>(k));
+    for (const auto& e : edges_.edges()) {
+      const double floor = std::min(e.distance(start), p_.inside_margin_m) - 1e-6;
+      for (int i = 1; i <= checks; ++i) {
+        const Pose at = turned(from, pivot, rotation * i / checks);
+        if (e.distance(node_position(at, static_cast<int>(k))) < floor) return false;
+      }
+    }
+  }
+  return true;
+}
+
+double AdaptiveWalkSweep::room_ahead(const Pose& from, const Eigen::Vector2d& direction) const {
+  double room = p_.lookahead_m;
+  for (const auto& e : edges_.edges()) {
+    const double closing = -e.normal.dot(direction);
+    if (closing <= 1e-9) continue;
+    for (std::size_t k = 0; k < offsets_.size(); ++k) {
+      room = std::min(room, (e.distance(node_position(from, static_cast<int>(k))) - p_.inside_margin_m) / closing);
+    }
+  }
+  return std::max(0.0, room);
+}
+
+double AdaptiveWalkSweep::fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m,
+                                      double time_s) const {
+  double fresh = 0;
+  for (const auto& o : sampling_) {
+    const Eigen::Vector2d start = from.position + rotate(o, from.yaw);
+    for (double s = 0.5 * p_.memory_cell_m; s < length_m; s += p_.memory_cell_m) {
+      const Eigen::Vector2d q = start + s * direction;
+      if (edges_.clearance(q) >= 0) fresh += swept_.freshness(q, time_s);
+    }
+  }
+  return fresh;
+}
+
+std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pose& from, double heading,
+                                                                        double time_s) const {
+  std::optional<Turn> best;
+  const Eigen::Vector2d direction = heading_vector(heading);
+  for (int travel : {+1, -1}) {
+    // The line is the same whichever way it flies: the body yaw that flies `heading` along +x or -x.
+    const double rotation = wrap_angle(heading + (travel > 0 ? 0 : M_PI) - from.yaw);
+    for (const auto& pivot : pivots_) {
+      if (p_.keep_inside && !keeps_inside(from, pivot, rotation)) continue;
+      Turn t;
+      t.pivot = pivot;
+      t.rotation = rotation;
+      t.travel = travel;
+      t.heading = heading;
+      t.time_s = std::abs(rotation) * far_radius(pivot) / p_.turn_tip_speed_m_s;
+      if (turn_paused() && std::abs(rotation) >= kHeadingTolerance) t.time_s += p_.pause_lead_steps * period_s_;
+      const Pose after = turned(from, pivot, rotation);
+      t.leg_m = room_ahead(after, direction);
+      if (t.leg_m < p_.min_leg_m) continue;
+      t.fresh = p_.fresh_heading ? fresh_along(after, direction, t.leg_m, time_s + t.time_s) : 0;
+      const bool better = !best || (p_.fresh_heading ? t.value(speed_) > best->value(speed_) : t.time_s < best->time_s);
+      if (better) best = t;
+    }
+  }
+  return best;
+}
+
+std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from, const Eigen::Vector2d& travel,
+                                                                std::optional<std::size_t> met, double time_s,
+                                                                hal::Random& rng) {
+  // Draw every candidate first, so that the random stream does not depend on which is taken.
+  std::vector<double> headings(static_cast<std::size_t>(std::max(1, p_.heading_candidates)));
+  for (auto& h : headings) h = rng.uniform(-M_PI, M_PI);
+  const double exclusion = std::cos(M_PI - hal::deg2rad(p_.reverse_exclusion_deg));
+  // Edges the line stands at: the new leg must not head into them.
+  std::vector<Eigen::Vector2d> at_edge;
+  for (const auto& e : edges_.edges()) {
+    for (std::size_t k = 0; k < offsets_.size(); ++k) {
+      if (e.distance(node_position(from, static_cast<int>(k))) < 2 * p_.inside_margin_m) {
+        at_edge.push_back(e.normal);
+        break;
+      }
+    }
+  }
+  const auto leaves = [&](const Eigen::Vector2d& d) {
+    return std::all_of(at_edge.begin(), at_edge.end(), [&](const Eigen::Vector2d& n) { return n.dot(d) >= -1e-9; });
+  };
+  if (p_.edge_strips && met && !edges_.edges()[*met].stripped) {
+    const Eigen::Vector2d n = edges_.edges()[*met].normal;
+    std::optional<Turn> best;
+    for (const Eigen::Vector2d& along : {Eigen::Vector2d(-n.y(), n.x()), Eigen::Vector2d(n.y(), -n.x())}) {
+      if (!leaves(along)) continue;
+      auto t = best_turn_to(from, std::atan2(along.y(), along.x()), time_s);
+      if (!t) continue;
+      t->strip = true;
+      if (!best || (p_.fresh_heading ? t->value(speed_) > best->value(speed_) : false)) best = t;
+    }
+    if (best) {
+      edges_.edge(*met).stripped = true;
+      return best;
+    }
+  }
+  std::optional<Turn> best;
+  for (double h : headings) {
+    const Eigen::Vector2d d = heading_vector(h);
+    if (d.dot(travel) <= exclusion || !leaves(d)) continue;
+    auto t = best_turn_to(from, h, time_s);
+    if (!t) continue;
+    if (!p_.fresh_heading) return t;
+    if (!best || t->value(speed_) > best->value(speed_)) best = t;
+  }
+  if (best) return best;
+  // No random heading has room (a tight corner): every 10 degrees, the way back included.
+  for (int i = 0; i < 36; ++i) {
+    const double h = wrap_angle(std::atan2(travel.y(), travel.x()) + M_PI + i * M_PI / 18);
+    if (!leaves(heading_vector(h))) continue;
+    auto t = best_turn_to(from, h, time_s);
+    if (t && (!best || t->leg_m > best->leg_m)) best = t;
+  }
+  return best;
+}
+
+std::optional<std::size_t> AdaptiveWalkSweep::edge_ahead(hal::Robot& robot, const Eigen::Vector2d& travel) const {
+  if (!p_.keep_inside) {
+    // The paper's rule: once the brain itself is overshoot_m out.
+    const auto* e = crossed_edge(robot, rotate(travel, -pose_.yaw), p_.overshoot_m);
+    if (!e) return std::nullopt;
+    double best = std::numeric_limits<double>::infinity();
+    std::optional<std::size_t> found;
+    for (std::size_t i = 0; i < edges_.edges().size(); ++i) {
+      const double d = std::abs(edges_.edges()[i].distance(pose_.position) - e->distance);
+      if (d < best) {
+        best = d;
+        found = i;
+      }
+    }
+    return found;
+  }
+  // One step's travel and the braking distance ahead of the margin.
+  const double v = speed_;
+  const double ahead = 2 * v * robot.clock().period_s() + v * v / (2 * p_.max_accel_m_s2);
+  std::optional<std::size_t> found;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < edges_.edges().size(); ++i) {
+    const auto& e = edges_.edges()[i];
+    const double closing = -e.normal.dot(travel);
+    if (closing <= kParallel) continue;
+    for (std::size_t k = 0; k < offsets_.size(); ++k) {
+      const double d = e.distance(node_position(pose_, static_cast<int>(k)));
+      if (d - closing * ahead < p_.inside_margin_m && d < nearest) {
+        nearest = d;
+        found = i;
+      }
+    }
+  }
+  return found;
+}
+
+void AdaptiveWalkSweep::remember(hal::Robot& robot) {
+  const auto state = robot.flight().state();
+  pose_.position += rotate(state.body_velocity.head<2>(), state.yaw) * robot.clock().period_s();
+  pose_.yaw = state.yaw;
+  const auto sighted = [&](const hal::BoundaryDetection& d) {
+    edges_.observe(pose_.position, d.distance, rotate(d.inward_normal, pose_.yaw));
+  };
+  for (const auto& d : robot.boundary_camera()->detections()) sighted(d);
+  if (p_.keep_inside && heard_) {
+    for (const auto& d : *heard_) sighted(d);
+  }
+  if (!sampling_paused_) {
+    const double t = robot.clock().time_s();
+    for (const auto& o : sampling_) swept_.mark(pose_.position + rotate(o, pose_.yaw), t);
+  }
+}
+
+BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen::Vector2d& travel,
+                                                 std::optional<std::size_t> met) {
+  auto t = plan(pose_, travel, met, robot.clock().time_s(), robot.random());
+  if (!t) {
+    // No turn keeps the line inside and leaves room for a leg: turn about the brain to the heading
+    // with the most room (the arena is narrower than the line, or odometry has drifted).
+    Turn escape;
+    for (int i = 0; i < 36; ++i) {
+      const double h = wrap_angle(i * M_PI / 18);
+      const double rotation = wrap_angle(h - pose_.yaw);
+      const double room = room_ahead(turned(pose_, Eigen::Vector2d::Zero(), rotation), heading_vector(h));
+      if (i == 0 || room > escape.leg_m) {
+        escape.heading = h;
+        escape.rotation = rotation;
+        escape.leg_m = room;
+      }
+    }
+    robot.log().warn("SoNS-ARW step {}: no turn keeps the line inside; turning about the brain to the most room ({:.1f} m)",
+                     robot.clock().step(), escape.leg_m);
+    t = escape;
+  }
+  turn_ = *t;
+  robot.log().debug("SoNS-ARW step {}: at ({:.1f}, {:.1f}) yaw {:.1f}, edge {} of {}: turn {:.1f} deg about ({:.1f}, {:.1f}), leg {:.1f} m, fresh {:.0f}{}",
+                    robot.clock().step(), pose_.position.x(), pose_.position.y(), hal::rad2deg(pose_.yaw),
+                    met ? static_cast<int>(*met) : -1, edges_.edges().size(), hal::rad2deg(t->rotation), t->pivot.x(),
+                    t->pivot.y(), t->leg_m, t->fresh, t->strip ? " along the edge" : "");
+  phase_ = turn_paused() ? Phase::Pause : Phase::Turn;
+  pause_steps_ = 0;
+  return advance(robot);
+}
+
+BrainMotion AdaptiveWalkSweep::leg_motion() const {
+  BrainMotion m;
+  m.velocity = speed_ * rotate(heading_vector(leg_heading_), -pose_.yaw);
+  return m;
+}
+
+BrainMotion AdaptiveWalkSweep::step(hal::Robot& robot) {
+  period_s_ = robot.clock().period_s();
+  if (!started_) leg_heading_ = robot.flight().state().yaw;
+  started_ = true;
+  remember(robot);
+  return advance(robot);
+}
+
+BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
+  if (phase_ == Phase::Leg) {
+    sampling_paused_ = false;
+    // The leg follows its planned heading, not the yaw the turn ended at (within half a degree):
+    // along an edge, that half degree would bring the line's end to it within a leg.
+    const Eigen::Vector2d travel = heading_vector(leg_heading_);
+    if (const auto met = edge_ahead(robot, travel)) return start_leg_or_turn(robot, travel, met);
+    return leg_motion();
+  }
+  const double remaining = wrap_angle(turn_.heading + (turn_.travel > 0 ? 0 : M_PI) - robot.flight().state().yaw);
+  if (std::abs(remaining) < kHeadingTolerance) {
+    phase_ = Phase::Leg;
+    leg_heading_ = turn_.heading;
+    sampling_paused_ = false;
+    return leg_motion();
+  }
+  BrainMotion m;
+  sampling_paused_ = turn_paused();
+  m.sampling_paused = sampling_paused_;
+  if (phase_ == Phase::Pause) {
+    if (pause_steps_++ < p_.pause_lead_steps) return m;
+    phase_ = Phase::Turn;
+  }
+  const double rate = p_.turn_tip_speed_m_s / far_radius(turn_.pivot);
+  m.yaw_rate = std::clamp(remaining / robot.clock().period_s(), -rate, rate);
+  m.velocity = m.yaw_rate * Eigen::Vector2d(turn_.pivot.y(), -turn_.pivot.x());
+  return m;
+}
+
+}  // namespace swarmsweep::controllers
