@@ -3,7 +3,7 @@
 # the monitor, all over DDS on this machine. Sets up (packages, build) first if needed.
 #
 # Usage: deploy/demo.sh [--approach rb] [--seed 1] [--agents 25] [--config FILE] [--out DIR] [--domain D]
-#   --approach  rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw
+#   --approach  rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw | sons-arw (beyond the paper)
 #   --seed      run seed (same seed => same result, bit for bit)
 #   --agents    number of UAVs (default from the config: 25)
 #   --config    scenario YAML (default: the paper's setup, deploy/configs/paper.yaml)

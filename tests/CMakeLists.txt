@@ -54,7 +54,7 @@ add_test(NAME integration.scale.join.100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 set_tests_properties(integration.scale.equal.50 integration.scale.join.100 PROPERTIES
                      LABELS "integration;scale" TIMEOUT 400 RUN_SERIAL TRUE)
 set(domain 160)
-foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw)
+foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw sons-arw)
   add_test(NAME integration.dds_matches_inprocess.${approach}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_matches_inprocess.sh ${CMAKE_BINARY_DIR} ${approach} 11 ${domain})
   set_tests_properties(integration.dds_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
@@ -66,6 +66,10 @@ foreach(victim 1 0)
   set_tests_properties(integration.sons_self_healing.${victim} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
   math(EXPR domain "${domain} + 1")
 endforeach()
+# sons-arw (beyond the paper) with its supervisor S2 killed.
+add_test(NAME integration.sons_self_healing.arw.1
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sons_self_healing.sh ${CMAKE_BINARY_DIR} 1 179 sons-arw)
+set_tests_properties(integration.sons_self_healing.arw.1 PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
 foreach(profile px4 ardupilot)
   add_test(NAME integration.mavlink_backend.${profile}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/mavlink_backend.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})

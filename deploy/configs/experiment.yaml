@@ -2,6 +2,8 @@
 # deploy/experiment.sh; every key can also be given on its command line (see --help).
 scenario: paper.yaml    # scenario YAML, relative to this file
 approaches: [rb, ldr-random, ldr-repulsive, pm, sons-bs, sons-rw]
+# sons-arw (SoNS-ARW, the adaptive SoNS random walk) also exists, beyond the paper: add it with
+# --approaches, e.g. --approaches rb,ldr-random,ldr-repulsive,pm,sons-bs,sons-rw,sons-arw
 runs: 30                # seeded runs per approach
 first_seed: 1           # seeds first_seed .. first_seed + runs - 1, the same for every approach
 backend: inprocess      # inprocess (all agents in one process) | dds (one process per agent)

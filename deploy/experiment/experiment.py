@@ -20,7 +20,8 @@ import figures
 import summary
 from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics
 
-APPROACHES = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw"]
+PAPER_APPROACHES = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw"]  # the default plan
+APPROACHES = PAPER_APPROACHES + ["sons-arw"]  # every known one; sons-arw (SoNS-ARW) is beyond the paper
 DEFAULT_PLAN = ROOT / "deploy" / "configs" / "experiment.yaml"
 PLAN_KEYS = {"scenario", "approaches", "runs", "first_seed", "backend", "jobs", "run_timeout_s",
              "dds_first_domain", "out"}
@@ -35,7 +36,8 @@ def parse_args(argv):
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--plan", type=Path, default=DEFAULT_PLAN, help=f"experiment YAML (default {DEFAULT_PLAN.relative_to(ROOT)})")
     p.add_argument("--scenario", type=Path, help="scenario YAML for every run (default: the plan's)")
-    p.add_argument("--approaches", help="comma-separated, from " + ", ".join(APPROACHES))
+    p.add_argument("--approaches", help="comma-separated, from " + ", ".join(APPROACHES) +
+                   " (sons-arw is beyond the paper and not in the default plan)")
     p.add_argument("--runs", type=int, help="seeded runs per approach")
     p.add_argument("--first-seed", type=int, help="first seed")
     p.add_argument("--backend", choices=["inprocess", "dds"])
@@ -77,7 +79,7 @@ def load_plan(args):
 
 
 def validate(plan):
-    defaults = {"scenario": ROOT / "deploy" / "configs" / "paper.yaml", "approaches": APPROACHES, "runs": 30,
+    defaults = {"scenario": ROOT / "deploy" / "configs" / "paper.yaml", "approaches": PAPER_APPROACHES, "runs": 30,
                 "first_seed": 1, "backend": "inprocess", "jobs": 0, "run_timeout_s": 1800.0,
                 "dds_first_domain": 120, "out": ROOT / "runs" / "experiment"}
     plan = {**defaults, **plan}

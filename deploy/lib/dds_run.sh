@@ -4,7 +4,7 @@
 #
 # Usage: deploy/lib/dds_run.sh [--approach rb] [--seed 1] [--agents 25] [--config FILE] [--out DIR]
 #                              [--domain D] [--http PORT] [--no-plots] [--quiet]
-#   --approach  rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw
+#   --approach  rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw | sons-arw (beyond the paper)
 #   --seed      run seed (same seed => same result, bit for bit)
 #   --agents    number of UAVs (default from the config: 25)
 #   --config    scenario YAML (default: the paper's setup, deploy/configs/paper.yaml)

@@ -60,6 +60,38 @@ class Summarise(unittest.TestCase):
         rows = summary.summarise({"rb": [run(1, -1, -1)], "sons-rw": [run(1, -1, -1)], "pm": [run(1, -1, -1)]})
         self.assertEqual([r["approach"] for r in rows], ["sons-rw", "pm", "rb"])
 
+    def test_sons_arw_beyond_the_paper_follows_sons_rw_and_is_named(self):
+        rows = summary.summarise({a: [run(1, -1, -1)] for a in ("rb", "pm", "sons-arw", "sons-rw", "sons-bs")})
+        self.assertEqual([r["approach"] for r in rows], ["sons-bs", "sons-rw", "sons-arw", "pm", "rb"])
+        self.assertEqual(summary.PAPER_NAMES["sons-arw"], "SoNS-ARW")
+        table = summary.markdown_table(rows)
+        self.assertIn("| SoNS-ARW | 1 (1) |", table)
+
+    def test_max_outside_is_the_largest_over_the_runs_and_blank_without_it(self):
+        runs = [{**run(400, -2.0, -1.0), "max_outside_m": 0.25}, {**run(600, -3.0, -2.0), "max_outside_m": 1.5},
+                {**run(0, -4.0, -3.0, completed=False), "max_outside_m": 0.5}]
+        rows = summary.summarise({"sons-arw": runs, "rb": [run(400, -2.0, -1.0)]})
+        by = {r["approach"]: r for r in rows}
+        self.assertEqual(by["sons-arw"]["max_outside_m_max"], 1.5)  # over every run, completed or not
+        self.assertTrue(math.isnan(by["rb"]["max_outside_m_max"]))
+        lines = summary.markdown_table(rows).strip().splitlines()
+        self.assertTrue(lines[0].endswith("| max outside (m) |"), lines[0])
+        self.assertTrue(lines[2].startswith("| SoNS-ARW |") and lines[2].endswith("| 1.50 |"), lines[2])
+        self.assertTrue(lines[3].endswith("|  |"), lines[3])
+        with tempfile.TemporaryDirectory() as d:
+            path = Path(d) / "summary.csv"
+            summary.write_csv(rows, path)
+            with open(path) as f:
+                reader = csv.DictReader(f)
+                csv_rows = {r["approach"]: r for r in reader}
+                header = reader.fieldnames
+        self.assertEqual(header[-1], "max_outside_m_max")
+        self.assertEqual(header[:-1], ["approach", "runs", "completed", "cct_s_mean", "cct_s_sd", "cct_steps_mean",
+                                       "cct_steps_sd", "cct_paper_steps_mean", "cct_paper_steps_sd", "cct_ratio_rb",
+                                       "tcu_mean", "tcu_sd", "lcu_mean", "lcu_sd", "tcu_lcu_ratio"])
+        self.assertEqual(csv_rows["sons-arw"]["max_outside_m_max"], "1.500000")
+        self.assertEqual(csv_rows["rb"]["max_outside_m_max"], "")
+
     def test_without_rb_the_ratio_is_empty(self):
         rows = summary.summarise({"pm": [run(1, -1, -1)]})
         self.assertTrue(math.isnan(rows[0]["cct_ratio_rb"]))

@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# sons_self_healing.sh BUILD_DIR VICTIM DOMAIN
-# SoNS-RW over DDS, formed start; once under way, the agent process of node VICTIM (1 = the
+# sons_self_healing.sh BUILD_DIR VICTIM DOMAIN [APPROACH]
+# SoNS-RW (or APPROACH: sons-arw) over DDS, formed start; once under way, the agent process of node VICTIM (1 = the
 # supervisor S2, 0 = the brain) is killed. The orphans must be recruited again (a new brain
 # emerging if the brain died) and coverage must still complete.
-TEST_NAME="sons_self_healing.$2"
+TEST_NAME="sons_self_healing.${4:-sons-rw}.$2"
 source "$(dirname "$0")/common.sh"
 victim="$2"
 DOMAIN="$3"
 RUN_DIR="${OUT}/run"
-scenario=(--seed 4 --approach sons-rw)
+scenario=(--seed 4 --approach "${4:-sons-rw}")
 
 start_world "${scenario[@]}"
 start_agents 25 "${scenario[@]}"

@@ -18,6 +18,8 @@ constexpr double kCheckStep = 2 * M_PI / 180;  // a turn's path is checked every
 // A leg this close to parallel to an edge (the sine of 0.06 degrees) runs along it: the reported
 // edges' quantisation alone tilts them by up to a hundredth of a degree.
 constexpr double kParallel = 1e-3;
+constexpr double kLeastLeg = 0.2;  // m: a leg out of a wedge, when no turn leaves room for min_leg_m
+constexpr double kOutwardLeave = 0.26;  // sin 15 degrees: a line partly outside heads in at least this steeply
 }  // namespace
 
 AdaptiveWalkSweep::AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, const Formation& formation)
@@ -88,7 +90,7 @@ double AdaptiveWalkSweep::fresh_along(const Pose& from, const Eigen::Vector2d& d
 }
 
 std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pose& from, double heading,
-                                                                        double time_s) const {
+                                                                        double time_s, double min_leg_m) const {
   std::optional<Turn> best;
   const Eigen::Vector2d direction = heading_vector(heading);
   for (int travel : {+1, -1}) {
@@ -105,7 +107,7 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pos
       if (turn_paused() && std::abs(rotation) >= kHeadingTolerance) t.time_s += p_.pause_lead_steps * period_s_;
       const Pose after = turned(from, pivot, rotation);
       t.leg_m = room_ahead(after, direction);
-      if (t.leg_m < p_.min_leg_m) continue;
+      if (t.leg_m < min_leg_m) continue;
       t.fresh = p_.fresh_heading ? fresh_along(after, direction, t.leg_m, time_s + t.time_s) : 0;
       const bool better = !best || (p_.fresh_heading ? t.value(speed_) > best->value(speed_) : t.time_s < best->time_s);
       if (better) best = t;
@@ -121,25 +123,23 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   std::vector<double> headings(static_cast<std::size_t>(std::max(1, p_.heading_candidates)));
   for (auto& h : headings) h = rng.uniform(-M_PI, M_PI);
   const double exclusion = std::cos(M_PI - hal::deg2rad(p_.reverse_exclusion_deg));
-  // Edges the line stands at: the new leg must not head into them.
-  std::vector<Eigen::Vector2d> at_edge;
+  // Edges the line stands at: the new leg must not head into them, and must head away from one
+  // that a node is beyond (a line formed across an edge, as a scattered start may leave it).
+  std::vector<std::pair<Eigen::Vector2d, double>> at_edge;  // normal, the least the leg must head away
   for (const auto& e : edges_.edges()) {
-    for (std::size_t k = 0; k < offsets_.size(); ++k) {
-      if (e.distance(node_position(from, static_cast<int>(k))) < 2 * p_.inside_margin_m) {
-        at_edge.push_back(e.normal);
-        break;
-      }
-    }
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k < offsets_.size(); ++k) nearest = std::min(nearest, e.distance(node_position(from, static_cast<int>(k))));
+    if (nearest < 2 * p_.inside_margin_m) at_edge.emplace_back(e.normal, nearest < 0 ? kOutwardLeave : -1e-9);
   }
   const auto leaves = [&](const Eigen::Vector2d& d) {
-    return std::all_of(at_edge.begin(), at_edge.end(), [&](const Eigen::Vector2d& n) { return n.dot(d) >= -1e-9; });
+    return std::all_of(at_edge.begin(), at_edge.end(), [&](const auto& a) { return a.first.dot(d) >= a.second; });
   };
   if (p_.edge_strips && met && !edges_.edges()[*met].stripped) {
     const Eigen::Vector2d n = edges_.edges()[*met].normal;
     std::optional<Turn> best;
     for (const Eigen::Vector2d& along : {Eigen::Vector2d(-n.y(), n.x()), Eigen::Vector2d(n.y(), -n.x())}) {
       if (!leaves(along)) continue;
-      auto t = best_turn_to(from, std::atan2(along.y(), along.x()), time_s);
+      auto t = best_turn_to(from, std::atan2(along.y(), along.x()), time_s, p_.min_leg_m);
       if (!t) continue;
       t->strip = true;
       if (!best || (p_.fresh_heading ? t->value(speed_) > best->value(speed_) : false)) best = t;
@@ -153,18 +153,24 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   for (double h : headings) {
     const Eigen::Vector2d d = heading_vector(h);
     if (d.dot(travel) <= exclusion || !leaves(d)) continue;
-    auto t = best_turn_to(from, h, time_s);
+    auto t = best_turn_to(from, h, time_s, p_.min_leg_m);
     if (!t) continue;
     if (!p_.fresh_heading) return t;
     if (!best || t->value(speed_) > best->value(speed_)) best = t;
   }
   if (best) return best;
-  // No random heading has room (a tight corner): every 10 degrees, the way back included.
-  for (int i = 0; i < 36; ++i) {
-    const double h = wrap_angle(std::atan2(travel.y(), travel.x()) + M_PI + i * M_PI / 18);
-    if (!leaves(heading_vector(h))) continue;
-    auto t = best_turn_to(from, h, time_s);
-    if (t && (!best || t->leg_m > best->leg_m)) best = t;
+  // No random heading has room (they were few, or the corner is tight): every 10 degrees, the
+  // longest leg outside the excluded sector, else the longest leg at all, else any turn that keeps
+  // the line inside (a short leg out of a wedge; the next stop plans again).
+  for (const int pass : {0, 1, 2}) {
+    for (int i = 0; i < 36; ++i) {
+      const double h = wrap_angle(std::atan2(travel.y(), travel.x()) + M_PI + i * M_PI / 18);
+      const Eigen::Vector2d d = heading_vector(h);
+      if ((pass == 0 && d.dot(travel) <= exclusion) || !leaves(d)) continue;
+      auto t = best_turn_to(from, h, time_s, pass < 2 ? p_.min_leg_m : kLeastLeg);
+      if (t && (!best || t->leg_m > best->leg_m)) best = t;
+    }
+    if (best) return best;
   }
   return best;
 }
@@ -268,6 +274,14 @@ BrainMotion AdaptiveWalkSweep::step(hal::Robot& robot) {
 }
 
 BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
+  if (!planned_) {
+    // A line that formed across an edge (a scattered start may leave it so) first turns to a leg
+    // that brings it in; one formed inside sets off the way it faces.
+    planned_ = true;
+    bool across = false;
+    for (int n = 0; n < static_cast<int>(offsets_.size()); ++n) across = across || edges_.clearance(node_position(pose_, n)) < 0;
+    if (across) return start_leg_or_turn(robot, heading_vector(pose_.yaw), std::nullopt);
+  }
   if (phase_ == Phase::Leg) {
     sampling_paused_ = false;
     // The leg follows its planned heading, not the yaw the turn ended at (within half a degree):

@@ -82,7 +82,7 @@ class AdaptiveWalkSweep : public SweepBehaviour {
                            double time_s, hal::Random& rng);
 
  private:
-  std::optional<Turn> best_turn_to(const Pose& from, double heading, double time_s) const;
+  std::optional<Turn> best_turn_to(const Pose& from, double heading, double time_s, double min_leg_m) const;
   double fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m, double time_s) const;
   Pose turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   double far_radius(const Eigen::Vector2d& pivot) const;
@@ -105,6 +105,7 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   Phase phase_ = Phase::Leg;
   double leg_heading_ = 0;  // odometry frame
   bool started_ = false;
+  bool planned_ = false;  // the first leg has been chosen
   Turn turn_;
   int pause_steps_ = 0;
   bool sampling_paused_ = false;
