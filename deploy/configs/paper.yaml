@@ -201,7 +201,8 @@ controllers:
     keep_inside: true   # every node reports the edges it sees; legs end and turns keep the whole line inside
     inside_margin_m: 0.5     # ... no node closer than this to an edge (the centre of the edge's cells)
     pivot_turns: true   # turn about either end of the line too (the end at the edge stays put)
-    turn_tip_speed_m_s: 3.0  # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
+    turn_tip_speed_m_s: 2.0  # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
+                        # (2.0: the half of the line nearer the pivot still samples; a sweep is in docs/REPRODUCTION.md)
     pause_lead_steps: 4 # hold still this long before a paused turn
     sample_near_pivot: true  # in a paused turn, nodes slow enough for the sampling rule keep sampling
     edge_strips: true   # at an edge not swept along yet, the next leg runs along it, one end at the edge
@@ -216,3 +217,5 @@ controllers:
     edge_match_deg: 10  # two sightings this close in angle and line are one edge
     edge_match_m: 1.5
     max_accel_m_s2: 2.0 # the formation's braking, to end a leg in time
+    max_backoff_m: 14   # a line with no room to turn backs off (out of a corner along its bisector, else
+                        # the way it came), this far at most, in 2 m steps

@@ -346,6 +346,7 @@ void read_sons_arw(YamlSection r, controllers::SonsArwParams& p) {
   require_range(r, "edge_match_deg", p.edge_match_deg, 0, 89);
   read_positive(r, "edge_match_m", p.edge_match_m);
   read_positive(r, "max_accel_m_s2", p.max_accel_m_s2);
+  read_non_negative(r, "max_backoff_m", p.max_backoff_m);
   r.finish();
 }
 

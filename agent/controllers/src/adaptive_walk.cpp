@@ -18,6 +18,7 @@ constexpr double kCheckStep = 2 * M_PI / 180;  // a turn's path is checked every
 // A leg this close to parallel to an edge (the sine of 0.06 degrees) runs along it: the reported
 // edges' quantisation alone tilts them by up to a hundredth of a degree.
 constexpr double kParallel = 1e-3;
+constexpr double kBackoffStep = 2.0;  // m: the back-offs tried before a turn
 constexpr double kLeastLeg = 0.2;  // m: a leg out of a wedge, when no turn leaves room for min_leg_m
 constexpr double kOutwardLeave = 0.26;  // sin 15 degrees: a line partly outside heads in at least this steeply
 }  // namespace
@@ -32,7 +33,9 @@ AdaptiveWalkSweep::AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, c
     if (offsets_.back().y() < offsets_[right].y()) right = n;
   }
   pivots_ = {Eigen::Vector2d::Zero()};
-  if (p_.pivot_turns) pivots_.insert(pivots_.end(), {offsets_[left], offsets_[right]});
+  // Without keep_inside, a turn about an end could swing the brain around a corner, out of its
+  // camera's sight of every edge: such a line turns about the brain, as SoNS-RW's does.
+  if (p_.pivot_turns && p_.keep_inside) pivots_.insert(pivots_.end(), {offsets_[left], offsets_[right]});
 }
 
 Eigen::Vector2d AdaptiveWalkSweep::node_position(const Pose& pose, int node) const {
@@ -51,12 +54,15 @@ double AdaptiveWalkSweep::far_radius(const Eigen::Vector2d& pivot) const {
 
 bool AdaptiveWalkSweep::keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const {
   const int checks = std::max(1, static_cast<int>(std::ceil(std::abs(rotation) / kCheckStep)));
-  for (std::size_t k = 0; k < offsets_.size(); ++k) {
-    const Eigen::Vector2d start = node_position(from, static_cast<int>(k));
-    for (const auto& e : edges_.edges()) {
-      const double floor = std::min(e.distance(start), p_.inside_margin_m) - 1e-6;
-      for (int i = 1; i <= checks; ++i) {
-        const Pose at = turned(from, pivot, rotation * i / checks);
+  for (const auto& e : edges_.edges()) {
+    // The line may come as near an edge as its nearest node already is (a turn about a node that
+    // braked a little past the margin lays the line at that node's distance), never nearer.
+    double floor = p_.inside_margin_m;
+    for (std::size_t k = 0; k < offsets_.size(); ++k) floor = std::min(floor, e.distance(node_position(from, static_cast<int>(k))));
+    floor -= 1e-6;
+    for (int i = 1; i <= checks; ++i) {
+      const Pose at = turned(from, pivot, rotation * i / checks);
+      for (std::size_t k = 0; k < offsets_.size(); ++k) {
         if (e.distance(node_position(at, static_cast<int>(k))) < floor) return false;
       }
     }
@@ -89,8 +95,27 @@ double AdaptiveWalkSweep::fresh_along(const Pose& from, const Eigen::Vector2d& d
   return fresh;
 }
 
-std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pose& from, double heading,
-                                                                        double time_s, double min_leg_m) const {
+std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pose& from, const Eigen::Vector2d& back,
+                                                                        double heading, double time_s,
+                                                                        double min_leg_m) const {
+  // Turning where the leg ended, else after backing off the way the line came (a shift that
+  // gives the line room to turn, as in a tight corner or without pivot turns).
+  const double room_back = room_ahead(from, back);
+  for (double backoff = 0; backoff <= p_.max_backoff_m + 1e-9; backoff += kBackoffStep) {
+    if (backoff > room_back) break;
+    const Pose shifted{from.position + backoff * back, from.yaw};
+    auto t = best_turn_from(shifted, heading, time_s + backoff / speed_, min_leg_m);
+    if (!t) continue;
+    t->backoff_m = backoff;
+    t->back = back;
+    t->time_s += backoff / speed_;
+    return t;
+  }
+  return std::nullopt;
+}
+
+std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_from(const Pose& from, double heading,
+                                                                          double time_s, double min_leg_m) const {
   std::optional<Turn> best;
   const Eigen::Vector2d direction = heading_vector(heading);
   for (int travel : {+1, -1}) {
@@ -123,23 +148,34 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   std::vector<double> headings(static_cast<std::size_t>(std::max(1, p_.heading_candidates)));
   for (auto& h : headings) h = rng.uniform(-M_PI, M_PI);
   const double exclusion = std::cos(M_PI - hal::deg2rad(p_.reverse_exclusion_deg));
-  // Edges the line stands at: the new leg must not head into them, and must head away from one
-  // that a node is beyond (a line formed across an edge, as a scattered start may leave it).
-  std::vector<std::pair<Eigen::Vector2d, double>> at_edge;  // normal, the least the leg must head away
+  // A leg into an edge the line stands at has no room (room_ahead); one that a node is already
+  // beyond (a line formed across an edge, as a scattered start may leave it) must head away from it.
+  std::vector<Eigen::Vector2d> crossed;
+  for (const auto& e : edges_.edges()) {
+    for (std::size_t k = 0; k < offsets_.size(); ++k) {
+      if (e.distance(node_position(from, static_cast<int>(k))) >= 0) continue;
+      crossed.push_back(e.normal);
+      break;
+    }
+  }
+  const auto leaves = [&](const Eigen::Vector2d& d) {
+    return std::all_of(crossed.begin(), crossed.end(), [&](const Eigen::Vector2d& n) { return n.dot(d) >= kOutwardLeave; });
+  };
+  // Where to back off to, if the line has no room to turn: away from the edges it is near (out of
+  // a corner along its bisector), else the way it came.
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
   for (const auto& e : edges_.edges()) {
     double nearest = std::numeric_limits<double>::infinity();
     for (std::size_t k = 0; k < offsets_.size(); ++k) nearest = std::min(nearest, e.distance(node_position(from, static_cast<int>(k))));
-    if (nearest < 2 * p_.inside_margin_m) at_edge.emplace_back(e.normal, nearest < 0 ? kOutwardLeave : -1e-9);
+    if (nearest < 2 * p_.inside_margin_m) away += e.normal;
   }
-  const auto leaves = [&](const Eigen::Vector2d& d) {
-    return std::all_of(at_edge.begin(), at_edge.end(), [&](const auto& a) { return a.first.dot(d) >= a.second; });
-  };
+  const Eigen::Vector2d back = away.norm() > 1e-6 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(-travel);
   if (p_.edge_strips && met && !edges_.edges()[*met].stripped) {
     const Eigen::Vector2d n = edges_.edges()[*met].normal;
     std::optional<Turn> best;
     for (const Eigen::Vector2d& along : {Eigen::Vector2d(-n.y(), n.x()), Eigen::Vector2d(n.y(), -n.x())}) {
       if (!leaves(along)) continue;
-      auto t = best_turn_to(from, std::atan2(along.y(), along.x()), time_s, p_.min_leg_m);
+      auto t = best_turn_to(from, back, std::atan2(along.y(), along.x()), time_s, p_.min_leg_m);
       if (!t) continue;
       t->strip = true;
       if (!best || (p_.fresh_heading ? t->value(speed_) > best->value(speed_) : false)) best = t;
@@ -153,7 +189,7 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   for (double h : headings) {
     const Eigen::Vector2d d = heading_vector(h);
     if (d.dot(travel) <= exclusion || !leaves(d)) continue;
-    auto t = best_turn_to(from, h, time_s, p_.min_leg_m);
+    auto t = best_turn_to(from, back, h, time_s, p_.min_leg_m);
     if (!t) continue;
     if (!p_.fresh_heading) return t;
     if (!best || t->value(speed_) > best->value(speed_)) best = t;
@@ -163,11 +199,11 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   // longest leg outside the excluded sector, else the longest leg at all, else any turn that keeps
   // the line inside (a short leg out of a wedge; the next stop plans again).
   for (const int pass : {0, 1, 2}) {
-    for (int i = 0; i < 36; ++i) {
-      const double h = wrap_angle(std::atan2(travel.y(), travel.x()) + M_PI + i * M_PI / 18);
+    for (int i = 0; i < 72; ++i) {
+      const double h = wrap_angle(std::atan2(travel.y(), travel.x()) + M_PI + i * M_PI / 36);
       const Eigen::Vector2d d = heading_vector(h);
       if ((pass == 0 && d.dot(travel) <= exclusion) || !leaves(d)) continue;
-      auto t = best_turn_to(from, h, time_s, pass < 2 ? p_.min_leg_m : kLeastLeg);
+      auto t = best_turn_to(from, back, h, time_s, pass < 2 ? p_.min_leg_m : kLeastLeg);
       if (t && (!best || t->leg_m > best->leg_m)) best = t;
     }
     if (best) return best;
@@ -177,19 +213,13 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
 
 std::optional<std::size_t> AdaptiveWalkSweep::edge_ahead(hal::Robot& robot, const Eigen::Vector2d& travel) const {
   if (!p_.keep_inside) {
-    // The paper's rule: once the brain itself is overshoot_m out.
-    const auto* e = crossed_edge(robot, rotate(travel, -pose_.yaw), p_.overshoot_m);
-    if (!e) return std::nullopt;
-    double best = std::numeric_limits<double>::infinity();
-    std::optional<std::size_t> found;
+    // The paper's rule: once the brain itself is overshoot_m beyond an edge it flies out of (an
+    // edge its camera has seen: once 4 m out, the camera no longer sees it).
     for (std::size_t i = 0; i < edges_.edges().size(); ++i) {
-      const double d = std::abs(edges_.edges()[i].distance(pose_.position) - e->distance);
-      if (d < best) {
-        best = d;
-        found = i;
-      }
+      const auto& e = edges_.edges()[i];
+      if (-e.normal.dot(travel) > kParallel && e.distance(pose_.position) < -p_.overshoot_m) return i;
     }
-    return found;
+    return std::nullopt;
   }
   // One step's travel and the braking distance ahead of the margin.
   const double v = speed_;
@@ -254,8 +284,9 @@ BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen:
                     robot.clock().step(), pose_.position.x(), pose_.position.y(), hal::rad2deg(pose_.yaw),
                     met ? static_cast<int>(*met) : -1, edges_.edges().size(), hal::rad2deg(t->rotation), t->pivot.x(),
                     t->pivot.y(), t->leg_m, t->fresh, t->strip ? " along the edge" : "");
-  phase_ = turn_paused() ? Phase::Pause : Phase::Turn;
+  phase_ = turn_.backoff_m > 0 ? Phase::BackOff : turn_paused() ? Phase::Pause : Phase::Turn;
   pause_steps_ = 0;
+  backed_m_ = 0;
   return advance(robot);
 }
 
@@ -289,6 +320,15 @@ BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
     const Eigen::Vector2d travel = heading_vector(leg_heading_);
     if (const auto met = edge_ahead(robot, travel)) return start_leg_or_turn(robot, travel, met);
     return leg_motion();
+  }
+  if (phase_ == Phase::BackOff) {
+    if (backed_m_ + speed_ * period_s_ <= turn_.backoff_m + 1e-9) {
+      backed_m_ += speed_ * period_s_;
+      BrainMotion m;
+      m.velocity = speed_ * rotate(turn_.back, -pose_.yaw);
+      return m;
+    }
+    phase_ = turn_paused() ? Phase::Pause : Phase::Turn;
   }
   const double remaining = wrap_angle(turn_.heading + (turn_.travel > 0 ? 0 : M_PI) - robot.flight().state().yaw);
   if (std::abs(remaining) < kHeadingTolerance) {

@@ -2,7 +2,8 @@
 // The brain steers the whole line with what the HAL gives it and its members report: their
 // cameras' edges, its own odometry and yaw. Four rules, each with a switch for the ablation:
 //  - keep_inside: a leg ends before any node comes within inside_margin_m of an edge met, and a
-//    turn keeps every node inside (the paper's SoNS-RW turns with half its line outside);
+//    turn keeps every node inside (the paper's SoNS-RW turns with half its line outside); without
+//    it, a leg ends and the line turns as SoNS-RW's: the brain overshoot_m out, about the brain;
 //  - pivot_turns: a turn may rotate the line about either end, so that the end at the edge stays
 //    put and the line swings inwards (about the brain, half the line would swing out);
 //  - edge_strips: at an edge not swept along yet, the next leg runs along it with one end of the
@@ -25,7 +26,7 @@ struct SonsArwParams {
   bool keep_inside = true;
   double inside_margin_m = 0.5;   // the centre of the edge's cell row: it is still swept
   bool pivot_turns = true;
-  double turn_tip_speed_m_s = 3.0;  // speed of the node farthest from the pivot; above the
+  double turn_tip_speed_m_s = 2.0;  // speed of the node farthest from the pivot; above the
                                     // sampling speed the turn pauses sampling
   int pause_lead_steps = 4;         // hold still this long before a paused turn (as SoNS-RW)
   bool sample_near_pivot = true;    // in a paused turn, nodes still slow enough keep sampling
@@ -41,11 +42,13 @@ struct SonsArwParams {
   double edge_match_deg = 10;     // sightings this close in angle and line are one edge
   double edge_match_m = 1.5;
   double max_accel_m_s2 = 2.0;    // the formation's braking, for ending a leg in time
+  double max_backoff_m = 14;      // a line with no room to turn backs off, this far at most: out of a
+                                  // corner along its bisector, else the way it came
 };
 
 class AdaptiveWalkSweep : public SweepBehaviour {
  public:
-  enum class Phase { Leg, Pause, Turn };
+  enum class Phase { Leg, BackOff, Pause, Turn };
   struct Pose {
     Eigen::Vector2d position{0, 0};  // the brain's, odometry frame
     double yaw = 0;
@@ -57,6 +60,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
     int travel = +1;
     double heading = 0;  // the new leg's direction, odometry frame
     bool strip = false;
+    double backoff_m = 0;            // first fly back this far along `back` (odometry frame)
+    Eigen::Vector2d back{0, 0};
     double time_s = 0, leg_m = 0, fresh = 0;
     double value(double speed) const { return fresh / (time_s + leg_m / speed + 1e-9); }
   };
@@ -71,8 +76,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   EdgeMemory& edges() { return edges_; }
   SweptMemory& swept() { return swept_; }
   Eigen::Vector2d node_position(const Pose& pose, int node) const;
-  // Whether rotating by `rotation` about `pivot` keeps every node at least min(its clearance now,
-  // inside_margin_m) inside every edge met.
+  // Whether rotating by `rotation` about `pivot` keeps every node at least min(the line's clearance
+  // now, inside_margin_m) inside every edge met.
   bool keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   // How far the line can fly along `direction` before a node comes within the margin of an edge met.
   double room_ahead(const Pose& from, const Eigen::Vector2d& direction) const;
@@ -82,7 +87,9 @@ class AdaptiveWalkSweep : public SweepBehaviour {
                            double time_s, hal::Random& rng);
 
  private:
-  std::optional<Turn> best_turn_to(const Pose& from, double heading, double time_s, double min_leg_m) const;
+  std::optional<Turn> best_turn_to(const Pose& from, const Eigen::Vector2d& back, double heading, double time_s,
+                                   double min_leg_m) const;
+  std::optional<Turn> best_turn_from(const Pose& from, double heading, double time_s, double min_leg_m) const;
   double fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m, double time_s) const;
   Pose turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   double far_radius(const Eigen::Vector2d& pivot) const;
@@ -108,6 +115,7 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   bool planned_ = false;  // the first leg has been chosen
   Turn turn_;
   int pause_steps_ = 0;
+  double backed_m_ = 0;
   bool sampling_paused_ = false;
   double period_s_ = 0.1;
 };
