@@ -1,0 +1,4 @@
+# Sensitivity: sons-arw's turn tip speed (default 2.0).
+controllers:
+  sons_arw:
+    turn_tip_speed_m_s: 3.0

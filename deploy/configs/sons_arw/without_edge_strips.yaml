@@ -1,0 +1,4 @@
+# Ablation: sons-arw with one rule off (deploy/sons_arw_ablation.sh).
+controllers:
+  sons_arw:
+    edge_strips: false
