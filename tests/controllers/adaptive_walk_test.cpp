@@ -1,6 +1,7 @@
 // sons-arw's rules (agent/controllers/adaptive_walk.hpp), each on its own, on the scripted HAL and
 // on an ideal rigid line flown through a square arena.
 #include "controllers/fake_robot.hpp"
+#include "controllers/sons_heartbeat.hpp"
 #include "swarmsweep/controllers/adaptive_walk.hpp"
 #include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/controllers/sons_message.hpp"
@@ -321,12 +322,7 @@ class PausedSamplingNode : public ::testing::TestWithParam<bool> {
     ASSERT_EQ(controller->node().node(), 5);
   }
   void step(std::uint8_t flags, bool assign, double speed = 0) {
-    SonsMessage m;
-    m.node = 0;
-    m.parent = -1;
-    m.sons_rank = 0xFFFFFFFFu;
-    m.brain = 0;
-    m.flags = flags;
+    SonsMessage m = testing::brain_heartbeat(flags);
     if (assign) m.assignments.emplace_back(5, 5);
     uav.inbox = {{0, m.encode(), std::nullopt}};
     uav.neighbour_list = {{0, {0, 1.5, 2.5}, 0}};

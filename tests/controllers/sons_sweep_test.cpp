@@ -1,6 +1,7 @@
 // The SoNS brains' sweep behaviours (SPEC section 6 "SoNS-BS", "SoNS-RW"), each rule on its own,
 // on the scripted HAL.
 #include "controllers/fake_robot.hpp"
+#include "controllers/sons_heartbeat.hpp"
 #include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/controllers/sons_message.hpp"
 #include "swarmsweep/controllers/sons_sweep.hpp"
@@ -517,15 +518,7 @@ class SamplingChild : public ::testing::Test {
   SonsController controller{SonsParams{}, std::make_unique<RandomWalkSweep>(SonsRwParams{}, 1.0, kRadius)};
 
   // The brain's heartbeat (sender agent 0), assigning nothing.
-  static SonsMessage brain_message(std::uint8_t flags) {
-    SonsMessage m;
-    m.node = 0;
-    m.parent = -1;
-    m.sons_rank = 0xFFFFFFFFu;
-    m.brain = 0;
-    m.flags = flags;
-    return m;
-  }
+  static SonsMessage brain_message(std::uint8_t flags) { return testing::brain_heartbeat(flags); }
   // The same as received by the child.
   static hal::RadioMessage from_brain(std::uint8_t flags, bool assign) {
     auto m = brain_message(flags);
