@@ -13,8 +13,9 @@ using hal::wrap_angle;
 
 namespace {
 constexpr double kHeadingTolerance = 0.5 * M_PI / 180;
-}  // namespace
 
+// The detection of an edge we are flying out of (inward normal against `direction`, body frame),
+// if any, that we have crossed by more than `margin`: the deepest such.
 const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vector2d& direction, double margin) {
   const hal::BoundaryDetection* found = nullptr;
   for (const auto& e : robot.boundary_camera()->detections()) {
@@ -23,6 +24,7 @@ const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vecto
   }
   return found;
 }
+}  // namespace
 
 BoustrophedonSweep::BoustrophedonSweep(const SonsBsParams& p, double speed_m_s, double shift_m)
     : p_(p), speed_(speed_m_s), shift_m_(shift_m) {}

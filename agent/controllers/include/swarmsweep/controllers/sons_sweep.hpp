@@ -31,9 +31,6 @@ class SweepBehaviour {
   virtual BrainMotion step(hal::Robot& robot) = 0;
 };
 
-// The detection of an edge we are flying out of (inward normal against `direction`, body frame),
-// if any, that we have crossed by more than `margin`: the deepest such.
-const hal::BoundaryDetection* crossed_edge(hal::Robot& robot, const Eigen::Vector2d& direction, double margin);
 
 class BoustrophedonSweep : public SweepBehaviour {
  public:
