@@ -42,6 +42,12 @@ Eigen::Vector2d AdaptiveWalkSweep::node_position(const Pose& pose, int node) con
   return pose.position + rotate(offsets_[static_cast<std::size_t>(node)], pose.yaw);
 }
 
+double AdaptiveWalkSweep::line_clearance(const KnownEdge& edge, const Pose& pose) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < offsets_.size(); ++k) nearest = std::min(nearest, edge.distance(node_position(pose, static_cast<int>(k))));
+  return nearest;
+}
+
 AdaptiveWalkSweep::Pose AdaptiveWalkSweep::turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const {
   return {from.position + rotate(pivot, from.yaw) - rotate(pivot, from.yaw + rotation), wrap_angle(from.yaw + rotation)};
 }
@@ -57,14 +63,9 @@ bool AdaptiveWalkSweep::keeps_inside(const Pose& from, const Eigen::Vector2d& pi
   for (const auto& e : edges_.edges()) {
     // The line may come as near an edge as its nearest node already is (a turn about a node that
     // braked a little past the margin lays the line at that node's distance), never nearer.
-    double floor = p_.inside_margin_m;
-    for (std::size_t k = 0; k < offsets_.size(); ++k) floor = std::min(floor, e.distance(node_position(from, static_cast<int>(k))));
-    floor -= 1e-6;
+    const double floor = std::min(p_.inside_margin_m, line_clearance(e, from)) - 1e-6;
     for (int i = 1; i <= checks; ++i) {
-      const Pose at = turned(from, pivot, rotation * i / checks);
-      for (std::size_t k = 0; k < offsets_.size(); ++k) {
-        if (e.distance(node_position(at, static_cast<int>(k))) < floor) return false;
-      }
+      if (line_clearance(e, turned(from, pivot, rotation * i / checks)) < floor) return false;
     }
   }
   return true;
@@ -75,9 +76,7 @@ double AdaptiveWalkSweep::room_ahead(const Pose& from, const Eigen::Vector2d& di
   for (const auto& e : edges_.edges()) {
     const double closing = -e.normal.dot(direction);
     if (closing <= 1e-9) continue;
-    for (std::size_t k = 0; k < offsets_.size(); ++k) {
-      room = std::min(room, (e.distance(node_position(from, static_cast<int>(k))) - p_.inside_margin_m) / closing);
-    }
+    room = std::min(room, (line_clearance(e, from) - p_.inside_margin_m) / closing);
   }
   return std::max(0.0, room);
 }
@@ -150,25 +149,18 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
   const double exclusion = std::cos(M_PI - hal::deg2rad(p_.reverse_exclusion_deg));
   // A leg into an edge the line stands at has no room (room_ahead); one that a node is already
   // beyond (a line formed across an edge, as a scattered start may leave it) must head away from it.
+  // If the line has no room to turn, it backs off away from the edges it is near (out of a corner
+  // along its bisector), else the way it came.
   std::vector<Eigen::Vector2d> crossed;
+  Eigen::Vector2d away = Eigen::Vector2d::Zero();
   for (const auto& e : edges_.edges()) {
-    for (std::size_t k = 0; k < offsets_.size(); ++k) {
-      if (e.distance(node_position(from, static_cast<int>(k))) >= 0) continue;
-      crossed.push_back(e.normal);
-      break;
-    }
+    const double nearest = line_clearance(e, from);
+    if (nearest < 0) crossed.push_back(e.normal);
+    if (nearest < 2 * p_.inside_margin_m) away += e.normal;
   }
   const auto leaves = [&](const Eigen::Vector2d& d) {
     return std::all_of(crossed.begin(), crossed.end(), [&](const Eigen::Vector2d& n) { return n.dot(d) >= kOutwardLeave; });
   };
-  // Where to back off to, if the line has no room to turn: away from the edges it is near (out of
-  // a corner along its bisector), else the way it came.
-  Eigen::Vector2d away = Eigen::Vector2d::Zero();
-  for (const auto& e : edges_.edges()) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k < offsets_.size(); ++k) nearest = std::min(nearest, e.distance(node_position(from, static_cast<int>(k))));
-    if (nearest < 2 * p_.inside_margin_m) away += e.normal;
-  }
   const Eigen::Vector2d back = away.norm() > 1e-6 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(-travel);
   if (p_.edge_strips && met && !edges_.edges()[*met].stripped) {
     const Eigen::Vector2d n = edges_.edges()[*met].normal;
@@ -230,12 +222,10 @@ std::optional<std::size_t> AdaptiveWalkSweep::edge_ahead(hal::Robot& robot, cons
     const auto& e = edges_.edges()[i];
     const double closing = -e.normal.dot(travel);
     if (closing <= kParallel) continue;
-    for (std::size_t k = 0; k < offsets_.size(); ++k) {
-      const double d = e.distance(node_position(pose_, static_cast<int>(k)));
-      if (d - closing * ahead < p_.inside_margin_m && d < nearest) {
-        nearest = d;
-        found = i;
-      }
+    const double d = line_clearance(e, pose_);
+    if (d - closing * ahead < p_.inside_margin_m && d < nearest) {
+      nearest = d;
+      found = i;
     }
   }
   return found;
@@ -309,8 +299,8 @@ BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
     // A line that formed across an edge (a scattered start may leave it so) first turns to a leg
     // that brings it in; one formed inside sets off the way it faces.
     planned_ = true;
-    bool across = false;
-    for (int n = 0; n < static_cast<int>(offsets_.size()); ++n) across = across || edges_.clearance(node_position(pose_, n)) < 0;
+    const auto& known = edges_.edges();
+    const bool across = std::any_of(known.begin(), known.end(), [&](const KnownEdge& e) { return line_clearance(e, pose_) < 0; });
     if (across) return start_leg_or_turn(robot, heading_vector(pose_.yaw), std::nullopt);
   }
   if (phase_ == Phase::Leg) {

@@ -76,6 +76,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   EdgeMemory& edges() { return edges_; }
   SweptMemory& swept() { return swept_; }
   Eigen::Vector2d node_position(const Pose& pose, int node) const;
+  // The smallest signed distance of any node to `edge` with the brain at `pose`.
+  double line_clearance(const KnownEdge& edge, const Pose& pose) const;
   // Whether rotating by `rotation` about `pivot` keeps every node at least min(the line's clearance
   // now, inside_margin_m) inside every edge met.
   bool keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
