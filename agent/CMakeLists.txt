@@ -67,7 +67,7 @@ target_link_libraries(swarmsweep_vehicle PUBLIC swarmsweep_autopilot swarmsweep_
 # The simulated backend's lockstep link over DDS (a library of its own for its tests).
 add_library(swarmsweep_dds_link STATIC backends/dds/dds_sim_link.cpp)
 target_include_directories(swarmsweep_dds_link PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(swarmsweep_dds_link PUBLIC swarmsweep_idl spdlog::spdlog)
+target_link_libraries(swarmsweep_dds_link PUBLIC swarmsweep_idl swarmsweep_local_link spdlog::spdlog)
 
 add_executable(agent agent_main.cpp)
 target_include_directories(agent PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

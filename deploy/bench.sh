@@ -4,9 +4,10 @@
 # The arena and start strip grow with the swarm (deploy/lib/scaled_scenario.py). Prints a table,
 # writes the figures as JSON and a log-log PNG. Never fails on a slow machine.
 # Usage: deploy/bench.sh [--agents 25,50,100,200] [--inprocess 25,100,1000,4000] [--repeat 3]
-#                        [--steps 2000] [--json FILE] [--png FILE] [--no-setup]
+#                        [--transports dds,local] [--steps 2000] [--json FILE] [--png FILE] [--no-setup]
 #   (the raw measurements go to FILE's .jsonl beside it as they are made)
-#   --agents     DDS swarm sizes (default 25; "" for none)
+#   --agents     swarm sizes of one process per agent (default 25; "" for none)
+#   --transports how their steps travel, lockstep.transport (default dds,local: both, alternating)
 #   --inprocess  in-process swarm sizes, RB (default 25,100,1000; "" for none); at 25 also RB with
 #                its recording and SoNS-RW
 #   --repeat     runs per size, DDS and in-process, median reported (default 3)
@@ -16,7 +17,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "${root}/deploy/lib/launch.sh"
 py=/usr/bin/python3  # Debian's, which has Debian's matplotlib (a python3 earlier on PATH may not)
-agents="25" inprocess="25,100,1000" repeat=3 steps=2000 json="" png="" setup=yes
+agents="25" inprocess="25,100,1000" repeat=3 steps=2000 json="" png="" setup=yes transports="dds,local"
 usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while (($#)); do
   case "$1" in
@@ -25,6 +26,7 @@ while (($#)); do
     --inprocess) inprocess="${2-}"; shift 2 ;;
     --repeat) repeat="${2-}"; shift 2 ;;
     --steps) steps="${2-}"; shift 2 ;;
+    --transports) transports="${2-}"; shift 2 ;;
     --json) json="${2-}"; shift 2 ;;
     --png) png="${2-}"; shift 2 ;;
     --no-setup) setup=no; shift ;;
@@ -34,6 +36,7 @@ done
 sizes_ok() { [[ -z "$1" || "$1" =~ ^[0-9]+(,[0-9]+)*$ ]]; }
 sizes_ok "${agents}" || { echo "bench.sh: --agents needs a comma-separated list of sizes, got '${agents}'" >&2; exit 2; }
 sizes_ok "${inprocess}" || { echo "bench.sh: --inprocess needs a comma-separated list of sizes, got '${inprocess}'" >&2; exit 2; }
+[[ "${transports}" =~ ^(dds|local)(,(dds|local))*$ ]] || { echo "bench.sh: --transports needs a comma-separated list of dds and local, got '${transports}'" >&2; exit 2; }
 [[ "${repeat}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --repeat needs a positive integer" >&2; exit 2; }
 [[ "${steps}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --steps needs a positive integer" >&2; exit 2; }
 stamp="$(date +%Y%m%d-%H%M%S)"
@@ -59,34 +62,41 @@ peak_rss_kb() {
 }
 
 IFS=',' read -r -a dds_sizes <<< "${agents}"
+IFS=',' read -r -a transport_list <<< "${transports}"
+dds_run() {  # dds_run N RUN TRANSPORT
+  local n="$1" r="$2" transport="$3" config="${work}/scenario_${1}_${3}.yaml"
+  "${py}" "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --linger-s 0 --transport "${transport}" \
+    --out "${config}"
+  RUN_DIR="${work}/dds_${n}_${r}_${transport}"
+  DOMAIN=$(free_domain)
+  AGENT_PIDS=()
+  start_world --config "${config}"
+  start_agents "${n}" --config "${config}"
+  local world_rss=0 agent_rss=0 w a
+  while kill -0 "${WORLD_PID}" 2>/dev/null; do
+    w=$(peak_rss_kb "${WORLD_PID}"); ((w > world_rss)) && world_rss=${w}
+    a=$(peak_rss_kb "${AGENT_PIDS[@]}"); ((a > agent_rss)) && agent_rss=${a}
+    sleep 0.5
+  done
+  local status=0
+  wait "${WORLD_PID}" || status=$?
+  wait_agents || true
+  local log="${RUN_DIR}/logs/worldsim.log" line rate start_t go_t joined linked
+  line=$(grep -h 'lockstep: ' "${log}" | tail -n 1 || true)
+  rate=$(sed -nE 's/.* = ([0-9]+) steps\/s.*/\1/p' <<<"${line}")
+  start_t=$(head -n 1 "${log}" | sed -E 's/^\[([0-9:.]+)\].*/\1/')
+  go_t=$(grep -h 'lockstep starts' "${log}" | head -n 1 | sed -E 's/^\[([0-9:.]+)\].*/\1/')
+  joined=$(grep -ho 'lockstep starts with [0-9]*' "${log}" | grep -o '[0-9]*$' || echo 0)
+  linked=$(grep -ho '([0-9]* over the local link)' "${log}" | grep -o '[0-9]*' || echo 0)
+  record "{\"kind\": \"dds\", \"transport\": \"${transport}\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"over_local_link\": ${linked:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}}"
+  echo "bench.sh: ${n} agent processes, ${transport}, run ${r}/${repeat}: ${line#*lockstep: }, ${joined} joined, ${linked:-0} over the local link"
+}
 for n in "${dds_sizes[@]}"; do
-  config="${work}/scenario_${n}.yaml"
-  "${py}" "${root}/deploy/lib/scaled_scenario.py" "${n}" --max-time-s "${sim_s}" --linger-s 0 --out "${config}"
   for ((r = 1; r <= repeat; r++)); do
     floor=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" --json)
     record "{\"kind\": \"pipe_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${floor}}"
-    RUN_DIR="${work}/dds_${n}_${r}"
-    DOMAIN=$(free_domain)
-    AGENT_PIDS=()
-    start_world --config "${config}"
-    start_agents "${n}" --config "${config}"
-    world_rss=0 agent_rss=0
-    while kill -0 "${WORLD_PID}" 2>/dev/null; do
-      w=$(peak_rss_kb "${WORLD_PID}"); ((w > world_rss)) && world_rss=${w}
-      a=$(peak_rss_kb "${AGENT_PIDS[@]}"); ((a > agent_rss)) && agent_rss=${a}
-      sleep 0.5
-    done
-    status=0
-    wait "${WORLD_PID}" || status=$?
-    wait_agents || true
-    log="${RUN_DIR}/logs/worldsim.log"
-    line=$(grep -h 'lockstep: ' "${log}" | tail -n 1 || true)
-    rate=$(sed -nE 's/.* = ([0-9]+) steps\/s.*/\1/p' <<<"${line}")
-    start_t=$(head -n 1 "${log}" | sed -E 's/^\[([0-9:.]+)\].*/\1/')
-    go_t=$(grep -h 'lockstep starts' "${log}" | head -n 1 | sed -E 's/^\[([0-9:.]+)\].*/\1/')
-    joined=$(grep -ho 'lockstep starts with [0-9]*' "${log}" | grep -o '[0-9]*$' || echo 0)
-    record "{\"kind\": \"dds\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}}"
-    echo "bench.sh: ${n} agent processes, run ${r}/${repeat}: ${line#*lockstep: } (pipes: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s), ${joined} joined"
+    echo "bench.sh: ${n} processes over pipes (the floor), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s"
+    for transport in "${transport_list[@]}"; do dds_run "${n}" "${r}" "${transport}"; done
   done
 done
 

@@ -18,3 +18,8 @@ add_library(swarmsweep_idl STATIC ${gen_sources} src/convert.cpp src/dds_setup.c
 target_include_directories(swarmsweep_idl PUBLIC ${gen_dir} ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_options(swarmsweep_idl PRIVATE -Wno-unused-parameter)
 target_link_libraries(swarmsweep_idl PUBLIC swarmsweep_protocol fastrtps fastcdr spdlog::spdlog)
+
+# The local lockstep link (lockstep.transport: local): the step's bytes and its Unix sockets.
+# Plain C++, no DDS: the world and the agent's sim link both use it.
+add_library(swarmsweep_local_link STATIC src/step_codec.cpp src/local_socket.cpp)
+target_link_libraries(swarmsweep_local_link PUBLIC swarmsweep_protocol)

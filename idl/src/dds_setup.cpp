@@ -131,6 +131,19 @@ void load_profiles(const std::string& xml_file) {
   }
 }
 
+namespace {
+bool has_security(const fdds::DomainParticipantQos& qos) {
+  for (const auto& p : qos.properties().properties()) {
+    if (p.name().rfind("dds.sec.", 0) == 0) return true;
+  }
+  return false;
+}
+}  // namespace
+
+bool default_profile_secured() {
+  return has_security(fdds::DomainParticipantFactory::get_instance()->get_default_participant_qos());
+}
+
 Participant::Participant(int domain, const std::string& name, double lease_s, int participant_id) {
   if (domain < 0 || domain > 232) {
     throw std::invalid_argument("DDS domain " + std::to_string(domain) + " is outside 0..232");
@@ -164,11 +177,10 @@ Participant::Participant(int domain, const std::string& name, double lease_s, in
     qos.wire_protocol().participant_id = -1;
   }
   if (!participant_) participant_ = factory->create_participant(domain, qos);
+  secured_ = has_security(qos);
   if (!participant_) {
-    bool secured = false;
-    for (const auto& p : qos.properties().properties()) secured = secured || p.name().rfind("dds.sec.", 0) == 0;
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
-                             (secured ? " (DDS Security refused its identity, permissions or governance: check the "
+                             (secured_ ? " (DDS Security refused its identity, permissions or governance: check the "
                                         "files its profile names, and that they are signed by the CA)"
                                       : ""));
   }

@@ -1,6 +1,7 @@
 #include "lockstep_server.hpp"
 
 #include "hil_bridge.hpp"
+#include "local_link_server.hpp"
 #include "swarmsweep/dds/convert.hpp"
 #include "swarmsweep/record/world_frames.hpp"
 #include "view_publisher.hpp"
@@ -33,7 +34,7 @@ double seconds_since(Clock::time_point t) { return std::chrono::duration<double>
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
   Impl(const config::Scenario& s, std::shared_ptr<spdlog::logger> l)
-      : scenario(s), log(std::move(l)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s, dds::kWorldParticipantId),
+      : scenario(s), log(std::move(l)), link(open_link(s, log)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s, dds::kWorldParticipantId),
         answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)) {
     const int n = s.agents;
     if (!s.hil.vehicles.empty()) hil.emplace(participant, s, log);
@@ -70,8 +71,21 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
                                        dds::state_writer_qos());
   }
 
+  // Before the DDS participant: an agent tries the link once it sees the world's participant.
+  static std::unique_ptr<LocalLinkServer> open_link(const config::Scenario& s, const std::shared_ptr<spdlog::logger>& log) {
+    if (s.lockstep.transport != "local") return nullptr;
+    // DDS-Security's permissions tie each agent's topics to its certificate; a Unix socket
+    // cannot, so a secured run keeps every step on DDS.
+    if (dds::default_profile_secured()) {
+      log->warn("lockstep.transport local is ignored: this run is secured (DDS-Security)");
+      return nullptr;
+    }
+    return std::make_unique<LocalLinkServer>(s.lockstep.domain, s.agents, log);
+  }
+
   // The members below `participant` go first: stop the callbacks, and wait out one in progress.
   ~Impl() override {
+    link.reset();  // its receive thread calls into this object
     for (auto* r : command_readers) r->set_listener(nullptr);
     for (auto* r : status_readers) r->set_listener(nullptr);
     if (ack_reader) ack_reader->set_listener(nullptr);
@@ -119,16 +133,43 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     std::lock_guard lock(mutex);
     auto* reader = command_readers[static_cast<std::size_t>(id)];
     while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || forged_locked(id, wire.agent_id(), "commands")) continue;
-      const auto i = static_cast<std::size_t>(id);
-      if (!stepping || wire.step() != current_step || answered[i] || !expected.count(id)) continue;
-      commands[i] = dds::from_wire(wire);
-      answered[i] = 1;
-      last_answer[i] = Clock::now();
-      ++answered_count;
+      if (!info.valid_data || forged_locked(id, wire.agent_id(), "commands") || !awaited_locked(id, wire.step())) {
+        continue;
+      }
+      commands[static_cast<std::size_t>(id)] = dds::from_wire(wire);
+      answered_locked(id);
     }
     if (stepping && !scenario.free_running() && answered_count >= expected.size()) complete_step_locked();
   }
+
+  // The local link's receive thread: one answer.
+  void take_link_answer(int id, const protocol::Command& command) {
+    std::lock_guard lock(mutex);
+    if (forged_locked(id, command.agent_id, "answers over the local link") || !awaited_locked(id, command.step)) return;
+    commands[static_cast<std::size_t>(id)] = command;
+    answered_locked(id);
+    if (stepping && !scenario.free_running() && answered_count >= expected.size()) complete_step_locked();
+  }
+
+  void lose_link(int id, const std::string& why) {
+    std::lock_guard lock(mutex);
+    if (stepping && expected.count(id)) log->warn("agent {}: {}", id, why);
+    lost.insert(id);
+    cv.notify_one();
+  }
+
+  bool awaited_locked(int id, std::int64_t step) const {
+    return stepping && step == current_step && !answered[static_cast<std::size_t>(id)] && expected.count(id);
+  }
+
+  void answered_locked(int id) {
+    const auto i = static_cast<std::size_t>(id);
+    answered[i] = 1;
+    last_answer[i] = Clock::now();
+    ++answered_count;
+  }
+
+  bool over_link(int id) const { return link && link->joined(id); }
 
   // Publishes the world's current step to every live agent, or ends the run.
   void begin_step_locked() {
@@ -217,7 +258,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
                   scenario.lockstep.deadline_s, current_step);
         expected.erase(id);
         run->fail_agent(id, "missed the deadline");
-      } else if (seconds_since(step_start) > scenario.lockstep.resend_s) {
+      } else if (!over_link(id) && seconds_since(step_start) > scenario.lockstep.resend_s) {  // a link loses nothing
         publish(id, run->world().bundle(static_cast<std::size_t>(id)));
         ++resends;
       }
@@ -281,7 +322,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // its controller in command.
   bool joined_locked(int id) {
     if (real(id)) return hil->joined(id);
-    return ready.count(id) && sensors_matched(id);
+    return ready.count(id) && (over_link(id) || sensors_matched(id));
   }
 
   bool sensors_matched(int id) {
@@ -295,6 +336,10 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   void publish(int id, const protocol::SensorBundle& bundle) {
     auto* writer = sensor_writers[static_cast<std::size_t>(id)];
     try {
+      if (over_link(id)) {
+        if (!link->send_sensors(id, bundle)) throw std::runtime_error("its local link is gone");
+        return;
+      }
       void* loaned = nullptr;
       if (writer->loan_sample(loaned, fdds::DataWriter::LoanInitializationKind::NO_LOAN_INITIALIZATION) !=
           ReturnCode_t::RETCODE_OK) {
@@ -331,6 +376,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   }
 
   void publish_end(int id) {
+    if (over_link(id)) return link->send_end(id);
     sensor_sample = msg::SensorStep{};
     sensor_sample.agent_id(id);
     sensor_sample.end_of_run(true);
@@ -343,6 +389,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
 
   config::Scenario scenario;
   std::shared_ptr<spdlog::logger> log;
+  std::unique_ptr<LocalLinkServer> link;  // lockstep.transport local; reset first in ~Impl
   dds::Participant participant;
   std::vector<fdds::DataWriter*> sensor_writers;
   struct Source {
@@ -436,13 +483,18 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     }
   }
   timing_.join_wall_s = seconds_since(join_start);
+  if (m.link) {
+    m.link->start([&m](int id, const protocol::Command& c) { m.guarded([&] { m.take_link_answer(id, c); }); },
+                  [&m](int id, const std::string& why) { m.guarded([&] { m.lose_link(id, why); }); });
+  }
 
   std::unique_lock lock(m.mutex);
   for (int id = 0; id < s.agents; ++id) {
     if (!m.joined_locked(id)) m.run->fail_agent(id, "never joined");
   }
   timing_.joined = m.run->world().live_count();
-  m.log->info("lockstep starts with {} agents", timing_.joined);
+  for (int id = 0; id < s.agents; ++id) timing_.over_local_link += m.run->world().uavs()[static_cast<std::size_t>(id)].alive && m.over_link(id);
+  m.log->info("lockstep starts with {} agents ({} over the local link)", timing_.joined, timing_.over_local_link);
   m.lockstep_start = Clock::now();
   m.last_answer.assign(n, m.lockstep_start);
   m.stepping = m.fatal_error.empty() && timing_.joined > 0 && !stop;

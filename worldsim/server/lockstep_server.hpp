@@ -30,6 +30,7 @@ struct LockstepTiming {
   double steps_per_s = 0;
   double join_wall_s = 0;    // waiting for the agents
   std::size_t joined = 0;    // agents that joined before the lockstep started
+  std::size_t over_local_link = 0;  // of them, stepped over the local link (lockstep.transport local)
   std::int64_t resends = 0;  // steps re-sent to an agent that had not answered
   std::string error;         // why the lockstep ended early, if a DDS callback failed
 };

@@ -64,7 +64,7 @@ int main(int argc, char** argv) {
     const auto& t = server.timing();
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", t.wall_s}, {"steps_per_s", t.steps_per_s}, {"join_wall_s", t.join_wall_s},
-                         {"resends", t.resends}, {"backend", "dds"}};
+                         {"resends", t.resends}, {"backend", "dds"}, {"over_local_link", t.over_local_link}};
     if (const auto hil = server.hil_report(); !hil.is_null()) metrics["hil"] = hil;
     log->info("{}", report::summary_line(metrics));
     log->info("lockstep: {} steps in {:.2f} s = {:.0f} steps/s ({} re-sends)", record.steps, t.wall_s,

@@ -2,6 +2,8 @@
 
 #include "swarmsweep/dds/convert.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
+#include "swarmsweep/protocol/local_socket.hpp"
+#include "swarmsweep/protocol/step_codec.hpp"
 #include "swarmsweep.h"
 #include "swarmsweepPubSubTypes.h"
 
@@ -14,6 +16,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <thread>
 
 namespace swarmsweep::agent {
 
@@ -35,6 +38,77 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
                                        dds::state_writer_qos());
     sensor_reader = participant.reader(participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(o.id)),
                                        dds::lockstep_reader_qos(1), this);
+  }
+
+  ~Impl() override {
+    protocol::shutdown_socket(link_fd);  // ends the link thread's wait
+    if (link_thread.joinable()) link_thread.join();
+    protocol::close_socket(link_fd);
+  }
+
+  // Connects to the world's local link if there is one here; the world then steps this agent
+  // over it. Before READY, so that the world knows which way to send when it sees READY.
+  void try_local_link() {
+    if (!options.local_link || link_fd >= 0) return;
+    {
+      std::lock_guard lock(mutex);
+      if (heard_world) return;
+    }
+    const int fd = protocol::connect_local_link(options.domain);
+    if (fd < 0) return;
+    std::vector<std::uint8_t> hello;
+    protocol::encode_hello(options.id, hello);
+    if (!protocol::send_packet(fd, hello)) {
+      protocol::close_socket(fd);
+      return;
+    }
+    link_fd = fd;
+    link_thread = std::thread([this] { link_loop(); });
+  }
+
+  void link_loop() {
+    std::vector<std::uint8_t> buffer;
+    protocol::SensorBundle bundle;
+    for (;;) {
+      std::size_t size = 0;
+      const int got = protocol::receive_packet(link_fd, buffer, size, -1);
+      if (got != 1) {
+        std::lock_guard lock(mutex);
+        // Closed before any step: the world started without this link (or is another run's); DDS goes on.
+        if (link_steps && !finished && !closing) {
+          world_lost = true;
+          cv.notify_all();
+        }
+        return;
+      }
+      try {
+        if (protocol::kind_of(buffer.data(), size) == protocol::StepMessage::EndOfRun) {
+          std::lock_guard lock(mutex);
+          finished = true;
+          cv.notify_all();
+          return;
+        }
+        protocol::decode_sensors(buffer.data(), size, bundle);
+      } catch (const protocol::MalformedStep& e) {
+        fail(std::string("the world's local link sent a malformed step: ") + e.what());
+        return;
+      }
+      handle_over_link(bundle);
+    }
+  }
+
+  void handle_over_link(const protocol::SensorBundle& bundle) {
+    std::unique_lock lock(mutex);
+    const auto arrival = arrival_locked(false, bundle.step);
+    if (arrival == Arrival::Ignore || (arrival == Arrival::New && !step_locked(bundle))) return;
+    link_steps = true;
+    try {
+      protocol::encode_answer(plain_answer, link_out);
+    } catch (const std::exception& e) {
+      fail_locked(std::string("controller failed: ") + e.what());
+      return;
+    }
+    protocol::send_packet(link_fd, link_out);  // a world gone is seen by link_loop
   }
 
   void announce(msg::AgentState state, const std::string& message = "") {
@@ -63,7 +137,13 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   // The world's writer of this agent's sensors unmatched before the end of the run: the world's
   // participant lease (lockstep.world_lease_s) ran out, so its process is gone.
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
-    if (status.current_count_change >= 0 || status.current_count > 0) return;
+    if (status.current_count > 0) {
+      std::lock_guard lock(mutex);
+      world_seen = true;
+      cv.notify_all();
+      return;
+    }
+    if (status.current_count_change >= 0) return;
     std::lock_guard lock(mutex);
     // Before the first step it is not fatal: with 200 agents joining through one discovery server,
     // the world's short lease ran out at agents while the server was busy, and came back.
@@ -104,33 +184,53 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     }
   }
 
-  void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
-    std::unique_lock lock(mutex);
-    if (closing) return;
+  enum class Arrival { Ignore, Repeat, New };
+
+  // A step arrived (over either way): is it new, the last one again, or nothing to answer?
+  Arrival arrival_locked(bool end_of_run, std::int64_t step) {
+    if (closing) return Arrival::Ignore;
     last_heard = Clock::now();
     heard_world = true;
-    if (incoming.end_of_run()) {
+    if (end_of_run) {
       finished = true;
       cv.notify_all();
-      return;
+      return Arrival::Ignore;
     }
-    if (outcome_error || incoming.step() < last_step) return;
-    if (incoming.step() == last_step) {
+    if (outcome_error || step < last_step) return Arrival::Ignore;
+    return step == last_step ? Arrival::Repeat : Arrival::New;
+  }
+
+  // Runs the controller once for a new step, into plain_answer; false if it failed.
+  bool step_locked(const protocol::SensorBundle& bundle) {
+    try {
+      plain_answer = step_fn(bundle);
+    } catch (const std::exception& e) {
+      log->error("controller failed at step {}: {}", bundle.step, e.what());
+      fail_locked(std::string("controller failed: ") + e.what());
+      return false;
+    }
+    last_step = bundle.step;
+    ++steps;
+    return true;
+  }
+
+  void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
+    std::unique_lock lock(mutex);
+    const auto arrival = arrival_locked(incoming.end_of_run(), incoming.step());
+    if (arrival == Arrival::Ignore) return;
+    if (arrival == Arrival::Repeat) {
       command_writer->write(&answer);  // the world re-sent a step: same answer
       return;
     }
     auto bundle = dds::from_wire(incoming);
     // A sample read in place may have been overwritten meanwhile; the world will re-send it.
-    if (!sensor_reader->is_sample_valid(&incoming, &info)) return;
+    if (!sensor_reader->is_sample_valid(&incoming, &info) || !step_locked(bundle)) return;
     try {
-      dds::to_wire(step_fn(bundle), answer);
+      dds::to_wire(plain_answer, answer);
     } catch (const std::exception& e) {
-      log->error("controller failed at step {}: {}", incoming.step(), e.what());
       fail_locked(std::string("controller failed: ") + e.what());
       return;
     }
-    last_step = incoming.step();
-    ++steps;
     command_writer->write(&answer);
   }
 
@@ -143,12 +243,18 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   fdds::DataWriter* status_writer = nullptr;
   fdds::DataReader* sensor_reader = nullptr;
   msg::CommandStep answer;
+  protocol::Command plain_answer;
+  int link_fd = -1;  // the world's local link, if it has one here
+  std::thread link_thread;
+  std::vector<std::uint8_t> link_out;
+  bool link_steps = false;  // the world steps this agent over the link
 
   std::mutex mutex;
   std::condition_variable cv;
   std::int64_t last_step = -1;
   std::int64_t steps = 0;
   bool heard_world = false;
+  bool world_seen = false;  // a world's writer of this agent's steps matched
   bool finished = false;
   bool world_lost = false;
   bool closing = false;  // being replaced by a new participant (rejoin)
@@ -174,13 +280,23 @@ std::string DdsSimLink::error_message() const {
 }
 
 LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
-  impl_->announce(msg::AGENT_READY);
   const auto start = Clock::now();
   auto joined = start;
   auto announced = start;
+  bool ready_said = false;
   for (;;) {
     auto& m = *impl_;
     std::unique_lock lock(m.mutex);
+    // With a local link to try, READY waits for the world's participant: the link is said hello
+    // to first, so that the world, seeing READY, knows this agent's way (local_link_server.hpp).
+    if (!ready_said && (!options_.local_link || m.world_seen)) {
+      lock.unlock();
+      m.try_local_link();
+      m.announce(msg::AGENT_READY);
+      ready_said = true;
+      announced = Clock::now();
+      lock.lock();
+    }
     m.cv.wait_for(lock, std::chrono::milliseconds(100));
     if (m.finished) {
       lock.unlock();
@@ -198,7 +314,7 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
     const double since = std::chrono::duration<double>(Clock::now() - (m.heard_world ? m.last_heard : start)).count();
     if (!m.heard_world && since > m.options.wait_world_s) return LinkOutcome::NoWorld;
     if (m.heard_world && since > m.options.world_silent_s) return LinkOutcome::WorldSilent;
-    if (!m.heard_world && Clock::now() - announced > std::chrono::seconds(1)) {
+    if (ready_said && !m.heard_world && Clock::now() - announced > std::chrono::seconds(1)) {
       // Again, until the world answers: a swarm of a hundred starting at once showed one READY in
       // a hundred never reaching a world that had matched its writer.
       announced = Clock::now();
@@ -221,7 +337,7 @@ LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
                "joining again with a new DDS participant", options_.rejoin_after_s);
     impl_.reset();
     impl_ = std::make_unique<Impl>(options_, step_, log_);
-    impl_->announce(msg::AGENT_READY);
+    ready_said = false;
     joined = Clock::now();
   }
 }

@@ -1,5 +1,5 @@
-// The agent's end of the lockstep: receives its SensorStep over DDS, runs one control step,
-// answers with its CommandStep. A re-sent step gets the cached answer (the controller runs once
+// The agent's end of the lockstep: receives its SensorStep over DDS (or the world's local link),
+// runs one control step, answers with its CommandStep. A re-sent step gets the cached answer (the controller runs once
 // per step, so its random stream never depends on the transport).
 #pragma once
 
@@ -25,6 +25,9 @@ struct SimLinkOptions {
   // joining: discovery or a DDS-Security handshake stalled, or there is no world yet. The agent
   // recreates its participant and joins again.
   double rejoin_after_s = 20;
+  // lockstep.transport local: step over the world's local link when the world is on this
+  // machine (and network namespace), else over DDS.
+  bool local_link = false;
 };
 
 // WorldLost: the world's participant was dropped (its process is gone); WorldSilent: it is

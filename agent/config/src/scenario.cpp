@@ -146,6 +146,15 @@ void read_world(YamlSection w, WorldParams& p) {
   w.finish();
 }
 
+void read_choice(YamlSection& s, const std::string& key, std::string& value, const std::vector<std::string>& choices) {
+  s.get(key, value);
+  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : " or ") + c;
+    s.fail(key, "expected " + list + ", got '" + value + "'");
+  }
+}
+
 void read_lockstep(YamlSection l, LockstepParams& p) {
   l.get("domain", p.domain);
   require_range(l, "domain", p.domain, 0, 232);
@@ -161,17 +170,10 @@ void read_lockstep(YamlSection l, LockstepParams& p) {
   l.get("free_running", p.free_running);
   read_non_negative(l, "view_hz", p.view_hz);
   read_non_negative(l, "view_heatmap_hz", p.view_heatmap_hz);
+  read_choice(l, "transport", p.transport, {"dds", "local"});
   l.finish();
 }
 
-void read_choice(YamlSection& s, const std::string& key, std::string& value, const std::vector<std::string>& choices) {
-  s.get(key, value);
-  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : " or ") + c;
-    s.fail(key, "expected " + list + ", got '" + value + "'");
-  }
-}
 
 void read_vehicle(YamlSection v, VehicleParams& p) {
   read_choice(v, "autopilot", p.autopilot, {"px4", "ardupilot"});

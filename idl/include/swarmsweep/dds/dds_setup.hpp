@@ -59,6 +59,9 @@ inline constexpr int kWorldParticipantId = 0;
 inline constexpr int kMonitorParticipantId = 1;
 inline int agent_participant_id(int agent_id) { return agent_id + 2; }
 
+// Does the default participant profile (load_profiles) turn DDS-Security on?
+bool default_profile_secured();
+
 class Participant {
  public:
   // lease_s > 0: other participants drop this one, and unmatch its endpoints, that long after
@@ -84,6 +87,8 @@ class Participant {
   fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
                            fdds::DataReaderListener* listener = nullptr);
   fdds::DomainParticipant* get() { return participant_; }
+  // Does its profile turn DDS-Security on (any dds.sec.* property)?
+  bool secured() const { return secured_; }
 
  private:
   void register_type(fdds::TopicDataType* type);
@@ -92,6 +97,7 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
+  bool secured_ = false;
   std::map<std::string, fdds::TypeSupport> types_;
   std::map<std::string, fdds::Topic*> topics_;
 };

@@ -83,6 +83,9 @@ struct LockstepParams {
   bool free_running = false;  // step on the wall clock instead of waiting for every agent
   double view_hz = 20;          // live view (monitor --http): UAV states per wall-clock second; 0 = off
   double view_heatmap_hz = 2;   // and coverage heatmaps
+  // How steps travel: "dds" always, or "local": agents on the world's machine (and network
+  // namespace) over a Unix socket, the others over DDS. Discovery, status and results stay on DDS.
+  std::string transport = "dds";
 };
 
 // Where each device of a real vehicle comes from: "dds" (a perception process or the companion

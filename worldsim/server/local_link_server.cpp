@@ -1,0 +1,191 @@
+#include "local_link_server.hpp"
+
+#include "swarmsweep/protocol/local_socket.hpp"
+#include "swarmsweep/protocol/step_codec.hpp"
+
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/eventfd.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace swarmsweep::server {
+
+namespace p = protocol;
+
+LocalLinkServer::LocalLinkServer(int domain, int agents, std::shared_ptr<spdlog::logger> log)
+    : agents_(agents), log_(std::move(log)), fds_(static_cast<std::size_t>(agents), -1),
+      gone_(new std::atomic<bool>[static_cast<std::size_t>(agents)]) {
+  for (int i = 0; i < agents; ++i) gone_[static_cast<std::size_t>(i)] = false;
+  listen_fd_ = p::listen_local_link(domain);
+  if (listen_fd_ < 0) {
+    throw std::runtime_error(errno == EADDRINUSE
+                                 ? "another world on this machine runs DDS domain " + std::to_string(domain) +
+                                       " (its local lockstep link is taken): give this run another lockstep.domain"
+                                 : std::string("cannot open the local lockstep link: ") + std::strerror(errno));
+  }
+  wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
+  if (wake_fd_ < 0) {
+    p::close_socket(listen_fd_);
+    throw std::runtime_error(std::string("cannot make an eventfd: ") + std::strerror(errno));
+  }
+  accept_thread_ = std::thread([this] { accept_loop(); });
+}
+
+LocalLinkServer::~LocalLinkServer() {
+  stopping_ = true;
+  wake();
+  if (accept_thread_.joinable()) accept_thread_.join();
+  if (receive_thread_.joinable()) receive_thread_.join();
+  p::close_socket(listen_fd_);
+  for (int fd : fds_) p::close_socket(fd);
+  p::close_socket(wake_fd_);
+}
+
+void LocalLinkServer::wake() const {
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const auto n = ::write(wake_fd_, &one, sizeof one);
+}
+
+bool LocalLinkServer::connected(int id) const {
+  if (id < 0 || id >= agents_) return false;
+  std::lock_guard lock(mutex_);
+  return fds_[static_cast<std::size_t>(id)] >= 0 && !gone_[static_cast<std::size_t>(id)];
+}
+
+bool LocalLinkServer::joined(int id) const {
+  if (id < 0 || id >= agents_) return false;
+  std::lock_guard lock(mutex_);
+  return fds_[static_cast<std::size_t>(id)] >= 0;
+}
+
+void LocalLinkServer::accept_loop() {
+  while (!stopping_) {
+    pollfd watch[2] = {{listen_fd_, POLLIN, 0}, {wake_fd_, POLLIN, 0}};
+    if (::poll(watch, 2, -1) < 0) {
+      if (errno == EINTR) continue;
+      log_->error("local lockstep link: poll failed ({}): no more agents join over it", std::strerror(errno));
+      return;
+    }
+    if (watch[1].revents) return;
+    if (watch[0].revents & POLLIN) accept_one();
+  }
+}
+
+// An agent connects, then says who it is. Only processes of this world's own user may join.
+bool LocalLinkServer::accept_one() {
+  const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
+  if (fd < 0) return false;
+  std::vector<std::uint8_t> buffer;
+  std::size_t size = 0;
+  if (p::peer_uid(fd) != static_cast<long>(::geteuid())) {
+    log_->warn("local lockstep link: a process of another user tried to join: refused");
+    p::close_socket(fd);
+    return true;
+  }
+  int id = -1;
+  try {
+    if (p::receive_packet(fd, buffer, size, 2000) == 1) id = p::decode_hello(buffer.data(), size);
+  } catch (const p::MalformedStep&) {
+  }
+  std::lock_guard lock(mutex_);
+  if (id < 0 || id >= agents_) {
+    log_->warn("local lockstep link: a connection that is not an agent of this run (id {}): refused", id);
+    p::close_socket(fd);
+    return true;
+  }
+  // The newest connection of an agent wins: it joined again (a new participant, or a restart).
+  auto& slot = fds_[static_cast<std::size_t>(id)];
+  p::close_socket(slot);
+  slot = fd;
+  return true;
+}
+
+void LocalLinkServer::start(CommandHandler on_command, LostHandler on_lost) {
+  on_command_ = std::move(on_command);
+  on_lost_ = std::move(on_lost);
+  wake();
+  if (accept_thread_.joinable()) accept_thread_.join();
+  // Drain the wake-up. An agent connects and says hello before it announces READY over DDS, so
+  // every agent the lockstep saw READY is in the backlog now: take them all (the choice of link
+  // must not depend on a race between the two threads), then refuse later connections.
+  std::uint64_t drained = 0;
+  [[maybe_unused]] const auto n = ::read(wake_fd_, &drained, sizeof drained);
+  ::fcntl(listen_fd_, F_SETFL, ::fcntl(listen_fd_, F_GETFL) | O_NONBLOCK);
+  while (accept_one()) {
+  }
+  p::close_socket(listen_fd_);
+  listen_fd_ = -1;
+  receive_thread_ = std::thread([this] { receive_loop(); });
+}
+
+void LocalLinkServer::lose(int id, const std::string& why) {
+  auto& gone = gone_[static_cast<std::size_t>(id)];
+  if (gone.exchange(true)) return;
+  p::shutdown_socket(fds_[static_cast<std::size_t>(id)]);  // the fd stays open until the destructor
+  on_lost_(id, why);
+}
+
+void LocalLinkServer::receive_loop() {
+  std::vector<pollfd> watch;
+  std::vector<int> ids;
+  std::vector<std::uint8_t> buffer;
+  p::Command command;
+  while (!stopping_) {
+    watch.assign(1, pollfd{wake_fd_, POLLIN, 0});
+    ids.assign(1, -1);
+    for (int id = 0; id < agents_; ++id) {
+      const auto i = static_cast<std::size_t>(id);
+      if (fds_[i] < 0 || gone_[i]) continue;
+      watch.push_back({fds_[i], POLLIN, 0});
+      ids.push_back(id);
+    }
+    if (::poll(watch.data(), watch.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      log_->error("local lockstep link: poll failed ({})", std::strerror(errno));
+      for (std::size_t k = 1; k < ids.size(); ++k) lose(ids[k], "the world's local link failed");
+      return;
+    }
+    if (watch[0].revents) return;
+    for (std::size_t k = 1; k < watch.size(); ++k) {
+      if (!watch[k].revents) continue;
+      const int id = ids[k];
+      std::size_t size = 0;
+      const int got = p::receive_packet(watch[k].fd, buffer, size, -1);
+      if (got == 0) {
+        lose(id, "its local link closed (the process ended)");
+        continue;
+      }
+      try {
+        if (got != 1) throw p::MalformedStep("a receive error");
+        p::decode_answer(buffer.data(), size, command);
+      } catch (const p::MalformedStep& e) {
+        lose(id, std::string("its local link failed: ") + e.what());
+        continue;
+      }
+      on_command_(id, command);
+    }
+  }
+}
+
+bool LocalLinkServer::send_sensors(int id, const p::SensorBundle& bundle) {
+  const auto i = static_cast<std::size_t>(id);
+  std::lock_guard lock(mutex_);
+  if (gone_[i]) return false;
+  p::encode_sensors(bundle, send_buffer_);
+  return p::send_packet(fds_[i], send_buffer_);
+}
+
+void LocalLinkServer::send_end(int id) {
+  const auto i = static_cast<std::size_t>(id);
+  std::lock_guard lock(mutex_);
+  if (fds_[i] < 0 || gone_[i]) return;
+  p::encode_end_of_run(send_buffer_);
+  p::send_packet(fds_[i], send_buffer_);
+}
+
+}  // namespace swarmsweep::server
