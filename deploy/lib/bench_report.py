@@ -44,22 +44,26 @@ def machine() -> dict:
 
 
 def summarise(rows: list[dict]) -> dict:
-    dds, inproc = {}, []
+    floors_of, runs_of, inproc = {}, {}, []
     for r in rows:
-        if r["kind"] in ("dds", "pipe_floor"):
-            dds.setdefault(r["agents"], {"dds": [], "pipe_floor": []})[r["kind"]].append(r)
+        if r["kind"] == "pipe_floor":
+            floors_of.setdefault(r["agents"], []).append(r)
+        elif r["kind"] == "dds":
+            # Rows from before lockstep.transport existed were all over DDS.
+            runs_of.setdefault((r["agents"], r.get("transport", "dds")), []).append(r)
         elif r["kind"] == "inprocess":
             inproc.append(r)
     sizes = []
-    for n in sorted(dds):
-        runs, floors = dds[n]["dds"], dds[n]["pipe_floor"]
+    for (n, transport) in sorted(runs_of, key=lambda k: (k[0], k[1] != "dds")):
+        runs, floors = runs_of[(n, transport)], floors_of.get(n, [])
         ok = [r for r in runs if r["exit"] == 0 and r["joined"] == n]
         rates = [r["steps_per_s"] for r in ok]
         floor = statistics.median(f["result"]["steps_per_s"] for f in floors) if floors else 0
         joins = [seconds(r["lockstep_start"]) - seconds(r["world_start"]) for r in ok if r["lockstep_start"]]
         rate = statistics.median(rates) if rates else 0
         sizes.append({
-            "agents": n, "runs": len(runs), "runs_all_joined": len(ok),
+            "agents": n, "transport": transport, "runs": len(runs), "runs_all_joined": len(ok),
+            "over_local_link": [r.get("over_local_link", 0) for r in runs],
             "dds_steps_per_s": rate, "dds_steps_per_s_runs": [r["steps_per_s"] for r in runs],
             "pipe_floor_steps_per_s": floor, "ratio_to_floor": rate / floor if floor else 0,
             "join_s": statistics.median(joins) if joins else None,
@@ -81,11 +85,11 @@ def print_table(s: dict) -> None:
     m = s["machine"]
     print(f"bench on {m['cpu']} ({m['cores']} cores), kernel {m['kernel']}, revision {m['git_revision']}")
     if s["dds"]:
-        print(f"{'agents':>7} {'DDS steps/s':>12} {'pipe floor':>11} {'ratio':>6} {'join s':>7} {'world MB':>9} "
-              f"{'agent MB':>9} {'runs ok':>8}")
+        print(f"{'agents':>7} {'transport':>9} {'steps/s':>8} {'pipe floor':>11} {'ratio':>6} {'join s':>7} "
+              f"{'world MB':>9} {'agent MB':>9} {'runs ok':>8}")
         for d in s["dds"]:
             join = f"{d['join_s']:.1f}" if d["join_s"] is not None else "-"
-            print(f"{d['agents']:>7} {d['dds_steps_per_s']:>12.0f} {d['pipe_floor_steps_per_s']:>11.0f} "
+            print(f"{d['agents']:>7} {d['transport']:>9} {d['dds_steps_per_s']:>8.0f} {d['pipe_floor_steps_per_s']:>11.0f} "
                   f"{d['ratio_to_floor']:>6.0%} {join:>7} {d['world_rss_mb']:>9.1f} {d['agent_rss_mb']:>9.1f} "
                   f"{d['runs_all_joined']:>4}/{d['runs']}")
     if s["inprocess"]:
@@ -97,16 +101,22 @@ def print_table(s: dict) -> None:
 
 def plot(s: dict, png: Path) -> None:
     fig, ax = plt.subplots(figsize=(7, 4.5))
-    if s["dds"]:
-        n = [d["agents"] for d in s["dds"]]
-        ax.plot(n, [d["pipe_floor_steps_per_s"] for d in s["dds"]], "k--o", label="pipe floor (OS, same run)")
-        ax.plot(n, [max(d["dds_steps_per_s"], 1e-3) for d in s["dds"]], "C0-o", label="lockstep over DDS")
+    floor = {d["agents"]: d["pipe_floor_steps_per_s"] for d in s["dds"]}
+    if floor:
+        n = sorted(floor)
+        ax.plot(n, [floor[k] for k in n], "k--o", label="pipe floor (OS, same run)")
+    labels = {"dds": ("C0-o", "lockstep, steps over DDS"), "local": ("C1-^", "lockstep, steps over the local link")}
+    for transport, (style, label) in labels.items():
+        mine = [d for d in s["dds"] if d["transport"] == transport]
+        if mine:
+            ax.plot([d["agents"] for d in mine], [max(d["dds_steps_per_s"], 1e-3) for d in mine], style, label=label)
     rb = sorted((r for r in s["inprocess"] if r["approach"] == "rb" and not r["recording"]), key=lambda r: r["agents"])
     if rb:
         ax.plot([r["agents"] for r in rb], [r["steps_per_s"] for r in rb], "C2-s", label="in-process, RB")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("UAVs (agent processes over DDS)")
+    ax.set_xlabel("UAVs (one process each, or in one process)" if s["inprocess"] and s["dds"]
+                  else "UAVs (one process each)" if s["dds"] else "UAVs (in one process)")
     ax.set_ylabel("control steps per second")
     m = s["machine"]
     ax.set_title(f"swarmsweep lockstep throughput, {m['cores']} cores ({m['git_revision']})", fontsize=10)

@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/epoll.h>
 #include <sys/eventfd.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -130,46 +131,58 @@ void LocalLinkServer::lose(int id, const std::string& why) {
   on_lost_(id, why);
 }
 
+// epoll, not poll: a hundred agents' answers wake this thread several times a step, and poll
+// would walk every fd each time.
 void LocalLinkServer::receive_loop() {
-  std::vector<pollfd> watch;
-  std::vector<int> ids;
+  const int ep = ::epoll_create1(EPOLL_CLOEXEC);
+  constexpr std::uint32_t kWake = 0xffffffffu;
+  auto watch = [ep](int fd, std::uint32_t tag) {
+    epoll_event e{};
+    e.events = EPOLLIN;
+    e.data.u32 = tag;
+    return ::epoll_ctl(ep, EPOLL_CTL_ADD, fd, &e) == 0;
+  };
+  bool ok = ep >= 0 && watch(wake_fd_, kWake);
+  for (int id = 0; ok && id < agents_; ++id) {
+    const int fd = fds_[static_cast<std::size_t>(id)];
+    if (fd >= 0) ok = watch(fd, static_cast<std::uint32_t>(id));
+  }
+  if (!ok) {
+    log_->error("local lockstep link: epoll failed ({})", std::strerror(errno));
+    for (int id = 0; id < agents_; ++id) {
+      if (fds_[static_cast<std::size_t>(id)] >= 0) lose(id, "the world's local link failed");
+    }
+    p::close_socket(ep);
+    return;
+  }
+  std::vector<epoll_event> events(64);
   std::vector<std::uint8_t> buffer;
   p::Command command;
   while (!stopping_) {
-    watch.assign(1, pollfd{wake_fd_, POLLIN, 0});
-    ids.assign(1, -1);
-    for (int id = 0; id < agents_; ++id) {
-      const auto i = static_cast<std::size_t>(id);
-      if (fds_[i] < 0 || gone_[i]) continue;
-      watch.push_back({fds_[i], POLLIN, 0});
-      ids.push_back(id);
-    }
-    if (::poll(watch.data(), watch.size(), -1) < 0) {
-      if (errno == EINTR) continue;
-      log_->error("local lockstep link: poll failed ({})", std::strerror(errno));
-      for (std::size_t k = 1; k < ids.size(); ++k) lose(ids[k], "the world's local link failed");
-      return;
-    }
-    if (watch[0].revents) return;
-    for (std::size_t k = 1; k < watch.size(); ++k) {
-      if (!watch[k].revents) continue;
-      const int id = ids[k];
+    const int n = ::epoll_wait(ep, events.data(), static_cast<int>(events.size()), -1);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) break;
+    for (int k = 0; k < n && !stopping_; ++k) {
+      if (events[static_cast<std::size_t>(k)].data.u32 == kWake) break;
+      const int id = static_cast<int>(events[static_cast<std::size_t>(k)].data.u32);
+      const int fd = fds_[static_cast<std::size_t>(id)];
+      if (gone_[static_cast<std::size_t>(id)]) continue;
       std::size_t size = 0;
-      const int got = p::receive_packet(watch[k].fd, buffer, size, -1);
-      if (got == 0) {
-        lose(id, "its local link closed (the process ended)");
-        continue;
-      }
+      const int got = p::receive_packet(fd, buffer, size, -1);
       try {
+        if (got == 0) throw p::MalformedStep("");
         if (got != 1) throw p::MalformedStep("a receive error");
         p::decode_answer(buffer.data(), size, command);
       } catch (const p::MalformedStep& e) {
-        lose(id, std::string("its local link failed: ") + e.what());
+        ::epoll_ctl(ep, EPOLL_CTL_DEL, fd, nullptr);
+        lose(id, got == 0 ? "its local link closed (the process ended)"
+                          : std::string("its local link failed: ") + e.what());
         continue;
       }
       on_command_(id, command);
     }
   }
+  p::close_socket(ep);
 }
 
 bool LocalLinkServer::send_sensors(int id, const p::SensorBundle& bundle) {
