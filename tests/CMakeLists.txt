@@ -33,6 +33,9 @@ swarmsweep_test(monitor_tests SOURCES ${monitor_sources} LIBS swarmsweep_web Pkg
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
 
+file(GLOB local_link_sources CONFIGURE_DEPENDS local_link/*.cpp)
+swarmsweep_test(local_link_tests SOURCES ${local_link_sources} LIBS swarmsweep_local_link_server)
+
 file(GLOB link_sources CONFIGURE_DEPENDS link/*.cpp)
 swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link)
 
@@ -60,6 +63,15 @@ foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw sons-arw)
   set_tests_properties(integration.dds_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
   math(EXPR domain "${domain} + 1")
 endforeach()
+# The same over the local link (lockstep.transport local): RB, and SoNS-RW for the radio inbox.
+set(domain 180)
+foreach(approach rb sons-rw)
+  add_test(NAME integration.local_link_matches_inprocess.${approach}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_matches_inprocess.sh ${CMAKE_BINARY_DIR} ${approach} 11 ${domain} local)
+  set_tests_properties(integration.local_link_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+  math(EXPR domain "${domain} + 1")
+endforeach()
+set(domain 167)
 foreach(victim 1 0)
   add_test(NAME integration.sons_self_healing.${victim}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sons_self_healing.sh ${CMAKE_BINARY_DIR} ${victim} ${domain})

@@ -23,10 +23,13 @@ target_compile_definitions(swarmsweep_report PRIVATE
   SWARMSWEEP_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/monitor/plot_run.py")
 
 # The lockstep world simulator over DDS.
-add_executable(worldsim server/lockstep_server.cpp server/hil_bridge.cpp server/view_publisher.cpp
-  server/local_link_server.cpp server/worldsim_main.cpp)
-target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire swarmsweep_local_link
-  CLI11::CLI11)
+# The world's end of the local lockstep link (a library of its own for its tests).
+add_library(swarmsweep_local_link_server STATIC server/local_link_server.cpp)
+target_include_directories(swarmsweep_local_link_server PUBLIC server)
+target_link_libraries(swarmsweep_local_link_server PUBLIC swarmsweep_local_link spdlog::spdlog)
+add_executable(worldsim server/lockstep_server.cpp server/hil_bridge.cpp server/view_publisher.cpp server/worldsim_main.cpp)
+target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire
+  swarmsweep_local_link_server CLI11::CLI11)
 
 # The same world and controllers stepped in one process, no DDS.
 add_library(swarmsweep_inproc STATIC inproc/inprocess_runner.cpp)

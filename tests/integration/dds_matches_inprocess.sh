@@ -1,13 +1,16 @@
 #!/usr/bin/env bash
-# dds_matches_inprocess.sh BUILD_DIR APPROACH SEED DOMAIN
+# dds_matches_inprocess.sh BUILD_DIR APPROACH SEED DOMAIN [TRANSPORT]
 # 25 agent processes run APPROACH to full coverage in lockstep with the world over DDS, and the
 # in-process runner with the same seed gives the same per-cell visits, coverage curve and metrics.
-TEST_NAME="dds_matches_inprocess.$2"
+# TRANSPORT local (lockstep.transport): the steps go over the local link instead, all 25 of them.
+transport="${5:-dds}"
+TEST_NAME="dds_matches_inprocess.$2.${transport}"
 source "$(dirname "$0")/common.sh"
 approach="$2" seed="$3"
 DOMAIN="$4"
 RUN_DIR="${OUT}/dds"
-scenario=(--seed "${seed}" --approach "${approach}")
+printf 'lockstep:\n  transport: %s\n' "${transport}" > "${OUT}/transport.yaml"
+scenario=(--seed "${seed}" --approach "${approach}" --config "${OUT}/transport.yaml")
 
 start_world "${scenario[@]}"
 start_agents 25 "${scenario[@]}"
@@ -22,6 +25,9 @@ for f in metrics.json visits.csv coverage.csv heatmap.png logs/worldsim.log logs
   [ -s "${RUN_DIR}/$f" ] || fail "run folder lacks $f"
 done
 [ "$(wc -l < "${RUN_DIR}/visits.csv")" = "1601" ] || fail "visits.csv should have 1600 cells"
+linked=$([ "${transport}" = local ] && echo 25 || echo 0)
+grep -q "lockstep starts with 25 agents (${linked} over the local link)" "${RUN_DIR}/logs/worldsim.log" ||
+  fail "not ${linked} agents over the local link: $(grep -h 'lockstep starts' "${RUN_DIR}/logs/worldsim.log")"
 
 "$(bin_of inproc_run)" "${scenario[@]}" --quiet --out "${OUT}/inprocess" > "${OUT}/inproc.out" || fail "inproc_run failed"
 "${PYTHON}" "${here}/compare_runs.py" "${RUN_DIR}" "${OUT}/inprocess" || fail "DDS and in-process runs differ"

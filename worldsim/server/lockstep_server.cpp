@@ -154,7 +154,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   void lose_link(int id, const std::string& why) {
     std::lock_guard lock(mutex);
     if (stepping && expected.count(id)) log->warn("agent {}: {}", id, why);
-    lost.insert(id);
+    lost.emplace(id, "local link closed");
     cv.notify_one();
   }
 
@@ -227,16 +227,22 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     complete_step_locked();
   }
 
+  // A lost agent that has answered this step already is removed at the next one.
   void fail_lost_locked() {
-    std::vector<int> failed;
-    for (int id : lost) {
-      if (expected.count(id) && !answered[static_cast<std::size_t>(id)]) failed.push_back(id);
-    }
-    lost.clear();
-    for (int id : failed) {
-      log->warn("agent {} lost (DDS liveliness) at step {}: its UAV is removed", id, current_step);
+    for (auto it = lost.begin(); it != lost.end();) {
+      const int id = it->first;
+      if (!expected.count(id)) {
+        it = lost.erase(it);
+        continue;
+      }
+      if (answered[static_cast<std::size_t>(id)]) {
+        ++it;
+        continue;
+      }
+      log->warn("agent {} lost ({}) at step {}: its UAV is removed", id, it->second, current_step);
       expected.erase(id);
-      run->fail_agent(id, "liveliness lost");
+      run->fail_agent(id, it->second);
+      it = lost.erase(it);
     }
   }
 
@@ -288,7 +294,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
         ready.insert(id);
         log->info("agent {} ready (pid {} on {}, backend {})", id, status.pid(), status.host(), status.backend());
       } else if (status.state() == msg::AGENT_FAILED) {
-        lost.insert(id);
+        lost.emplace(id, "liveliness lost");
         log->warn("agent {} reports failure: {}", id, status.message());
       }
     }
@@ -311,7 +317,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (it == agent_of.end() || !it->second.commands) return;
     guarded([&] {
       std::lock_guard lock(mutex);
-      lost.insert(it->second.id);
+      lost.emplace(it->second.id, "liveliness lost");
       cv.notify_one();
     });
   }
@@ -421,7 +427,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::size_t answered_count = 0;
   std::vector<protocol::Command> commands;
   std::set<int> ready;
-  std::set<int> lost;
+  std::map<int, std::string> lost;  // and why: the agent is removed at its next unanswered step
   std::set<int> forgeries_reported;
   bool acked = false;
   std::string fatal_error;  // from a callback: ends the run

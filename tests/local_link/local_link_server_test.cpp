@@ -1,0 +1,169 @@
+#include "local_link_server.hpp"
+#include "swarmsweep/protocol/local_socket.hpp"
+#include "swarmsweep/protocol/step_codec.hpp"
+
+#include <gtest/gtest.h>
+#include <spdlog/sinks/null_sink.h>
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+namespace swarmsweep::server {
+namespace {
+
+namespace p = protocol;
+using namespace std::chrono_literals;
+
+// Socket names only: far from any real DDS domain, and apart for parallel test processes.
+int test_domain(int k) { return 1'000'000 + static_cast<int>(::getpid()) * 10 + k; }
+
+std::shared_ptr<spdlog::logger> quiet() { return std::make_shared<spdlog::logger>("link", std::make_shared<spdlog::sinks::null_sink_mt>()); }
+
+// An agent's end: connects and says hello.
+struct FakeAgent {
+  FakeAgent(int domain, int id) : fd(p::connect_local_link(domain)) {
+    if (fd < 0) throw std::runtime_error("cannot connect");
+    p::encode_hello(id, out);
+    if (!p::send_packet(fd, out)) throw std::runtime_error("cannot say hello");
+  }
+  ~FakeAgent() { p::close_socket(fd); }
+  int receive(int timeout_ms = 5000) { return p::receive_packet(fd, in, size, timeout_ms); }
+  int fd;
+  std::vector<std::uint8_t> out, in;
+  std::size_t size = 0;
+};
+
+// What the handlers saw, for the test thread to wait on.
+struct Seen {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<p::Command> commands;
+  std::vector<int> lost;
+  template <class Pred>
+  bool wait(Pred pred) {
+    std::unique_lock lock(mutex);
+    return cv.wait_for(lock, 10s, pred);
+  }
+};
+
+bool eventually(const std::function<bool()>& pred) {
+  for (int i = 0; i < 1000; ++i) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return false;
+}
+
+void start(LocalLinkServer& server, Seen& seen) {
+  server.start(
+      [&](int, const p::Command& c) {
+        std::lock_guard lock(seen.mutex);
+        seen.commands.push_back(c);
+        seen.cv.notify_all();
+      },
+      [&](int id, const std::string&) {
+        std::lock_guard lock(seen.mutex);
+        seen.lost.push_back(id);
+        seen.cv.notify_all();
+      });
+}
+
+TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
+  LocalLinkServer server(test_domain(0), 3, quiet());
+  FakeAgent agent(test_domain(0), 1);
+  ASSERT_TRUE(eventually([&] { return server.joined(1); }));
+  EXPECT_FALSE(server.joined(0));
+  Seen seen;
+  start(server, seen);
+
+  p::SensorBundle bundle;
+  bundle.agent_id = 1;
+  bundle.step = 5;
+  bundle.obstacles = {{1, 2, 3}};
+  ASSERT_TRUE(server.send_sensors(1, bundle));
+  ASSERT_EQ(agent.receive(), 1);
+  p::SensorBundle got;
+  p::decode_sensors(agent.in.data(), agent.size, got);
+  EXPECT_EQ(got, bundle);
+
+  p::Command answer;
+  answer.agent_id = 1;
+  answer.step = 5;
+  answer.body_vx = 0.25;
+  p::encode_answer(answer, agent.out);
+  ASSERT_TRUE(p::send_packet(agent.fd, agent.out));
+  ASSERT_TRUE(seen.wait([&] { return !seen.commands.empty(); }));
+  EXPECT_EQ(seen.commands.front(), answer);
+
+  server.send_end(1);
+  ASSERT_EQ(agent.receive(), 1);
+  EXPECT_EQ(p::kind_of(agent.in.data(), agent.size), p::StepMessage::EndOfRun);
+}
+
+TEST(LocalLinkServer, AnAgentWhoseLinkClosesIsLostAtOnceAndSendsFail) {
+  LocalLinkServer server(test_domain(1), 2, quiet());
+  auto agent = std::make_unique<FakeAgent>(test_domain(1), 0);
+  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
+  Seen seen;
+  start(server, seen);
+  agent.reset();  // the process ended
+  ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
+  EXPECT_EQ(seen.lost, std::vector<int>{0});
+  EXPECT_TRUE(server.joined(0));
+  EXPECT_FALSE(server.connected(0));
+  EXPECT_FALSE(server.send_sensors(0, p::SensorBundle{}));
+}
+
+TEST(LocalLinkServer, AMalformedAnswerLosesTheAgent) {
+  LocalLinkServer server(test_domain(2), 1, quiet());
+  FakeAgent agent(test_domain(2), 0);
+  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
+  Seen seen;
+  start(server, seen);
+  ASSERT_TRUE(p::send_packet(agent.fd, {static_cast<std::uint8_t>(p::StepMessage::Answer), 1, 2}));
+  ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
+  EXPECT_TRUE(seen.commands.empty());
+  EXPECT_EQ(agent.receive(), 0);  // the world ended the link
+}
+
+TEST(LocalLinkServer, AnIdOutsideTheRunIsRefused) {
+  LocalLinkServer server(test_domain(3), 3, quiet());
+  FakeAgent agent(test_domain(3), 3);
+  EXPECT_EQ(agent.receive(), 0);
+  for (int id = 0; id < 3; ++id) EXPECT_FALSE(server.joined(id));
+}
+
+TEST(LocalLinkServer, AgentsWaitingAtStartAreTakenAndLaterOnesRefused) {
+  LocalLinkServer server(test_domain(4), 2, quiet());
+  FakeAgent early(test_domain(4), 0);  // possibly not yet accepted when start() is called
+  Seen seen;
+  start(server, seen);
+  EXPECT_TRUE(server.joined(0));
+  EXPECT_LT(p::connect_local_link(test_domain(4)), 0);  // the late one stays on DDS
+  EXPECT_FALSE(server.joined(1));
+}
+
+TEST(LocalLinkServer, TheNewestConnectionOfAnAgentWins) {
+  LocalLinkServer server(test_domain(5), 1, quiet());
+  FakeAgent first(test_domain(5), 0);
+  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
+  FakeAgent second(test_domain(5), 0);
+  EXPECT_EQ(first.receive(), 0);  // replaced: closed by the world
+  Seen seen;
+  start(server, seen);
+  ASSERT_TRUE(server.send_sensors(0, p::SensorBundle{}));
+  EXPECT_EQ(second.receive(), 1);
+}
+
+TEST(LocalLinkServer, ASecondWorldOnTheSameDomainIsRefused) {
+  LocalLinkServer server(test_domain(6), 1, quiet());
+  EXPECT_THROW(LocalLinkServer(test_domain(6), 1, quiet()), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace swarmsweep::server
