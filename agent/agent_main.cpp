@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
         log->error("the world simulator went silent after {} steps", link.steps_done());
         return 1;
       case agent::LinkOutcome::WorldLost:
-        log->error("lost the world simulator (its DDS participant is gone) after {} steps", link.steps_done());
+        log->error("lost the world simulator (its DDS participant or its local link is gone) after {} steps", link.steps_done());
         return 1;
       case agent::LinkOutcome::ControllerError:
         log->error("{}", link.error_message());

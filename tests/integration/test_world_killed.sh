@@ -1,17 +1,22 @@
 #!/usr/bin/env bash
 # The world killed mid-run: every agent and the monitor notice within 5 s (the world's DDS
 # participant lease is 3 s), say so, and exit non-zero; none waits out its own time-out.
+# WORLD_KILLED_TRANSPORT=local (test_world_killed_local_link.sh): the agents step over the local
+# link and see the world's death as the link closing.
 source "$(dirname "$0")/common.sh"
-DOMAIN=155
+transport="${WORLD_KILLED_TRANSPORT:-dds}"
+DOMAIN="${WORLD_KILLED_DOMAIN:-155}"
 RUN_DIR="${OUT}/run"
 config="${OUT}/long.yaml"
-printf 'agents: 10\nworld:\n  max_time_s: 100000\n' > "${config}"   # long enough to be killed
+printf 'agents: 10\nworld:\n  max_time_s: 100000\nlockstep:\n  transport: %s\n' "${transport}" > "${config}"   # long enough to be killed
 
 start_world --config "${config}"
 start_agents 10 --config "${config}"
 run_monitor --timeout-s 120 > "${OUT}/monitor.out" 2>&1 &
 MONITOR_PID=$!
 wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 10 agents" 60 || fail "lockstep never started"
+linked=$([ "${transport}" = local ] && echo 10 || echo 0)
+grep -q "(${linked} over the local link)" "${RUN_DIR}/logs/worldsim.log" || fail "not ${linked} agents over the local link"
 wait_for_log "${RUN_DIR}/logs/monitor.log" "step " 30 || fail "the monitor saw no progress"
 kill -KILL "${WORLD_PID}"
 killed_at=$(date +%s.%N)

@@ -24,17 +24,25 @@ int test_domain(int k) { return 1'000'000 + static_cast<int>(::getpid()) * 10 + 
 
 std::shared_ptr<spdlog::logger> quiet() { return std::make_shared<spdlog::logger>("link", std::make_shared<spdlog::sinks::null_sink_mt>()); }
 
-// An agent's end: connects and says hello.
+// An agent's end: joins with its pipes.
 struct FakeAgent {
-  FakeAgent(int domain, int id) : fd(p::connect_local_link(domain)) {
-    if (fd < 0) throw std::runtime_error("cannot connect");
-    p::encode_hello(id, out);
-    if (!p::send_packet(fd, out)) throw std::runtime_error("cannot say hello");
+  FakeAgent(int domain, int id) : ends(p::join_local_link(domain, id)) {
+    if (!ends.valid()) throw std::runtime_error("cannot join");
   }
-  ~FakeAgent() { p::close_socket(fd); }
-  int receive(int timeout_ms = 5000) { return p::receive_packet(fd, in, size, timeout_ms); }
-  int fd;
-  std::vector<std::uint8_t> out, in;
+  ~FakeAgent() { p::close_ends(ends); }
+  // 1: a frame (in, size), 0: the pipe ended, else an error or a time-out.
+  int receive(int timeout_ms = 5000) {
+    while (!reader.next(in, size)) {
+      const int got = reader.fill(ends.read_fd, timeout_ms);
+      if (got != 1) return got;
+    }
+    return 1;
+  }
+  bool send(const std::vector<std::uint8_t>& message) { return p::write_frame(ends.write_fd, message); }
+  p::LinkEnds ends;
+  p::FrameReader reader;
+  std::vector<std::uint8_t> out;
+  const std::uint8_t* in = nullptr;
   std::size_t size = 0;
 };
 
@@ -88,7 +96,7 @@ TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
   ASSERT_TRUE(server.send_sensors(1, bundle));
   ASSERT_EQ(agent.receive(), 1);
   p::SensorBundle got;
-  p::decode_sensors(agent.in.data(), agent.size, got);
+  p::decode_sensors(agent.in, agent.size, got);
   EXPECT_EQ(got, bundle);
 
   p::Command answer;
@@ -96,13 +104,13 @@ TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
   answer.step = 5;
   answer.body_vx = 0.25;
   p::encode_answer(answer, agent.out);
-  ASSERT_TRUE(p::send_packet(agent.fd, agent.out));
+  ASSERT_TRUE(agent.send(agent.out));
   ASSERT_TRUE(seen.wait([&] { return !seen.commands.empty(); }));
   EXPECT_EQ(seen.commands.front(), answer);
 
   server.send_end(1);
   ASSERT_EQ(agent.receive(), 1);
-  EXPECT_EQ(p::kind_of(agent.in.data(), agent.size), p::StepMessage::EndOfRun);
+  EXPECT_EQ(p::kind_of(agent.in, agent.size), p::StepMessage::EndOfRun);
 }
 
 TEST(LocalLinkServer, AnAgentWhoseLinkClosesIsLostAtOnceAndSendsFail) {
@@ -125,7 +133,7 @@ TEST(LocalLinkServer, AMalformedAnswerLosesTheAgent) {
   ASSERT_TRUE(eventually([&] { return server.joined(0); }));
   Seen seen;
   start(server, seen);
-  ASSERT_TRUE(p::send_packet(agent.fd, {static_cast<std::uint8_t>(p::StepMessage::Answer), 1, 2}));
+  ASSERT_TRUE(agent.send({static_cast<std::uint8_t>(p::StepMessage::Answer), 1, 2}));
   ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
   EXPECT_TRUE(seen.commands.empty());
   EXPECT_EQ(agent.receive(), 0);  // the world ended the link
@@ -144,7 +152,7 @@ TEST(LocalLinkServer, AgentsWaitingAtStartAreTakenAndLaterOnesRefused) {
   Seen seen;
   start(server, seen);
   EXPECT_TRUE(server.joined(0));
-  EXPECT_LT(p::connect_local_link(test_domain(4)), 0);  // the late one stays on DDS
+  EXPECT_FALSE(p::join_local_link(test_domain(4), 1).valid());  // the late one stays on DDS
   EXPECT_FALSE(server.joined(1));
 }
 
@@ -158,6 +166,47 @@ TEST(LocalLinkServer, TheNewestConnectionOfAnAgentWins) {
   start(server, seen);
   ASSERT_TRUE(server.send_sensors(0, p::SensorBundle{}));
   EXPECT_EQ(second.receive(), 1);
+}
+
+TEST(LocalLinkServer, AFrameTooLongLosesTheAgent) {
+  LocalLinkServer server(test_domain(7), 1, quiet());
+  FakeAgent agent(test_domain(7), 0);
+  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
+  Seen seen;
+  start(server, seen);
+  const std::uint32_t huge = 1u << 30;  // a length no step has
+  ASSERT_EQ(::write(agent.ends.write_fd, &huge, sizeof huge), static_cast<ssize_t>(sizeof huge));
+  ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
+  EXPECT_EQ(agent.receive(), 0);
+}
+
+TEST(LocalLinkServer, AnswersSplitAcrossReadsAndTwoInOneReadAreAllHeard) {
+  LocalLinkServer server(test_domain(8), 1, quiet());
+  FakeAgent agent(test_domain(8), 0);
+  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
+  Seen seen;
+  start(server, seen);
+  p::Command a, b;
+  a.step = 1;
+  b.step = 2;
+  std::vector<std::uint8_t> first, second;
+  p::encode_answer(a, first);
+  p::encode_answer(b, second);
+  std::vector<std::uint8_t> bytes;
+  for (const auto* m : {&first, &second}) {
+    const auto length = static_cast<std::uint32_t>(m->size());
+    const auto* l = reinterpret_cast<const std::uint8_t*>(&length);
+    bytes.insert(bytes.end(), l, l + sizeof length);
+    bytes.insert(bytes.end(), m->begin(), m->end());
+  }
+  const std::size_t cut = 7;  // inside the first frame
+  ASSERT_EQ(::write(agent.ends.write_fd, bytes.data(), cut), static_cast<ssize_t>(cut));
+  std::this_thread::sleep_for(50ms);
+  ASSERT_EQ(::write(agent.ends.write_fd, bytes.data() + cut, bytes.size() - cut), static_cast<ssize_t>(bytes.size() - cut));
+  ASSERT_TRUE(seen.wait([&] { return seen.commands.size() == 2; }));
+  EXPECT_EQ(seen.commands[0], a);
+  EXPECT_EQ(seen.commands[1], b);
+  EXPECT_TRUE(seen.lost.empty());
 }
 
 TEST(LocalLinkServer, ASecondWorldOnTheSameDomainIsRefused) {

@@ -19,7 +19,7 @@ namespace swarmsweep::server {
 namespace p = protocol;
 
 LocalLinkServer::LocalLinkServer(int domain, int agents, std::shared_ptr<spdlog::logger> log)
-    : agents_(agents), log_(std::move(log)), fds_(static_cast<std::size_t>(agents), -1),
+    : agents_(agents), log_(std::move(log)), ends_(static_cast<std::size_t>(agents)),
       gone_(new std::atomic<bool>[static_cast<std::size_t>(agents)]) {
   for (int i = 0; i < agents; ++i) gone_[static_cast<std::size_t>(i)] = false;
   listen_fd_ = p::listen_local_link(domain);
@@ -31,7 +31,7 @@ LocalLinkServer::LocalLinkServer(int domain, int agents, std::shared_ptr<spdlog:
   }
   wake_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
   if (wake_fd_ < 0) {
-    p::close_socket(listen_fd_);
+    p::close_fd(listen_fd_);
     throw std::runtime_error(std::string("cannot make an eventfd: ") + std::strerror(errno));
   }
   accept_thread_ = std::thread([this] { accept_loop(); });
@@ -42,9 +42,9 @@ LocalLinkServer::~LocalLinkServer() {
   wake();
   if (accept_thread_.joinable()) accept_thread_.join();
   if (receive_thread_.joinable()) receive_thread_.join();
-  p::close_socket(listen_fd_);
-  for (int fd : fds_) p::close_socket(fd);
-  p::close_socket(wake_fd_);
+  p::close_fd(listen_fd_);
+  for (auto& e : ends_) p::close_ends(e);
+  p::close_fd(wake_fd_);
 }
 
 void LocalLinkServer::wake() const {
@@ -52,16 +52,12 @@ void LocalLinkServer::wake() const {
   [[maybe_unused]] const auto n = ::write(wake_fd_, &one, sizeof one);
 }
 
-bool LocalLinkServer::connected(int id) const {
-  if (id < 0 || id >= agents_) return false;
-  std::lock_guard lock(mutex_);
-  return fds_[static_cast<std::size_t>(id)] >= 0 && !gone_[static_cast<std::size_t>(id)];
-}
+bool LocalLinkServer::connected(int id) const { return joined(id) && !gone_[static_cast<std::size_t>(id)]; }
 
 bool LocalLinkServer::joined(int id) const {
   if (id < 0 || id >= agents_) return false;
   std::lock_guard lock(mutex_);
-  return fds_[static_cast<std::size_t>(id)] >= 0;
+  return ends_[static_cast<std::size_t>(id)].read_fd >= 0;
 }
 
 void LocalLinkServer::accept_loop() {
@@ -77,32 +73,22 @@ void LocalLinkServer::accept_loop() {
   }
 }
 
-// An agent connects, then says who it is. Only processes of this world's own user may join.
+// An agent connects, says who it is and hands over its pipes. Only processes of this world's
+// own user may join.
 bool LocalLinkServer::accept_one() {
-  const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_CLOEXEC);
-  if (fd < 0) return false;
-  std::vector<std::uint8_t> buffer;
-  std::size_t size = 0;
-  if (p::peer_uid(fd) != static_cast<long>(::geteuid())) {
-    log_->warn("local lockstep link: a process of another user tried to join: refused");
-    p::close_socket(fd);
-    return true;
-  }
-  int id = -1;
-  try {
-    if (p::receive_packet(fd, buffer, size, 2000) == 1) id = p::decode_hello(buffer.data(), size);
-  } catch (const p::MalformedStep&) {
-  }
-  std::lock_guard lock(mutex_);
-  if (id < 0 || id >= agents_) {
-    log_->warn("local lockstep link: a connection that is not an agent of this run (id {}): refused", id);
-    p::close_socket(fd);
+  p::Joiner joiner;
+  if (!p::accept_local_link(listen_fd_, joiner)) return false;
+  if (joiner.id < 0 || joiner.id >= agents_) {
+    log_->warn("local lockstep link: refused a process (user {}) that is not an agent of this run (id {})",
+               joiner.peer_uid, joiner.id);
+    p::close_ends(joiner.ends);
     return true;
   }
   // The newest connection of an agent wins: it joined again (a new participant, or a restart).
-  auto& slot = fds_[static_cast<std::size_t>(id)];
-  p::close_socket(slot);
-  slot = fd;
+  std::lock_guard lock(mutex_);
+  auto& slot = ends_[static_cast<std::size_t>(joiner.id)];
+  p::close_ends(slot);
+  slot = joiner.ends;
   return true;
 }
 
@@ -119,7 +105,7 @@ void LocalLinkServer::start(CommandHandler on_command, LostHandler on_lost) {
   ::fcntl(listen_fd_, F_SETFL, ::fcntl(listen_fd_, F_GETFL) | O_NONBLOCK);
   while (accept_one()) {
   }
-  p::close_socket(listen_fd_);
+  p::close_fd(listen_fd_);
   listen_fd_ = -1;
   receive_thread_ = std::thread([this] { receive_loop(); });
 }
@@ -127,7 +113,12 @@ void LocalLinkServer::start(CommandHandler on_command, LostHandler on_lost) {
 void LocalLinkServer::lose(int id, const std::string& why) {
   auto& gone = gone_[static_cast<std::size_t>(id)];
   if (gone.exchange(true)) return;
-  p::shutdown_socket(fds_[static_cast<std::size_t>(id)]);  // the fd stays open until the destructor
+  {
+    std::lock_guard lock(mutex_);  // the agent, if alive, sees its pipe end
+    auto& e = ends_[static_cast<std::size_t>(id)];
+    p::close_fd(e.write_fd);
+    e.write_fd = -1;
+  }
   on_lost_(id, why);
 }
 
@@ -144,19 +135,19 @@ void LocalLinkServer::receive_loop() {
   };
   bool ok = ep >= 0 && watch(wake_fd_, kWake);
   for (int id = 0; ok && id < agents_; ++id) {
-    const int fd = fds_[static_cast<std::size_t>(id)];
+    const int fd = ends_[static_cast<std::size_t>(id)].read_fd;
     if (fd >= 0) ok = watch(fd, static_cast<std::uint32_t>(id));
   }
   if (!ok) {
     log_->error("local lockstep link: epoll failed ({})", std::strerror(errno));
     for (int id = 0; id < agents_; ++id) {
-      if (fds_[static_cast<std::size_t>(id)] >= 0) lose(id, "the world's local link failed");
+      if (ends_[static_cast<std::size_t>(id)].read_fd >= 0) lose(id, "the world's local link failed");
     }
-    p::close_socket(ep);
+    p::close_fd(ep);
     return;
   }
+  std::vector<p::FrameReader> readers(static_cast<std::size_t>(agents_));
   std::vector<epoll_event> events(64);
-  std::vector<std::uint8_t> buffer;
   p::Command command;
   while (!stopping_) {
     const int n = ::epoll_wait(ep, events.data(), static_cast<int>(events.size()), -1);
@@ -165,40 +156,47 @@ void LocalLinkServer::receive_loop() {
     for (int k = 0; k < n && !stopping_; ++k) {
       if (events[static_cast<std::size_t>(k)].data.u32 == kWake) break;
       const int id = static_cast<int>(events[static_cast<std::size_t>(k)].data.u32);
-      const int fd = fds_[static_cast<std::size_t>(id)];
-      if (gone_[static_cast<std::size_t>(id)]) continue;
+      const auto i = static_cast<std::size_t>(id);
+      if (gone_[i]) continue;
+      auto& reader = readers[i];
+      const int got = reader.fill(ends_[i].read_fd, -1);  // non-blocking: epoll said it is readable
+      std::string why;
+      if (got == 0) why = "its local link closed (the process ended)";
+      else if (got == -1) why = "its local link failed (a read error)";
+      const std::uint8_t* data = nullptr;
       std::size_t size = 0;
-      const int got = p::receive_packet(fd, buffer, size, -1);
-      try {
-        if (got == 0) throw p::MalformedStep("");
-        if (got != 1) throw p::MalformedStep("a receive error");
-        p::decode_answer(buffer.data(), size, command);
-      } catch (const p::MalformedStep& e) {
-        ::epoll_ctl(ep, EPOLL_CTL_DEL, fd, nullptr);
-        lose(id, got == 0 ? "its local link closed (the process ended)"
-                          : std::string("its local link failed: ") + e.what());
-        continue;
+      while (why.empty() && reader.next(data, size)) {
+        try {
+          p::decode_answer(data, size, command);
+        } catch (const p::MalformedStep& e) {
+          why = std::string("its local link failed: ") + e.what();
+          break;
+        }
+        on_command_(id, command);
       }
-      on_command_(id, command);
+      if (why.empty() && reader.broken()) why = "its local link failed (an oversized frame)";
+      if (why.empty()) continue;
+      ::epoll_ctl(ep, EPOLL_CTL_DEL, ends_[i].read_fd, nullptr);
+      lose(id, why);
     }
   }
-  p::close_socket(ep);
+  p::close_fd(ep);
 }
 
 bool LocalLinkServer::send_sensors(int id, const p::SensorBundle& bundle) {
   const auto i = static_cast<std::size_t>(id);
   std::lock_guard lock(mutex_);
-  if (gone_[i]) return false;
+  if (gone_[i] || ends_[i].write_fd < 0) return false;
   p::encode_sensors(bundle, send_buffer_);
-  return p::send_packet(fds_[i], send_buffer_);
+  return p::write_frame(ends_[i].write_fd, send_buffer_);
 }
 
 void LocalLinkServer::send_end(int id) {
   const auto i = static_cast<std::size_t>(id);
   std::lock_guard lock(mutex_);
-  if (fds_[i] < 0 || gone_[i]) return;
+  if (gone_[i] || ends_[i].write_fd < 0) return;
   p::encode_end_of_run(send_buffer_);
-  p::send_packet(fds_[i], send_buffer_);
+  p::write_frame(ends_[i].write_fd, send_buffer_);
 }
 
 }  // namespace swarmsweep::server

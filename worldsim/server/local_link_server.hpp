@@ -1,9 +1,10 @@
-// The world's end of the local lockstep link (lockstep.transport: local). While the swarm joins
-// it accepts the agents of this machine; from start() on, one thread of its own receives their
-// answers and hands them to the lockstep, which sends their steps here instead of over DDS.
-// An agent whose link closes is reported lost at once: its process has ended.
+// The world's end of the local lockstep link (lockstep.transport: local; local_socket.hpp). While
+// the swarm joins it accepts the agents of this machine; from start() on, one thread of its own
+// receives their answers and hands them to the lockstep, which sends their steps here instead of
+// over DDS. An agent whose pipe closes is reported lost at once: its process has ended.
 #pragma once
 
+#include "swarmsweep/protocol/local_socket.hpp"
 #include "swarmsweep/protocol/step_data.hpp"
 
 #include <spdlog/logger.h>
@@ -49,8 +50,8 @@ class LocalLinkServer {
   std::shared_ptr<spdlog::logger> log_;
   int listen_fd_ = -1;
   int wake_fd_ = -1;
-  mutable std::mutex mutex_;  // fds_ while joining, and the send buffer
-  std::vector<int> fds_;
+  mutable std::mutex mutex_;  // ends_ while joining; the write ends and the send buffer always
+  std::vector<protocol::LinkEnds> ends_;
   std::unique_ptr<std::atomic<bool>[]> gone_;
   std::vector<std::uint8_t> send_buffer_;
   CommandHandler on_command_;

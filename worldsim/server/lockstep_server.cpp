@@ -360,7 +360,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     } catch (const std::exception& e) {
       log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
       expected.erase(id);
-      run->fail_agent(id, "DDS write failed");
+      run->fail_agent(id, over_link(id) ? "local link write failed" : "DDS write failed");
     }
   }
 

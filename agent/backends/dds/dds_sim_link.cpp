@@ -11,6 +11,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -41,40 +42,45 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   }
 
   ~Impl() override {
-    protocol::shutdown_socket(link_fd);  // ends the link thread's wait
-    if (link_thread.joinable()) link_thread.join();
-    protocol::close_socket(link_fd);
+    if (link_thread.joinable()) {
+      const std::uint64_t one = 1;
+      [[maybe_unused]] const auto n = ::write(link_wake, &one, sizeof one);  // ends the link thread's wait
+      link_thread.join();
+    }
+    protocol::close_ends(link);
+    protocol::close_fd(link_wake);
   }
 
-  // Connects to the world's local link if there is one here; the world then steps this agent
-  // over it. Before READY, so that the world knows which way to send when it sees READY.
+  // Joins the world's local link if there is one here; the world then steps this agent over it.
+  // Before READY, so that the world knows which way to send when it sees READY.
   void try_local_link() {
-    if (!options.local_link || link_fd >= 0) return;
+    if (!options.local_link || link.valid()) return;
     {
       std::lock_guard lock(mutex);
       if (heard_world) return;
     }
-    const int fd = protocol::connect_local_link(options.domain);
-    if (fd < 0) return;
-    std::vector<std::uint8_t> hello;
-    protocol::encode_hello(options.id, hello);
-    if (!protocol::send_packet(fd, hello)) {
-      protocol::close_socket(fd);
+    link = protocol::join_local_link(options.domain, options.id);
+    if (!link.valid()) return;
+    link_wake = ::eventfd(0, EFD_CLOEXEC);
+    if (link_wake < 0) {
+      protocol::close_ends(link);
       return;
     }
-    link_fd = fd;
     link_thread = std::thread([this] { link_loop(); });
   }
 
   void link_loop() {
-    std::vector<std::uint8_t> buffer;
+    protocol::FrameReader reader;
     protocol::SensorBundle bundle;
     for (;;) {
+      const std::uint8_t* data = nullptr;
       std::size_t size = 0;
-      const int got = protocol::receive_packet(link_fd, buffer, size, -1);
-      if (got != 1) {
+      while (!reader.next(data, size)) {
+        const int got = reader.fill(link.read_fd, -1, link_wake);
+        if (got == 1) continue;
+        if (got == -3) return;  // this link is being closed
         std::lock_guard lock(mutex);
-        // Closed before any step: the world started without this link (or is another run's); DDS goes on.
+        // Closed before any step: the world started without this link (or refused it); DDS goes on.
         if (link_steps && !finished && !closing) {
           world_lost = true;
           cv.notify_all();
@@ -82,13 +88,13 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
         return;
       }
       try {
-        if (protocol::kind_of(buffer.data(), size) == protocol::StepMessage::EndOfRun) {
+        if (protocol::kind_of(data, size) == protocol::StepMessage::EndOfRun) {
           std::lock_guard lock(mutex);
           finished = true;
           cv.notify_all();
           return;
         }
-        protocol::decode_sensors(buffer.data(), size, bundle);
+        protocol::decode_sensors(data, size, bundle);
       } catch (const protocol::MalformedStep& e) {
         fail(std::string("the world's local link sent a malformed step: ") + e.what());
         return;
@@ -108,7 +114,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       fail_locked(std::string("controller failed: ") + e.what());
       return;
     }
-    protocol::send_packet(link_fd, link_out);  // a world gone is seen by link_loop
+    protocol::write_frame(link.write_fd, link_out);  // a world gone is seen by link_loop
   }
 
   void announce(msg::AgentState state, const std::string& message = "") {
@@ -244,7 +250,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   fdds::DataReader* sensor_reader = nullptr;
   msg::CommandStep answer;
   protocol::Command plain_answer;
-  int link_fd = -1;  // the world's local link, if it has one here
+  protocol::LinkEnds link;  // the world's local link, if it has one here
+  int link_wake = -1;       // an eventfd: wakes link_loop to end it
   std::thread link_thread;
   std::vector<std::uint8_t> link_out;
   bool link_steps = false;  // the world steps this agent over the link

@@ -1,8 +1,11 @@
-// The local lockstep link's sockets: a world and the agents on its machine (and network
-// namespace) exchange their steps over Unix sequenced-packet sockets instead of DDS. The world
-// listens on an abstract address named after its DDS domain, so parallel runs never meet and
-// nothing is left in the file system. A message is one packet; the end of a connection is the
-// death of its peer, seen at once.
+// The local lockstep link's plumbing: a world and the agents on its machine (and network
+// namespace) exchange their steps over a pair of pipes per agent instead of DDS. The world
+// listens on a Unix socket with an abstract name after its DDS domain, so parallel runs never
+// meet and nothing is left in the file system. An agent connects, says hello with its id and
+// hands the world its ends of two new pipes (SCM_RIGHTS), then the socket is closed. Pipes,
+// because on this machine they cost a lockstep about half what a socket does per message; a
+// message is a frame (32-bit length, then the bytes), and the end of a pipe is its peer's death,
+// seen at once.
 #pragma once
 
 #include <cstddef>
@@ -12,25 +15,55 @@
 
 namespace swarmsweep::protocol {
 
+// One process's ends of a link: it reads frames from read_fd and writes them to write_fd.
+struct LinkEnds {
+  int read_fd = -1;
+  int write_fd = -1;
+  bool valid() const { return read_fd >= 0 && write_fd >= 0; }
+};
+void close_ends(LinkEnds& ends);
+
 // The abstract socket name of the world of DDS domain `domain` (without the leading NUL).
 std::string local_link_name(int domain);
 
 // A listening socket, or -1 (errno says why: EADDRINUSE when another world has this domain).
 int listen_local_link(int domain);
-// A connected socket to that world, or -1 (no such world in this network namespace).
-int connect_local_link(int domain);
-// The peer's user id, or -1 if unknown.
-long peer_uid(int fd);
 
-// One message; false when the peer is gone or its queue is full.
-bool send_packet(int fd, const std::vector<std::uint8_t>& bytes);
-// Waits up to timeout_ms (-1 = forever) for one message: its first `size` bytes of `buffer`
-// (which is grown once to the largest message). Returns 1 for a message, 0 when the peer closed
-// the link, -1 on error or a message too long, -2 on time-out.
-int receive_packet(int fd, std::vector<std::uint8_t>& buffer, std::size_t& size, int timeout_ms);
+// The agent's side: joins the world of `domain` on this machine as `agent_id`. Returns the
+// agent's ends, or invalid ones when no world listens here.
+LinkEnds join_local_link(int domain, int agent_id);
 
-// Ends the link both ways (a thread waiting on it wakes); the fd stays valid until closed.
-void shutdown_socket(int fd);
-void close_socket(int fd);
+// The world's side: one agent waiting on `listen_fd` (the call blocks unless the listener is
+// non-blocking). Returns false when none was waiting; else fills `id` (-1: not a well-formed
+// hello, or `peer_uid` not the caller's user) and the world's ends.
+struct Joiner {
+  int id = -1;
+  long peer_uid = -1;
+  LinkEnds ends;
+};
+bool accept_local_link(int listen_fd, Joiner& joiner);
+
+// One frame, written whole (false: the peer is gone, or its pipe is full).
+bool write_frame(int fd, const std::vector<std::uint8_t>& message);
+
+// Collects the bytes of a pipe into whole frames.
+class FrameReader {
+ public:
+  FrameReader();
+  // Reads once, after waiting up to timeout_ms (-1 = forever) for `fd` or, if given, `wake_fd`.
+  // Returns 1 for some bytes, 0 at the end of the pipe, -1 on an error or a frame too long,
+  // -2 on time-out, -3 when wake_fd woke it.
+  int fill(int fd, int timeout_ms, int wake_fd = -1);
+  // The next whole frame, valid until the next call of either; false if none is complete.
+  bool next(const std::uint8_t*& data, std::size_t& size);
+  bool broken() const { return too_long_; }  // a frame longer than any step: nothing more is read
+
+ private:
+  std::vector<std::uint8_t> buffer_;
+  std::size_t head_ = 0, tail_ = 0;
+  bool too_long_ = false;
+};
+
+void close_fd(int fd);
 
 }  // namespace swarmsweep::protocol
