@@ -8,15 +8,25 @@ namespace swarmsweep::protocol {
 
 namespace {
 
+// Writes into `out` sized once to the message's length (the world encodes a bundle per agent
+// per step: growing the vector field by field showed in its profile).
 class Writer {
  public:
-  explicit Writer(std::vector<std::uint8_t>& out) : out_(out) { out_.clear(); }
+  Writer(std::vector<std::uint8_t>& out, std::size_t length) : out_(out) {
+    out_.resize(length);
+    p_ = out_.data();
+    end_ = p_ + length;
+  }
   template <class T>
   void put(T value) {
     static_assert(std::is_arithmetic_v<T>);
-    const auto at = out_.size();
-    out_.resize(at + sizeof(T));
-    std::memcpy(out_.data() + at, &value, sizeof(T));
+    room(sizeof(T));
+    std::memcpy(p_, &value, sizeof(T));
+    p_ += sizeof(T);
+  }
+  // The length computed up front was the length written: else a bug here, never the peer's.
+  void finish() const {
+    if (p_ != end_) throw std::logic_error("step codec: a message's length was miscounted");
   }
   void put(const Vec3& v) {
     put(v.x);
@@ -32,12 +42,41 @@ class Writer {
   }
   void payload(const RadioPayload& p) {
     count(p.size(), kRadioPayload, "radio payload bytes");
-    out_.insert(out_.end(), p.begin(), p.end());
+    room(p.size());
+    if (!p.empty()) std::memcpy(p_, p.data(), p.size());
+    p_ += p.size();
   }
 
  private:
+  void room(std::size_t n) const {
+    if (static_cast<std::size_t>(end_ - p_) < n) throw std::logic_error("step codec: a message's length was miscounted");
+  }
   std::vector<std::uint8_t>& out_;
+  std::uint8_t* p_;
+  std::uint8_t* end_;
 };
+
+constexpr std::size_t kVec = 3 * sizeof(double);
+constexpr std::size_t kCount = sizeof(std::uint16_t);
+constexpr std::size_t kSensorsFixed = 1 + 4 + 8 + 3 * 8 + kVec + 2 * 8 + 4 * kCount + 2 + 3 * 8;
+constexpr std::size_t kEdge = 3 * sizeof(double);
+constexpr std::size_t kNeighbour = 4 + kVec + 8;
+constexpr std::size_t kMessageFixed = 4 + 1 + kVec + kCount;
+constexpr std::size_t kAnswerFixed = 1 + 4 + 8 + 4 * 8 + 1 + kCount + 4;
+constexpr std::size_t kBroadcastFixed = 8 + kCount;
+
+// Counts over the caps are caught by Writer::count, after this has sized the buffer.
+std::size_t sensors_length(const SensorBundle& b) {
+  std::size_t n = kSensorsFixed + b.edges.size() * kEdge + b.obstacles.size() * kVec + b.neighbours.size() * kNeighbour;
+  for (const auto& m : b.inbox) n += kMessageFixed + m.payload.size();
+  return n;
+}
+
+std::size_t answer_length(const Command& c) {
+  std::size_t n = kAnswerFixed;
+  for (const auto& b : c.outbox) n += kBroadcastFixed + b.payload.size();
+  return n;
+}
 
 class Reader {
  public:
@@ -86,13 +125,14 @@ class Reader {
 }  // namespace
 
 void encode_hello(std::int32_t agent_id, std::vector<std::uint8_t>& out) {
-  Writer w(out);
+  Writer w(out, 1 + sizeof agent_id);
   w.put(static_cast<std::uint8_t>(StepMessage::Hello));
   w.put(agent_id);
+  w.finish();
 }
 
 void encode_sensors(const SensorBundle& b, std::vector<std::uint8_t>& out) {
-  Writer w(out);
+  Writer w(out, sensors_length(b));
   w.put(static_cast<std::uint8_t>(StepMessage::Sensors));
   w.put(b.agent_id);
   w.put(b.step);
@@ -128,15 +168,17 @@ void encode_sensors(const SensorBundle& b, std::vector<std::uint8_t>& out) {
   w.put(b.pheromone.ahead);
   w.put(b.pheromone.left);
   w.put(b.pheromone.right);
+  w.finish();
 }
 
 void encode_end_of_run(std::vector<std::uint8_t>& out) {
-  Writer w(out);
+  Writer w(out, 1);
   w.put(static_cast<std::uint8_t>(StepMessage::EndOfRun));
+  w.finish();
 }
 
 void encode_answer(const Command& c, std::vector<std::uint8_t>& out) {
-  Writer w(out);
+  Writer w(out, answer_length(c));
   w.put(static_cast<std::uint8_t>(StepMessage::Answer));
   w.put(c.agent_id);
   w.put(c.step);
@@ -151,6 +193,7 @@ void encode_answer(const Command& c, std::vector<std::uint8_t>& out) {
     w.payload(b.payload);
   }
   w.put(c.parent);
+  w.finish();
 }
 
 StepMessage kind_of(const std::uint8_t* data, std::size_t size) {
@@ -225,12 +268,8 @@ void decode_answer(const std::uint8_t* data, std::size_t size, Command& c) {
 }
 
 std::size_t max_step_message_bytes() {
-  constexpr std::size_t vec = 3 * sizeof(double);
-  constexpr std::size_t message = sizeof(std::int32_t) + 1 + vec + 2 + kRadioPayload;
-  constexpr std::size_t header = 1 + 4 + 8 + 3 * 8 + vec + 2 * 8;
-  constexpr std::size_t tail = 2 + 4 * 8;
-  return header + 2 + kMaxEdges * vec + 2 + kMaxObstacles * vec + 2 + kMaxNeighbours * (4 + vec + 8) + 2 +
-         kMaxInbox * message + tail;
+  return kSensorsFixed + kMaxEdges * kEdge + kMaxObstacles * kVec + kMaxNeighbours * kNeighbour +
+         kMaxInbox * (kMessageFixed + kRadioPayload);
 }
 
 }  // namespace swarmsweep::protocol
