@@ -18,7 +18,8 @@ start_world "${scenario[@]}"
 wait_for_log "${RUN_DIR}/logs/worldsim.log" "lockstep starts with 25 agents" 60 || fail "lockstep never started"
 linked=$([ "${transport}" = local ] && echo 25 || echo 0)
 grep -q "(${linked} over the local link)" "${RUN_DIR}/logs/worldsim.log" || fail "not ${linked} agents over the local link"
-sleep 1
+# At a step, not after a sleep: over the local link the whole run takes about a second.
+wait_for_log "${RUN_DIR}/logs/worldsim.log" "step  *500 " 120 || fail "the run never reached step 500"
 kill -KILL "${AGENT_PIDS[7]}"
 run_monitor --timeout-s 240 > "${OUT}/monitor.out" || fail "monitor failed"
 wait "${WORLD_PID}" || fail "worldsim exited non-zero"
