@@ -83,8 +83,8 @@ lockstep:
   free_running: false   # true: the world steps on the wall clock (demos, hardware in the loop);
                         # late agents keep their last setpoint, so runs are not reproducible
   transport: dds        # dds: every step over DDS; local: the agents on the world's machine
-                        # (and network namespace) step over a Unix socket, about 3x faster, the
-                        # others over DDS. Results are the same. Ignored by a secured (DDS-Security) run
+                        # (and network namespace) step over pipes, 4-7x faster here (README,
+                        # Benchmark), the others over DDS. Same results. A secured run ignores it
 
 vehicle:                # the real backend: agent --backend mavlink flies a PX4 or ArduPilot vehicle
   autopilot: px4        # px4 | ardupilot (--autopilot overrides)

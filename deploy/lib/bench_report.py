@@ -13,6 +13,7 @@ from datetime import datetime
 from pathlib import Path
 
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -115,6 +116,10 @@ def plot(s: dict, png: Path) -> None:
         ax.plot([r["agents"] for r in rb], [r["steps_per_s"] for r in rb], "C2-s", label="in-process, RB")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    sizes = sorted({d["agents"] for d in s["dds"]} | {r["agents"] for r in rb})
+    if sizes:
+        ax.set_xticks(sizes, [str(n) for n in sizes])
+        ax.xaxis.set_minor_locator(matplotlib.ticker.NullLocator())
     ax.set_xlabel("UAVs (one process each, or in one process)" if s["inprocess"] and s["dds"]
                   else "UAVs (one process each)" if s["dds"] else "UAVs (in one process)")
     ax.set_ylabel("control steps per second")
