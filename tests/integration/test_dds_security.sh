@@ -5,6 +5,8 @@
 # certificate sees none of the swarm's data and cannot inject commands (while the same impostor
 # hijacks a UAV when security is off); agent 3's certificate cannot publish as agent 7, nor an
 # agent's as the world; a tampered permissions file is refused at start-up with a clear error.
+# The secured run asks for lockstep.transport local, which a secured run must ignore (its steps
+# would bypass the permissions): every step goes over DDS.
 source "$(dirname "$0")/common.sh"
 root="$(cd "${here}/../.." && pwd)"
 sec="${OUT}/security"
@@ -13,7 +15,8 @@ config="${root}/tests/experiment/short_arena.yaml"
 DOMAIN="$(free_domain)"
 RUN_DIR="${OUT}/secure"
 mkdir -p "${RUN_DIR}/logs"
-scenario=(--config "${config}" --agents 3 --domain "${DOMAIN}")
+printf '%s\nlockstep:\n  transport: local\n' "$(cat "${config}")" > "${OUT}/secure.yaml"
+scenario=(--config "${OUT}/secure.yaml" --agents 3 --domain "${DOMAIN}")
 
 "$(bin_of worldsim)" "${scenario[@]}" --dds-profile "${sec}/profile_world.xml" --log-file "${RUN_DIR}/logs/worldsim.log" \
   > /dev/null 2>&1 &
@@ -41,7 +44,11 @@ grep -q "^steps_seen 0 commands_sent 0 max_matched_readers 0$" "${OUT}/impostor.
   || fail "the impostor without a certificate reached the swarm: $(cat "${OUT}/impostor.out")"
 "$(bin_of inproc_run)" --config "${config}" --agents 3 --quiet --no-plots --out "${OUT}/inprocess" > /dev/null || fail "inproc_run failed"
 "${PYTHON}" "${here}/compare_runs.py" "${RUN_DIR}" "${OUT}/inprocess" || fail "the secured run differs from the in-process run"
-echo "ok   secured run complete, same results as in-process; participants without a certificate saw nothing and sent nothing"
+grep -q "lockstep starts with 3 agents (0 over the local link)" "${RUN_DIR}/logs/worldsim.log" ||
+  fail "a secured run stepped agents over the local link: $(grep -h 'lockstep starts' "${RUN_DIR}/logs/worldsim.log")"
+grep -q "lockstep.transport local is ignored: this run is secured" "${RUN_DIR}/logs/worldsim.log" ||
+  fail "the world did not say it ignores transport local in a secured run"
+echo "ok   secured run complete, same results as in-process, every step over DDS; participants without a certificate saw nothing and sent nothing"
 
 # The control: without security the same impostor takes agent 2's place, and a forger on agent 1's
 # topics claiming to be agent 2 is dropped by the world.
