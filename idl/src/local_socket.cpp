@@ -33,6 +33,22 @@ void ignore_sigpipe() { std::signal(SIGPIPE, SIG_IGN); }
 
 constexpr std::size_t kHeader = sizeof(std::uint32_t);
 
+// One datagram with room for up to four fds beside it (SCM_RIGHTS). Built in place: msghdr
+// points into it.
+struct FdMessage {
+  FdMessage(void* data, std::size_t size, std::size_t fds) : iov{data, size} {
+    m.msg_iov = &iov;
+    m.msg_iovlen = 1;
+    m.msg_control = control;
+    m.msg_controllen = CMSG_SPACE(fds * sizeof(int));
+  }
+  FdMessage(const FdMessage&) = delete;
+  FdMessage& operator=(const FdMessage&) = delete;
+  iovec iov;
+  alignas(cmsghdr) char control[CMSG_SPACE(4 * sizeof(int))] = {};
+  msghdr m{};
+};
+
 }  // namespace
 
 void close_fd(int fd) {
@@ -74,20 +90,14 @@ LinkEnds join_local_link(int domain, int agent_id) {
   if (ok) {
     std::vector<std::uint8_t> hello;
     encode_hello(agent_id, hello);
-    iovec iov{hello.data(), hello.size()};
-    alignas(cmsghdr) char control[CMSG_SPACE(2 * sizeof(int))] = {};
-    msghdr m{};
-    m.msg_iov = &iov;
-    m.msg_iovlen = 1;
-    m.msg_control = control;
-    m.msg_controllen = sizeof control;
-    cmsghdr* c = CMSG_FIRSTHDR(&m);
+    FdMessage message(hello.data(), hello.size(), 2);
+    cmsghdr* c = CMSG_FIRSTHDR(&message.m);
     c->cmsg_level = SOL_SOCKET;
     c->cmsg_type = SCM_RIGHTS;
     c->cmsg_len = CMSG_LEN(2 * sizeof(int));
     const int theirs[2] = {up[0], down[1]};  // the world reads up, writes down
     std::memcpy(CMSG_DATA(c), theirs, sizeof theirs);
-    ok = ::sendmsg(sock, &m, MSG_NOSIGNAL) == static_cast<ssize_t>(hello.size());
+    ok = ::sendmsg(sock, &message.m, MSG_NOSIGNAL) == static_cast<ssize_t>(hello.size());
   }
   ::close(sock);  // the hello, with the fds, stays queued for the world
   close_fd(up[0]);
@@ -110,13 +120,8 @@ bool accept_local_link(int listen_fd, Joiner& joiner) {
   // The agent sends its hello right after connecting; wait a little for it, never forever.
   pollfd p{sock, POLLIN, 0};
   std::uint8_t data[64];
-  iovec iov{data, sizeof data};
-  alignas(cmsghdr) char control[CMSG_SPACE(4 * sizeof(int))] = {};
-  msghdr m{};
-  m.msg_iov = &iov;
-  m.msg_iovlen = 1;
-  m.msg_control = control;
-  m.msg_controllen = sizeof control;
+  FdMessage message(data, sizeof data, 4);
+  msghdr& m = message.m;
   const ssize_t n = ::poll(&p, 1, 2000) == 1 ? ::recvmsg(sock, &m, MSG_CMSG_CLOEXEC) : -1;
   ::close(sock);
   std::vector<int> fds;

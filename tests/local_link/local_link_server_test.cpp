@@ -81,13 +81,24 @@ void start(LocalLinkServer& server, Seen& seen) {
       });
 }
 
-TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
-  LocalLinkServer server(test_domain(0), 3, quiet());
-  FakeAgent agent(test_domain(0), 1);
-  ASSERT_TRUE(eventually([&] { return server.joined(1); }));
-  EXPECT_FALSE(server.joined(0));
+// A world's link with one agent joined, started. `seen` first: the link's thread reports into it
+// until the server is gone.
+struct StartedWithOneAgent {
+  StartedWithOneAgent(int k, int agents, int id) : server(test_domain(k), agents, quiet()), agent(test_domain(k), id) {
+    joined = eventually([&] { return server.joined(id); });
+    start(server, seen);
+  }
   Seen seen;
-  start(server, seen);
+  LocalLinkServer server;
+  FakeAgent agent;
+  bool joined = false;
+};
+
+TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
+  StartedWithOneAgent link(0, 3, 1);
+  ASSERT_TRUE(link.joined);
+  auto& [seen, server, agent, joined] = link;
+  EXPECT_FALSE(server.joined(0));
 
   p::SensorBundle bundle;
   bundle.agent_id = 1;
@@ -128,11 +139,9 @@ TEST(LocalLinkServer, AnAgentWhoseLinkClosesIsLostAtOnceAndSendsFail) {
 }
 
 TEST(LocalLinkServer, AMalformedAnswerLosesTheAgent) {
-  LocalLinkServer server(test_domain(2), 1, quiet());
-  FakeAgent agent(test_domain(2), 0);
-  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
-  Seen seen;
-  start(server, seen);
+  StartedWithOneAgent link(2, 1, 0);
+  ASSERT_TRUE(link.joined);
+  auto& [seen, server, agent, joined] = link;
   ASSERT_TRUE(agent.send({static_cast<std::uint8_t>(p::StepMessage::Answer), 1, 2}));
   ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
   EXPECT_TRUE(seen.commands.empty());
@@ -169,11 +178,9 @@ TEST(LocalLinkServer, TheNewestConnectionOfAnAgentWins) {
 }
 
 TEST(LocalLinkServer, AFrameTooLongLosesTheAgent) {
-  LocalLinkServer server(test_domain(7), 1, quiet());
-  FakeAgent agent(test_domain(7), 0);
-  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
-  Seen seen;
-  start(server, seen);
+  StartedWithOneAgent link(7, 1, 0);
+  ASSERT_TRUE(link.joined);
+  auto& [seen, server, agent, joined] = link;
   const std::uint32_t huge = 1u << 30;  // a length no step has
   ASSERT_EQ(::write(agent.ends.write_fd, &huge, sizeof huge), static_cast<ssize_t>(sizeof huge));
   ASSERT_TRUE(seen.wait([&] { return !seen.lost.empty(); }));
@@ -181,11 +188,9 @@ TEST(LocalLinkServer, AFrameTooLongLosesTheAgent) {
 }
 
 TEST(LocalLinkServer, AnswersSplitAcrossReadsAndTwoInOneReadAreAllHeard) {
-  LocalLinkServer server(test_domain(8), 1, quiet());
-  FakeAgent agent(test_domain(8), 0);
-  ASSERT_TRUE(eventually([&] { return server.joined(0); }));
-  Seen seen;
-  start(server, seen);
+  StartedWithOneAgent link(8, 1, 0);
+  ASSERT_TRUE(link.joined);
+  auto& [seen, server, agent, joined] = link;
   p::Command a, b;
   a.step = 1;
   b.step = 2;
