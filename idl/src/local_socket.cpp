@@ -9,7 +9,11 @@
 #include <sys/un.h>
 #include <unistd.h>
 
+#include <pthread.h>
+
 #include <cerrno>
+#include <chrono>
+#include <mutex>
 #include <csignal>
 #include <cstddef>
 #include <cstring>
@@ -151,7 +155,7 @@ bool accept_local_link(int listen_fd, Joiner& joiner) {
   return true;
 }
 
-bool write_frame(int fd, const std::vector<std::uint8_t>& message) {
+Written write_frame(int fd, const std::vector<std::uint8_t>& message) {
   const auto length = static_cast<std::uint32_t>(message.size());
   // One writev: whole unless the pipe is full (a frame of up to PIPE_BUF bytes is also atomic).
   iovec iov[2] = {{const_cast<std::uint32_t*>(&length), kHeader},
@@ -159,19 +163,61 @@ bool write_frame(int fd, const std::vector<std::uint8_t>& message) {
   for (;;) {
     const ssize_t n = ::writev(fd, iov, 2);
     if (n < 0 && errno == EINTR) continue;
-    return n == static_cast<ssize_t>(kHeader + message.size());
+    if (n == static_cast<ssize_t>(kHeader + message.size())) return Written::Whole;
+    return n < 0 && errno == EPIPE ? Written::ReaderGone : Written::Failed;
   }
+}
+
+namespace {
+constexpr int kWakeSignal = SIGUSR2;
+void wake_handler(int) {}
+void install_wake_handler() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    struct sigaction action {};
+    action.sa_handler = wake_handler;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = 0;  // no SA_RESTART: a blocked read returns EINTR
+    ::sigaction(kWakeSignal, &action, nullptr);
+  });
+}
+}  // namespace
+
+void interrupt_reads(std::thread& thread, const std::atomic<bool>& done) {
+  install_wake_handler();
+  while (!done) {
+    ::pthread_kill(thread.native_handle(), kWakeSignal);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+int FrameReader::fill_blocking(int fd, const std::atomic<bool>& stop) {
+  install_wake_handler();
+  if (too_long_) return -1;
+  compact();
+  for (;;) {
+    if (stop) return -3;
+    const ssize_t n = ::read(fd, buffer_.data() + tail_, buffer_.size() - tail_);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) return -1;
+    if (n == 0) return 0;
+    tail_ += static_cast<std::size_t>(n);
+    return 1;
+  }
+}
+
+void FrameReader::compact() {
+  if (head_ == 0) return;  // keep the partial frame at the front
+  std::memmove(buffer_.data(), buffer_.data() + head_, tail_ - head_);
+  tail_ -= head_;
+  head_ = 0;
 }
 
 FrameReader::FrameReader() : buffer_(2 * (kHeader + max_step_message_bytes())) {}
 
 int FrameReader::fill(int fd, int timeout_ms, int wake_fd) {
   if (too_long_) return -1;
-  if (head_ > 0) {  // keep the partial frame at the front
-    std::memmove(buffer_.data(), buffer_.data() + head_, tail_ - head_);
-    tail_ -= head_;
-    head_ = 0;
-  }
+  compact();
   for (;;) {
     if (timeout_ms >= 0 || wake_fd >= 0) {
       pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd, POLLIN, 0}};

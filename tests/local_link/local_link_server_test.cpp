@@ -38,7 +38,7 @@ struct FakeAgent {
     }
     return 1;
   }
-  bool send(const std::vector<std::uint8_t>& message) { return p::write_frame(ends.write_fd, message); }
+  bool send(const std::vector<std::uint8_t>& message) { return p::write_frame(ends.write_fd, message) == p::Written::Whole; }
   p::LinkEnds ends;
   p::FrameReader reader;
   std::vector<std::uint8_t> out;
@@ -104,7 +104,7 @@ TEST(LocalLinkServer, AnAgentJoinsGetsItsStepAndIsHeard) {
   bundle.agent_id = 1;
   bundle.step = 5;
   bundle.obstacles = {{1, 2, 3}};
-  ASSERT_TRUE(server.send_sensors(1, bundle));
+  ASSERT_EQ(server.send_sensors(1, bundle), p::Written::Whole);
   ASSERT_EQ(agent.receive(), 1);
   p::SensorBundle got;
   p::decode_sensors(agent.in, agent.size, got);
@@ -135,7 +135,7 @@ TEST(LocalLinkServer, AnAgentWhoseLinkClosesIsLostAtOnceAndSendsFail) {
   EXPECT_EQ(seen.lost, std::vector<int>{0});
   EXPECT_TRUE(server.joined(0));
   EXPECT_FALSE(server.connected(0));
-  EXPECT_FALSE(server.send_sensors(0, p::SensorBundle{}));
+  EXPECT_EQ(server.send_sensors(0, p::SensorBundle{}), p::Written::ReaderGone);
 }
 
 TEST(LocalLinkServer, AMalformedAnswerLosesTheAgent) {
@@ -173,7 +173,7 @@ TEST(LocalLinkServer, TheNewestConnectionOfAnAgentWins) {
   EXPECT_EQ(first.receive(), 0);  // replaced: closed by the world
   Seen seen;
   start(server, seen);
-  ASSERT_TRUE(server.send_sensors(0, p::SensorBundle{}));
+  ASSERT_EQ(server.send_sensors(0, p::SensorBundle{}), p::Written::Whole);
   EXPECT_EQ(second.receive(), 1);
 }
 

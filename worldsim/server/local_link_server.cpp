@@ -183,10 +183,10 @@ void LocalLinkServer::receive_loop() {
   p::close_fd(ep);
 }
 
-bool LocalLinkServer::send_sensors(int id, const p::SensorBundle& bundle) {
+p::Written LocalLinkServer::send_sensors(int id, const p::SensorBundle& bundle) {
   const auto i = static_cast<std::size_t>(id);
   std::lock_guard lock(mutex_);
-  if (gone_[i] || ends_[i].write_fd < 0) return false;
+  if (gone_[i] || ends_[i].write_fd < 0) return p::Written::ReaderGone;
   p::encode_sensors(bundle, send_buffer_);
   return p::write_frame(ends_[i].write_fd, send_buffer_);
 }

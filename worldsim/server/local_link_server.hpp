@@ -36,7 +36,8 @@ class LocalLinkServer {
   // Stops accepting (an agent that connects later stays on DDS); the handlers run on the
   // link's receive thread and must not call back into this object's receive side.
   void start(CommandHandler on_command, LostHandler on_lost);
-  bool send_sensors(int id, const protocol::SensorBundle& bundle);  // false: the agent is gone
+  // Gone: this agent's link was lost before, or its reader now is (its process ended).
+  protocol::Written send_sensors(int id, const protocol::SensorBundle& bundle);
   void send_end(int id);
 
  private:

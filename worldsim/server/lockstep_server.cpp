@@ -30,6 +30,11 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct LinkWriteFailed : std::runtime_error {
+  LinkWriteFailed(const char* what, std::string why) : std::runtime_error(what), reason(std::move(why)) {}
+  std::string reason;  // for the run's failed_agents
+};
 }  // namespace
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
@@ -343,7 +348,10 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     auto* writer = sensor_writers[static_cast<std::size_t>(id)];
     try {
       if (over_link(id)) {
-        if (!link->send_sensors(id, bundle)) throw std::runtime_error("its local link is gone");
+        const auto written = link->send_sensors(id, bundle);
+        // A reader gone is the agent's death, also seen by the link's receive thread: same reason.
+        if (written == protocol::Written::ReaderGone) throw LinkWriteFailed("its local link closed", "local link closed");
+        if (written != protocol::Written::Whole) throw LinkWriteFailed("its local link is full", "local link write failed");
         return;
       }
       void* loaned = nullptr;
@@ -357,10 +365,14 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       dds::to_wire(bundle, *sample);
       sample->end_of_run(false);
       writer->write(sample);
+    } catch (const LinkWriteFailed& e) {
+      log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
+      expected.erase(id);
+      run->fail_agent(id, e.reason);
     } catch (const std::exception& e) {
       log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
       expected.erase(id);
-      run->fail_agent(id, over_link(id) ? "local link write failed" : "DDS write failed");
+      run->fail_agent(id, "DDS write failed");
     }
   }
 

@@ -11,7 +11,6 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
-#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -43,12 +42,11 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   ~Impl() override {
     if (link_thread.joinable()) {
-      const std::uint64_t one = 1;
-      [[maybe_unused]] const auto n = ::write(link_wake, &one, sizeof one);  // ends the link thread's wait
+      link_stop = true;
+      protocol::interrupt_reads(link_thread, link_done);
       link_thread.join();
     }
     protocol::close_ends(link);
-    protocol::close_fd(link_wake);
   }
 
   // Joins the world's local link if there is one here; the world then steps this agent over it.
@@ -61,12 +59,10 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     }
     link = protocol::join_local_link(options.domain, options.id);
     if (!link.valid()) return;
-    link_wake = ::eventfd(0, EFD_CLOEXEC);
-    if (link_wake < 0) {
-      protocol::close_ends(link);
-      return;
-    }
-    link_thread = std::thread([this] { link_loop(); });
+    link_thread = std::thread([this] {
+      link_loop();
+      link_done = true;
+    });
   }
 
   void link_loop() {
@@ -76,7 +72,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       const std::uint8_t* data = nullptr;
       std::size_t size = 0;
       while (!reader.next(data, size)) {
-        const int got = reader.fill(link.read_fd, -1, link_wake);
+        const int got = reader.fill_blocking(link.read_fd, link_stop);
         if (got == 1) continue;
         if (got == -3) return;  // this link is being closed
         std::lock_guard lock(mutex);
@@ -114,7 +110,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
       fail_locked(std::string("controller failed: ") + e.what());
       return;
     }
-    protocol::write_frame(link.write_fd, link_out);  // a world gone is seen by link_loop
+    (void)protocol::write_frame(link.write_fd, link_out);  // a world gone is seen by link_loop
   }
 
   void announce(msg::AgentState state, const std::string& message = "") {
@@ -251,7 +247,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   msg::CommandStep answer;
   protocol::Command plain_answer;
   protocol::LinkEnds link;  // the world's local link, if it has one here
-  int link_wake = -1;       // an eventfd: wakes link_loop to end it
+  std::atomic<bool> link_stop{false}, link_done{false};  // ~Impl ends link_loop's wait
   std::thread link_thread;
   std::vector<std::uint8_t> link_out;
   bool link_steps = false;  // the world steps this agent over the link

@@ -8,9 +8,11 @@
 // seen at once.
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace swarmsweep::protocol {
@@ -43,8 +45,9 @@ struct Joiner {
 };
 bool accept_local_link(int listen_fd, Joiner& joiner);
 
-// One frame, written whole (false: the peer is gone, or its pipe is full).
-bool write_frame(int fd, const std::vector<std::uint8_t>& message);
+// One frame, written whole; or the reader is gone, or its pipe is full (it stopped reading).
+enum class Written { Whole, ReaderGone, Failed };
+Written write_frame(int fd, const std::vector<std::uint8_t>& message);
 
 // Collects the bytes of a pipe into whole frames.
 class FrameReader {
@@ -54,15 +57,24 @@ class FrameReader {
   // Returns 1 for some bytes, 0 at the end of the pipe, -1 on an error or a frame too long,
   // -2 on time-out, -3 when wake_fd woke it.
   int fill(int fd, int timeout_ms, int wake_fd = -1);
+  // Reads once from a blocking `fd`, without a poll first (the agent's link waits here every
+  // step). A signal (interrupt_reads) ends the wait with -3 once `stop` is set; else as fill().
+  int fill_blocking(int fd, const std::atomic<bool>& stop);
   // The next whole frame, valid until the next call of either; false if none is complete.
   bool next(const std::uint8_t*& data, std::size_t& size);
   bool broken() const { return too_long_; }  // a frame longer than any step: nothing more is read
 
  private:
+  void compact();
   std::vector<std::uint8_t> buffer_;
   std::size_t head_ = 0, tail_ = 0;
   bool too_long_ = false;
 };
+
+// Wakes `thread` from a read in fill_blocking (a no-op signal handler, SIGUSR2, without
+// SA_RESTART): the read fails with EINTR. Repeats until `done` is set: a signal that comes just
+// before the read starts is not lost.
+void interrupt_reads(std::thread& thread, const std::atomic<bool>& done);
 
 void close_fd(int fd);
 
