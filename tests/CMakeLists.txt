@@ -37,7 +37,7 @@ file(GLOB local_link_sources CONFIGURE_DEPENDS local_link/*.cpp)
 swarmsweep_test(local_link_tests SOURCES ${local_link_sources} LIBS swarmsweep_local_link_server)
 
 file(GLOB link_sources CONFIGURE_DEPENDS link/*.cpp)
-swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link)
+swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link swarmsweep_local_link_server)
 
 # An impostor for the security scenarios (not installed: a test tool).
 add_executable(command_injector tools/command_injector.cpp)

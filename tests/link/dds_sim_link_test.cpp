@@ -1,6 +1,8 @@
 // The agent's end of the lockstep against a scripted world on a DDS domain of its own: a normal
-// end, a world that disappears mid-run, and a join that discovery matched one way only.
+// end, a world that disappears mid-run, and a join that discovery matched one way only; and the
+// same agent with the world's local link.
 #include "backends/dds/dds_sim_link.hpp"
+#include "local_link_server.hpp"
 #include "support/test_domain.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep.h"
@@ -11,6 +13,8 @@
 #include <spdlog/sinks/null_sink.h>
 
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <chrono>
 #include <future>
 #include <memory>
@@ -172,6 +176,103 @@ TEST(DdsSimLink, JoinsAgainWhileNoWorldIsThereAndMeetsOneThatComesLate) {
   world.end();
   ASSERT_TRUE(ready_within(agent.outcome, 10));
   EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+}
+
+// ---- lockstep.transport local: the same agent, with the world's local link beside its DDS.
+
+struct Heard {
+  std::mutex mutex;
+  std::condition_variable cv;
+  std::vector<protocol::Command> answers;
+  bool wait_for(std::size_t n) {
+    std::unique_lock lock(mutex);
+    return cv.wait_for(lock, std::chrono::seconds(10), [&] { return answers.size() >= n; });
+  }
+};
+
+// A world with its DDS endpoints (the agent tries the link once it sees them) and its local link.
+struct WorldWithLink {
+  // The link first, as the world opens it (lockstep_server.cpp): an agent that sees the DDS
+  // participant tries the link once.
+  explicit WorldWithLink(int domain) : link(std::make_unique<server::LocalLinkServer>(domain, kId + 1, quiet_log())), dds(domain) {}
+  void start() {
+    link->start(
+        [this](int, const protocol::Command& c) {
+          std::lock_guard lock(heard.mutex);
+          heard.answers.push_back(c);
+          heard.cv.notify_all();
+        },
+        [](int, const std::string&) {});
+  }
+  bool step(std::int64_t k) {
+    protocol::SensorBundle b;
+    b.agent_id = kId;
+    b.step = k;
+    return link->send_sensors(kId, b) == protocol::Written::Whole && heard.wait_for(static_cast<std::size_t>(k) + 1);
+  }
+  Heard heard;
+  std::unique_ptr<server::LocalLinkServer> link;
+  ScriptedWorld dds;
+};
+
+SimLinkOptions local_options_on(int domain) {
+  auto o = options_on(domain);
+  o.local_link = true;
+  return o;
+}
+
+TEST(DdsSimLinkLocal, StepsOverTheLinkAndFinishesAtItsEndOfRun) {
+  TestDomain domain;
+  WorldWithLink world(domain.id());
+  RunningLink agent(local_options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.link->joined(kId); }, 10)) << "the agent never joined the link";
+  ASSERT_TRUE(eventually([&] { return world.dds.status_writers_seen() >= 1; }, 10));
+  world.start();
+  ASSERT_TRUE(world.step(0));
+  ASSERT_TRUE(world.step(1));
+  EXPECT_EQ(world.heard.answers[1].step, 1);
+  world.link->send_end(kId);
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 2);
+}
+
+TEST(DdsSimLinkLocal, AWorldWhoseLinkClosesMidRunIsLostAtOnce) {
+  TestDomain domain;
+  WorldWithLink world(domain.id());
+  RunningLink agent(local_options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.link->joined(kId); }, 10));
+  world.start();
+  ASSERT_TRUE(world.step(0));
+  world.link.reset();  // the world's process ended: its pipes close; its DDS participant is still there
+  ASSERT_TRUE(ready_within(agent.outcome, 5)) << "the agent did not see its link end";
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::WorldLost);
+}
+
+TEST(DdsSimLinkLocal, StoppedWhileWaitingOnTheLinkItEndsPromptly) {
+  TestDomain domain;
+  WorldWithLink world(domain.id());
+  auto agent = std::make_unique<RunningLink>(local_options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.link->joined(kId); }, 10));
+  world.start();
+  ASSERT_TRUE(world.step(0));  // its link thread now waits in a read for step 1
+  agent->stop = true;
+  ASSERT_TRUE(ready_within(agent->outcome, 5));
+  EXPECT_EQ(agent->outcome.get(), LinkOutcome::Interrupted);
+  auto gone = std::async(std::launch::async, [&] { agent.reset(); });
+  EXPECT_EQ(gone.wait_for(std::chrono::seconds(5)), std::future_status::ready) << "the link thread's read never ended";
+}
+
+TEST(DdsSimLinkLocal, WithNoLinkHereItStepsOverDds) {
+  TestDomain domain;
+  ScriptedWorld world(domain.id());  // a world elsewhere: no local link in this namespace
+  RunningLink agent(local_options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  ASSERT_TRUE(world.step(0));
+  world.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 1);
 }
 
 }  // namespace
