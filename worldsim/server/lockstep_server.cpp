@@ -365,14 +365,11 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       dds::to_wire(bundle, *sample);
       sample->end_of_run(false);
       writer->write(sample);
-    } catch (const LinkWriteFailed& e) {
-      log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
-      expected.erase(id);
-      run->fail_agent(id, e.reason);
     } catch (const std::exception& e) {
       log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
       expected.erase(id);
-      run->fail_agent(id, "DDS write failed");
+      const auto* over_link = dynamic_cast<const LinkWriteFailed*>(&e);
+      run->fail_agent(id, over_link ? over_link->reason : "DDS write failed");
     }
   }
 
