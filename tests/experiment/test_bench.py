@@ -44,6 +44,12 @@ class ScaledScenario(unittest.TestCase):
             self.assertEqual(out.stdout.strip(), str(n))
 
 
+    def test_a_transport_goes_into_the_lockstep_section_with_the_linger(self):
+        text = scaled_scenario.scenario(25, 10, 0, "local")
+        self.assertIn("lockstep:\n  linger_s: 0\n  transport: local\n", text)
+        self.assertNotIn("transport", scaled_scenario.scenario(25, 10, 0))
+
+
 class PipeFloor(unittest.TestCase):
     def test_it_times_a_lockstep_of_plain_pipes(self):
         out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--agents", "3", "--steps", "200", "--json"],
@@ -91,6 +97,28 @@ class Report(unittest.TestCase):
         self.assertEqual((recording["runs"], recording["recording"], recording["steps_per_s"]), (1, True, 20000.0))
         self.assertIn("25", r.stdout)
 
+    def test_each_transport_gets_its_own_line_against_the_same_floor(self):
+        run = {"exit": 0, "joined": 2, "world_start": "10:00:00.000", "lockstep_start": "10:00:01.000",
+               "world_rss_kb": 1024, "agent_rss_kb": 1024}
+        rows = [
+            {"kind": "pipe_floor", "agents": 2, "run": 1, "result": {"steps_per_s": 1000.0}},
+            {"kind": "dds", "agents": 2, "run": 1, "steps_per_s": 100, **run},  # from before transports
+            {"kind": "dds", "transport": "local", "agents": 2, "run": 1, "steps_per_s": 600, "over_local_link": 2, **run},
+        ]
+        with tempfile.TemporaryDirectory() as d:
+            jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
+            jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
+            r = subprocess.run([PYTHON, str(REPORT), str(jsonl), "--json", str(out), "--png", str(png)],
+                               capture_output=True, text=True, timeout=120)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            s = json.loads(out.read_text())
+        by = {d["transport"]: d for d in s["dds"]}
+        self.assertEqual(sorted(by), ["dds", "local"])
+        self.assertAlmostEqual(by["dds"]["ratio_to_floor"], 0.1)
+        self.assertAlmostEqual(by["local"]["ratio_to_floor"], 0.6)
+        self.assertEqual(by["local"]["over_local_link"], [2])
+        self.assertEqual(len([line for line in r.stdout.splitlines() if line.split()[:1] == ["2"]]), 2, r.stdout)
+
 
 class BadInput(unittest.TestCase):
     def check_refused(self, *args):
@@ -105,6 +133,7 @@ class BadInput(unittest.TestCase):
         self.check_refused("--repeat", "0")
         self.check_refused("--steps", "many")
         self.check_refused("--frobnicate")
+        self.check_refused("--transports", "dds,shm")
 
 
 if __name__ == "__main__":
