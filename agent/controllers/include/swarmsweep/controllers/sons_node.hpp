@@ -4,6 +4,7 @@
 #pragma once
 
 #include "swarmsweep/controllers/formation.hpp"
+#include "swarmsweep/controllers/id_map.hpp"
 #include "swarmsweep/controllers/sons_message.hpp"
 #include "swarmsweep/hal/robot.hpp"
 
@@ -105,8 +106,8 @@ class SonsNode {
   int node_ = 0;
   int parent_ = -1;
   std::int64_t parent_heard_ = 0, parent_seen_ = 0, joined_ = 0;  // joined_: step we accepted our parent
-  std::map<int, Heard> heard_;
-  std::map<int, Child> children_;
+  IdMap<Heard> heard_;
+  IdMap<Child> children_;
   int subtree_count_ = 1;
   bool go_ = false;
   bool paused_ = false;
