@@ -64,6 +64,18 @@ class PipeFloor(unittest.TestCase):
         self.assertNotEqual(out.returncode, 0)
 
 
+def report(rows):
+    """Runs bench_report.py on these measurements: its summary, its stdout, the PNG's size."""
+    with tempfile.TemporaryDirectory() as d:
+        jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
+        jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
+        r = subprocess.run([PYTHON, str(REPORT), str(jsonl), "--json", str(out), "--png", str(png)],
+                           capture_output=True, text=True, timeout=120)
+        if r.returncode != 0:
+            raise AssertionError(r.stderr)
+        return json.loads(out.read_text()), r.stdout, png.stat().st_size
+
+
 class Report(unittest.TestCase):
     def test_it_summarises_runs_into_json_and_a_png(self):
         rows = [
@@ -78,14 +90,8 @@ class Report(unittest.TestCase):
             {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 70000.0, "rss_kb": 6500},
             {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": True, "steps_per_s": 20000.0, "rss_kb": 9000},
         ]
-        with tempfile.TemporaryDirectory() as d:
-            jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
-            jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
-            r = subprocess.run([PYTHON, str(REPORT), str(jsonl), "--json", str(out), "--png", str(png)],
-                               capture_output=True, text=True, timeout=120)
-            self.assertEqual(r.returncode, 0, r.stderr)
-            s = json.loads(out.read_text())
-            self.assertGreater(png.stat().st_size, 1000)
+        s, stdout, png_size = report(rows)
+        self.assertGreater(png_size, 1000)
         dds = s["dds"][0]
         self.assertEqual((dds["runs"], dds["runs_all_joined"]), (2, 1))  # the failed run is not in the median
         self.assertEqual(dds["dds_steps_per_s"], 600)
@@ -95,7 +101,7 @@ class Report(unittest.TestCase):
         plain, recording = s["inprocess"]  # one entry per size, approach and recording: the runs' median
         self.assertEqual((plain["runs"], plain["steps_per_s"], plain["rss_mb"]), (3, 50000.0, 7000 / 1024))
         self.assertEqual((recording["runs"], recording["recording"], recording["steps_per_s"]), (1, True, 20000.0))
-        self.assertIn("25", r.stdout)
+        self.assertIn("25", stdout)
 
     def test_each_transport_gets_its_own_line_against_the_same_floor(self):
         run = {"exit": 0, "joined": 2, "world_start": "10:00:00.000", "lockstep_start": "10:00:01.000",
@@ -105,19 +111,13 @@ class Report(unittest.TestCase):
             {"kind": "dds", "agents": 2, "run": 1, "steps_per_s": 100, **run},  # from before transports
             {"kind": "dds", "transport": "local", "agents": 2, "run": 1, "steps_per_s": 600, "over_local_link": 2, **run},
         ]
-        with tempfile.TemporaryDirectory() as d:
-            jsonl, out, png = Path(d) / "f.jsonl", Path(d) / "b.json", Path(d) / "b.png"
-            jsonl.write_text("".join(json.dumps(r) + "\n" for r in rows))
-            r = subprocess.run([PYTHON, str(REPORT), str(jsonl), "--json", str(out), "--png", str(png)],
-                               capture_output=True, text=True, timeout=120)
-            self.assertEqual(r.returncode, 0, r.stderr)
-            s = json.loads(out.read_text())
+        s, stdout, _ = report(rows)
         by = {d["transport"]: d for d in s["dds"]}
         self.assertEqual(sorted(by), ["dds", "local"])
         self.assertAlmostEqual(by["dds"]["ratio_to_floor"], 0.1)
         self.assertAlmostEqual(by["local"]["ratio_to_floor"], 0.6)
         self.assertEqual(by["local"]["over_local_link"], [2])
-        self.assertEqual(len([line for line in r.stdout.splitlines() if line.split()[:1] == ["2"]]), 2, r.stdout)
+        self.assertEqual(len([line for line in stdout.splitlines() if line.split()[:1] == ["2"]]), 2, stdout)
 
 
 class BadInput(unittest.TestCase):
