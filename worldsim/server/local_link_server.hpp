@@ -33,7 +33,7 @@ class LocalLinkServer {
 
   bool joined(int id) const;     // said hello over the link (and may be gone since)
   bool connected(int id) const;  // joined and not gone
-  // Stops accepting (an agent that connects later stays on DDS); the handlers run on the
+  // Stops accepting (a later connection is refused); the handlers run on the
   // link's receive thread and must not call back into this object's receive side.
   void start(CommandHandler on_command, LostHandler on_lost);
   // Gone: this agent's link was lost before, or its reader now is (its process ended).
