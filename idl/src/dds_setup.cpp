@@ -177,10 +177,9 @@ Participant::Participant(int domain, const std::string& name, double lease_s, in
     qos.wire_protocol().participant_id = -1;
   }
   if (!participant_) participant_ = factory->create_participant(domain, qos);
-  secured_ = has_security(qos);
   if (!participant_) {
     throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
-                             (secured_ ? " (DDS Security refused its identity, permissions or governance: check the "
+                             (has_security(qos) ? " (DDS Security refused its identity, permissions or governance: check the "
                                         "files its profile names, and that they are signed by the CA)"
                                       : ""));
   }

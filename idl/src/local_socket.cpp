@@ -215,17 +215,16 @@ void FrameReader::compact() {
 
 FrameReader::FrameReader() : buffer_(2 * (kHeader + max_step_message_bytes())) {}
 
-int FrameReader::fill(int fd, int timeout_ms, int wake_fd) {
+int FrameReader::fill(int fd, int timeout_ms) {
   if (too_long_) return -1;
   compact();
   for (;;) {
-    if (timeout_ms >= 0 || wake_fd >= 0) {
-      pollfd p[2] = {{fd, POLLIN, 0}, {wake_fd, POLLIN, 0}};
-      const int ready = ::poll(p, wake_fd >= 0 ? 2 : 1, timeout_ms);
+    if (timeout_ms >= 0) {
+      pollfd p{fd, POLLIN, 0};
+      const int ready = ::poll(&p, 1, timeout_ms);
       if (ready < 0 && errno == EINTR) continue;
       if (ready < 0) return -1;
       if (ready == 0) return -2;
-      if (wake_fd >= 0 && p[1].revents) return -3;
     }
     const ssize_t n = ::read(fd, buffer_.data() + tail_, buffer_.size() - tail_);
     if (n < 0 && errno == EINTR) continue;

@@ -87,8 +87,6 @@ class Participant {
   fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
                            fdds::DataReaderListener* listener = nullptr);
   fdds::DomainParticipant* get() { return participant_; }
-  // Does its profile turn DDS-Security on (any dds.sec.* property)?
-  bool secured() const { return secured_; }
 
  private:
   void register_type(fdds::TopicDataType* type);
@@ -97,7 +95,6 @@ class Participant {
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
-  bool secured_ = false;
   std::map<std::string, fdds::TypeSupport> types_;
   std::map<std::string, fdds::Topic*> topics_;
 };

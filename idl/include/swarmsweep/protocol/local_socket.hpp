@@ -53,10 +53,11 @@ Written write_frame(int fd, const std::vector<std::uint8_t>& message);
 class FrameReader {
  public:
   FrameReader();
-  // Reads once, after waiting up to timeout_ms (-1 = forever) for `fd` or, if given, `wake_fd`.
-  // Returns 1 for some bytes, 0 at the end of the pipe, -1 on an error or a frame too long,
-  // -2 on time-out, -3 when wake_fd woke it.
-  int fill(int fd, int timeout_ms, int wake_fd = -1);
+  // Reads once, after waiting up to timeout_ms for `fd` (-1: no wait, for a non-blocking fd that
+  // epoll said is readable, or a blocking read). Returns 1 for some bytes (none from a
+  // non-blocking fd with nothing to read), 0 at the end of the pipe, -1 on an error or a frame
+  // too long, -2 on time-out.
+  int fill(int fd, int timeout_ms);
   // Reads once from a blocking `fd`, without a poll first (the agent's link waits here every
   // step). A signal (interrupt_reads) ends the wait with -3 once `stop` is set; else as fill().
   int fill_blocking(int fd, const std::atomic<bool>& stop);
