@@ -1,5 +1,5 @@
 // A recorded run for the recording and replay tests: the world stepped with fixed commands that
-// make its UAVs fly, sample, broadcast and report a hierarchy.
+// make its UAVs fly, sample, broadcast (now and then) and report a hierarchy.
 #pragma once
 
 #include "swarmsweep/config/scenario.hpp"
@@ -41,7 +41,14 @@ inline RecordedRun short_run(int steps) {
     if (i % 2) commands[i].outbox.push_back({10.0, {1, 2, 3}});
     pointers.push_back(&commands[i]);
   }
-  for (int k = 0; k < steps && !run.finished(); ++k) run.advance(pointers);
+  // Odd UAVs fall silent every third step: a frame after a broadcast must not keep its range.
+  for (int k = 0; k < steps && !run.finished(); ++k) {
+    for (int i = 1; i < 4; i += 2) {
+      commands[i].outbox.clear();
+      if (k % 3 != 1) commands[i].outbox.push_back({10.0, {1, 2, 3}});
+    }
+    run.advance(pointers);
+  }
   out.bytes = recorder.finish();
   out.covered_fraction = run.world().coverage().covered_fraction();
   return out;

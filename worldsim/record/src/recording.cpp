@@ -19,6 +19,9 @@ constexpr std::size_t kMagicSize = sizeof kMagic - 1;
 constexpr std::size_t kMaxRawBytes = 256u << 20;
 constexpr int kMaxAgents = 10000;
 constexpr std::size_t kMaxGridCells = 100'000'000;
+// zlib's fastest level: a quarter of level 6's time for files about a fifth larger (a 7,500-step
+// run of 25 UAVs: 14 against 56 ms, 391 against 323 kB). At 6, compressing was a sixth of a run.
+constexpr int kGzipLevel = 1;
 
 }  // namespace
 
@@ -92,7 +95,7 @@ class Reader {
 
 std::vector<std::uint8_t> gzip(const std::vector<std::uint8_t>& raw) {
   z_stream z{};
-  if (deflateInit2(&z, 6, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw RecordingError("zlib: deflateInit2 failed");
+  if (deflateInit2(&z, kGzipLevel, Z_DEFLATED, 15 + 16, 8, Z_DEFAULT_STRATEGY) != Z_OK) throw RecordingError("zlib: deflateInit2 failed");
   std::vector<std::uint8_t> out(deflateBound(&z, raw.size()) + 32);
   z.next_in = const_cast<Bytef*>(raw.data());
   z.avail_in = static_cast<uInt>(raw.size());

@@ -31,6 +31,11 @@ Header header_of(const world::World& w, const std::string& approach, std::uint64
 
 Frame frame_of(const world::World& w) {
   Frame f;
+  fill_frame(w, f);
+  return f;
+}
+
+void fill_frame(const world::World& w, Frame& f) {
   f.step = w.step();
   f.covered_cells = static_cast<std::uint32_t>(w.coverage().covered_cells());
   f.uavs.resize(w.size());
@@ -40,8 +45,11 @@ Frame frame_of(const world::World& w) {
     u.x = quantise(s.position.x(), kMetresPerUnit);
     u.y = quantise(s.position.y(), kMetresPerUnit);
     u.z = quantise(s.position.z(), kMetresPerUnit);
-    u.yaw = quantise(std::remainder(s.yaw, 2 * M_PI), kRadiansPerUnit);
+    // The world keeps yaw wrapped already; remainder() leaves such a yaw as it is, exactly.
+    const bool wrapped = s.yaw > -M_PI && s.yaw < M_PI;
+    u.yaw = quantise(wrapped ? s.yaw : std::remainder(s.yaw, 2 * M_PI), kRadiansPerUnit);
     u.flags = (s.alive ? kAlive : 0) | (w.sampling(i) ? kSampling : 0);
+    u.broadcast_range = 0;
     double range = 0;
     for (const auto& b : w.broadcasts(i)) range = std::max(range, b.range);
     if (s.alive && !w.broadcasts(i).empty()) {
@@ -51,7 +59,6 @@ Frame frame_of(const world::World& w) {
     u.parent = s.alive ? w.parent(i) : -1;
   }
   f.counted_cells.assign(w.counted_cells().begin(), w.counted_cells().end());
-  return f;
 }
 
 }  // namespace swarmsweep::record
