@@ -107,7 +107,7 @@ set_tests_properties(integration.sitl_faults PROPERTIES LABELS "integration;sitl
                      SKIP_RETURN_CODE 77)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
-foreach(module test_summary test_experiment_run test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)
+foreach(module test_summary test_figures test_experiment_run test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)
   add_test(NAME experiment.${module} COMMAND /usr/bin/python3 -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
   set_tests_properties(experiment.${module} PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}

@@ -1,7 +1,7 @@
 """The experiment's figures, like the paper's: mean coverage over time, violin plots of CCT, TCU
 and LCU, and a mean visit-count heatmap per approach (PNG, Debian's matplotlib)."""
-import csv
 import math
+import warnings
 
 import matplotlib
 
@@ -16,23 +16,23 @@ def _label(approach):
     return PAPER_NAMES.get(approach, approach)
 
 
+def read_columns(path, names):
+    """The named columns of a CSV file with a header line, as float arrays (numpy's C parser:
+    about 10x Python's csv module on the 180 runs' files)."""
+    with open(path) as f, warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # a header alone: no rows, said as a warning
+        header = f.readline().strip().split(",")
+        index = [header.index(n) for n in names]
+        table = np.loadtxt(f, delimiter=",", usecols=index, ndmin=2, dtype=float)
+    return tuple(table[:, k] for k in range(len(names)))
+
+
 def read_coverage(path):
-    t, c = [], []
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            t.append(float(row["t_s"]))
-            c.append(float(row["covered_fraction"]))
-    return np.array(t), np.array(c)
+    return read_columns(path, ("t_s", "covered_fraction"))
 
 
 def read_visits(path):
-    xs, ys, vs = [], [], []
-    with open(path) as f:
-        for row in csv.DictReader(f):
-            xs.append(float(row["x"]))
-            ys.append(float(row["y"]))
-            vs.append(float(row["visits"]))
-    return np.array(xs), np.array(ys), np.array(vs)
+    return read_columns(path, ("x", "y", "visits"))
 
 
 def coverage_over_time(folders_by_approach, path):

@@ -17,7 +17,8 @@ std::vector<std::vector<protocol::ReceivedMessage>> deliver(
 
 void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
              const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid,
-             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes) {
+             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes,
+             const std::vector<hal::Rotation>* receiver_frames) {
   inboxes.resize(uavs.size());
   thread_local std::vector<std::size_t> used;  // messages in inboxes[r] so far; the rest is old storage
   used.assign(uavs.size(), 0);
@@ -43,7 +44,7 @@ void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, cons
         m.has_position = settings.sender_position;
         m.position = {};
         if (settings.sender_position) {
-          const Eigen::Vector3d b = to_body(rel, uavs[r].yaw);
+          const Eigen::Vector3d b = receiver_frames ? to_body(rel, (*receiver_frames)[r]) : to_body(rel, uavs[r].yaw);
           m.position = {b.x(), b.y(), b.z()};
         }
       }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 namespace swarmsweep::world {
@@ -65,14 +66,26 @@ void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std
   if (ids_.empty() || !(r >= 0) || !p.allFinite()) return;
   const int x0 = column(p.x() - r), x1 = column(p.x() + r);
   const int y0 = row(p.y() - r), y1 = row(p.y() + r);
+  // Cells are row-major and ids_ is laid out by cell, so a row's cells x0..x1 are one span.
   for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      const auto c = static_cast<std::size_t>(y * nx_ + x);
-      out.insert(out.end(), ids_.begin() + static_cast<std::ptrdiff_t>(start_[c]),
-                 ids_.begin() + static_cast<std::ptrdiff_t>(start_[c + 1]));
-    }
+    const auto first = start_[static_cast<std::size_t>(y * nx_ + x0)];
+    const auto last = start_[static_cast<std::size_t>(y * nx_ + x1) + 1];
+    out.insert(out.end(), ids_.begin() + static_cast<std::ptrdiff_t>(first), ids_.begin() + static_cast<std::ptrdiff_t>(last));
   }
-  if (sorted && (x1 > x0 || y1 > y0)) std::sort(out.begin(), out.end());
+  if (!sorted || (x1 == x0 && y1 == y0)) return;
+  if (out.size() * 8 < cell_of_.size()) {
+    std::sort(out.begin(), out.end());
+    return;
+  }
+  // Many of the swarm (a dense swarm, a long range): marking them and reading the marks back in id
+  // order is cheaper than sorting them.
+  thread_local std::vector<std::uint8_t> marks;
+  marks.assign(cell_of_.size(), 0);
+  for (const std::size_t id : out) marks[id] = 1;
+  out.clear();
+  for (std::size_t id = 0; id < marks.size(); ++id) {
+    if (marks[id]) out.push_back(id);
+  }
 }
 
 }  // namespace swarmsweep::world

@@ -125,7 +125,11 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
   near_.rebuild(uavs_);
-  deliver(outboxes_, uavs_, radio_, noise_, &near_, inboxes_);
+  if (radio_.sender_position) {
+    receiver_frames_.clear();
+    for (std::size_t i = 0; i < uavs_.size(); ++i) receiver_frames_.push_back(sense_headings_[i].of(-uavs_[i].yaw));
+  }
+  deliver(outboxes_, uavs_, radio_, noise_, &near_, inboxes_, radio_.sender_position ? &receiver_frames_ : nullptr);
   update_stats();
   sense();
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "swarmsweep/hal/geometry.hpp"
 #include "swarmsweep/hal/random.hpp"
 #include "swarmsweep/protocol/step_data.hpp"
 #include "swarmsweep/world/spatial_grid.hpp"
@@ -22,9 +23,11 @@ struct RadioSettings {
 std::vector<std::vector<protocol::ReceivedMessage>> deliver(
     const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
     const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid = nullptr);
-// The same into `inboxes`, whose messages' storage is reused.
+// The same into `inboxes`, whose messages' storage is reused. `receiver_frames` (with sender
+// positions on): each UAV's rotation by -yaw, so that it is not recomputed for every message heard.
 void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, const std::vector<UavState>& uavs,
              const RadioSettings& settings, hal::Random& rng, const SpatialGrid* grid,
-             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes);
+             std::vector<std::vector<protocol::ReceivedMessage>>& inboxes,
+             const std::vector<hal::Rotation>* receiver_frames = nullptr);
 
 }  // namespace swarmsweep::world

@@ -94,7 +94,8 @@ class World {
   std::vector<UavState> uavs_;
   std::vector<Actuation> actuation_;
   std::vector<HeadingCache> headings_;        // integration: body to world
-  std::vector<HeadingCache> sense_headings_;  // sensing: world to body (the rotation by -yaw)
+  std::vector<HeadingCache> sense_headings_;  // sensing and radio: world to body (the rotation by -yaw)
+  std::vector<hal::Rotation> receiver_frames_;  // this step's sense_headings_, for the radio
   std::vector<std::uint8_t> was_valid_;
   std::vector<std::uint8_t> real_;
   bool any_real_ = false;
