@@ -46,10 +46,14 @@ std::vector<std::size_t> brute_force(const std::vector<UavState>& uavs, const Ei
 void expect_candidates_cover(const std::vector<UavState>& uavs, double cell, double r) {
   SpatialGrid grid(cell);
   grid.rebuild(uavs);
-  std::vector<std::size_t> got;
+  std::vector<std::size_t> got, unsorted;
   for (std::size_t i = 0; i < uavs.size(); ++i) {
     grid.candidates(uavs[i].position.head<2>(), r, got);
     ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+    // Sorted by a sort (a few candidates) or by marks (many): the unsorted query's set, ordered.
+    grid.candidates(uavs[i].position.head<2>(), r, unsorted, false);
+    std::sort(unsorted.begin(), unsorted.end());
+    ASSERT_EQ(got, unsorted);
     ASSERT_EQ(std::adjacent_find(got.begin(), got.end()), got.end()) << "an id twice";
     for (const auto j : got) ASSERT_TRUE(uavs[j].alive) << "dead UAV " << j << " is a candidate";
     for (const auto j : brute_force(uavs, uavs[i].position.head<2>(), r)) {
