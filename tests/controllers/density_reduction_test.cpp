@@ -203,6 +203,22 @@ TEST(LdrListen, CountsDistinctSenderIdsNotMessages) {
   EXPECT_EQ(heard.beacon_ids, (std::vector<int>{3, 7}));
 }
 
+TEST(LdrListen, EachIdsFirstBeaconGivesItsPositionInIdOrder) {
+  const Eigen::Vector3d first7{1, 0, 0}, second7{9, 9, 9}, first3{0, 1, 0};
+  const auto heard = DensityReduction::listen({beacon(7, first7), beacon(3, first3), beacon(7, second7)});
+  EXPECT_EQ(heard.beacon_ids, (std::vector<int>{3, 7}));
+  EXPECT_EQ(heard.beacon_positions, (std::vector<Eigen::Vector3d>{first3, first7}));
+}
+
+TEST(LdrListen, AReusedHeardHoldsOnlyThisInbox) {
+  DensityReduction::Heard heard;
+  DensityReduction::listen({beacon(1, Eigen::Vector3d{1, 0, 0}), beacon(2), notification(4)}, heard);
+  DensityReduction::listen({beacon(5)}, heard);
+  EXPECT_EQ(heard.beacon_ids, (std::vector<int>{5}));
+  EXPECT_TRUE(heard.beacon_positions.empty());
+  EXPECT_FALSE(heard.notified);
+}
+
 TEST(LdrListen, ANotificationIsNoticed) {
   const auto heard = DensityReduction::listen({beacon(1), notification(2)});
   EXPECT_TRUE(heard.notified);

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 namespace swarmsweep::controllers {
 
@@ -46,18 +45,30 @@ bool DensityReduction::density_reduction_active() const {
 
 DensityReduction::Heard DensityReduction::listen(const std::vector<hal::RadioMessage>& inbox) {
   Heard heard;
-  std::map<int, std::optional<Eigen::Vector3d>> beacons;
+  listen(inbox, heard);
+  return heard;
+}
+
+void DensityReduction::listen(const std::vector<hal::RadioMessage>& inbox, Heard& heard) {
+  heard.beacon_ids.clear();
+  heard.beacon_positions.clear();
+  heard.notified = false;
+  thread_local std::vector<const hal::RadioMessage*> beacons;
+  beacons.clear();
   for (const auto& m : inbox) {
     if (m.payload.size() != 1) continue;
     const auto kind = static_cast<LdrMessage>(m.payload[0]);
     if (kind == LdrMessage::HighDensity) heard.notified = true;
-    if (kind == LdrMessage::Beacon) beacons.emplace(m.sender, m.sender_position);
+    if (kind == LdrMessage::Beacon) beacons.push_back(&m);
   }
-  for (const auto& [id, position] : beacons) {
-    heard.beacon_ids.push_back(id);
-    if (position) heard.beacon_positions.push_back(*position);
+  // By ascending id, each id's first beacon. A simulated inbox comes ordered by sender already.
+  const auto by_sender = [](const hal::RadioMessage* a, const hal::RadioMessage* b) { return a->sender < b->sender; };
+  if (!std::is_sorted(beacons.begin(), beacons.end(), by_sender)) std::stable_sort(beacons.begin(), beacons.end(), by_sender);
+  for (std::size_t i = 0; i < beacons.size(); ++i) {
+    if (i > 0 && beacons[i]->sender == beacons[i - 1]->sender) continue;
+    heard.beacon_ids.push_back(beacons[i]->sender);
+    if (beacons[i]->sender_position) heard.beacon_positions.push_back(*beacons[i]->sender_position);
   }
-  return heard;
 }
 
 std::optional<double> DensityReduction::density_turn(const Heard& heard) {
@@ -74,7 +85,8 @@ std::optional<double> DensityReduction::density_turn(const Heard& heard) {
 
 void DensityReduction::step() {
   const auto now = robot_->clock().step();
-  const Heard heard = listen(radio_->received());
+  listen(radio_->received(), heard_);
+  const Heard& heard = heard_;
   const bool turning = core_.continue_turn();
   if (!turning) inhibition_.settle(now);
   const bool active = !turning && inhibition_.active(now);

@@ -57,6 +57,7 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       headings_(uavs_.size()),
       sense_headings_(uavs_.size()),
       was_valid_(uavs_.size(), 0),
+      cells_(uavs_.size()),
       real_(uavs_.size(), 0),
       measured_(uavs_.size()),
       from_(uavs_.size()),
@@ -159,9 +160,10 @@ void World::substep(double dt, double fraction) {
       const CellIndex cell = grid_.cell_of(after);
       if (!was_valid_[i]) {
         if (grid_.visit(cell)) count_visit(cell, i);
-      } else if (!(grid_.cell_of(before) == cell)) {  // a sub-step mostly stays in its cell, entering none
+      } else if (!(cells_[i] == cell)) {  // a sub-step mostly stays in its cell, entering none
         grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });
       }
+      cells_[i] = cell;
     }
     was_valid_[i] = valid;
   }

@@ -47,6 +47,7 @@ class DensityReduction : public Controller {
     bool notified = false;
   };
   static Heard listen(const std::vector<hal::RadioMessage>& inbox);
+  static void listen(const std::vector<hal::RadioMessage>& inbox, Heard& into);  // into's storage reused
   // Relative turn for a notified UAV, or nothing (e.g. no neighbour positions to repel from).
   std::optional<double> density_turn(const Heard& heard);
   bool density_reduction_active() const;
@@ -60,6 +61,7 @@ class DensityReduction : public Controller {
   hal::Robot* robot_ = nullptr;
   hal::Radio* radio_ = nullptr;
   Inhibition inhibition_;
+  Heard heard_;  // this step's, kept for its storage
 };
 
 }  // namespace swarmsweep::controllers

@@ -97,6 +97,7 @@ class World {
   std::vector<HeadingCache> sense_headings_;  // sensing and radio: world to body (the rotation by -yaw)
   std::vector<hal::Rotation> receiver_frames_;  // this step's sense_headings_, for the radio
   std::vector<std::uint8_t> was_valid_;
+  std::vector<CellIndex> cells_;  // where each UAV was at its last valid sub-step: was_valid_ means its cell now
   std::vector<std::uint8_t> real_;
   bool any_real_ = false;
   std::vector<UavState> measured_;       // real vehicles: where the step ends
