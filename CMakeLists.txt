@@ -21,6 +21,7 @@ find_package(GTest REQUIRED)
 find_package(OpenSSL REQUIRED)
 
 include(cmake/ForbidIncludes.cmake)
+include(cmake/HotCode.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(agent)

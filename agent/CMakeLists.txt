@@ -2,6 +2,7 @@
 add_library(swarmsweep_hal STATIC hal/src/random.cpp hal/src/geometry.cpp)
 target_include_directories(swarmsweep_hal PUBLIC hal/include)
 target_link_libraries(swarmsweep_hal PUBLIC Eigen3::Eigen spdlog::spdlog)
+swarmsweep_hot_code(swarmsweep_hal)
 swarmsweep_forbid_includes(TARGET swarmsweep_hal DIRS ${CMAKE_CURRENT_SOURCE_DIR}/hal
   PATTERN "fastdds|fastrtps|fastcdr|mavlink|swarmsweep/(world|dds|sim|protocol|config)"
   REASON "the HAL depends on nothing but the standard library, Eigen and spdlog")
@@ -21,6 +22,7 @@ add_library(swarmsweep_controllers STATIC
   controllers/src/controller_factory.cpp)
 target_include_directories(swarmsweep_controllers PUBLIC controllers/include)
 target_link_libraries(swarmsweep_controllers PUBLIC swarmsweep_hal)
+swarmsweep_hot_code(swarmsweep_controllers)
 swarmsweep_forbid_includes(TARGET swarmsweep_controllers DIRS ${CMAKE_CURRENT_SOURCE_DIR}/controllers
   PATTERN "fastdds|fastrtps|fastcdr|mavlink|yaml|swarmsweep/(world|dds|sim|protocol|config)"
   REASON "controllers may include only the HAL, Eigen, spdlog and the standard library")
@@ -34,6 +36,7 @@ target_link_libraries(swarmsweep_config PUBLIC swarmsweep_controllers yaml-cpp C
 add_library(swarmsweep_sim_backend STATIC backends/sim/src/sim_robot.cpp backends/sim/src/sim_agent.cpp)
 target_include_directories(swarmsweep_sim_backend PUBLIC backends/sim/include)
 target_link_libraries(swarmsweep_sim_backend PUBLIC swarmsweep_hal swarmsweep_protocol swarmsweep_controllers)
+swarmsweep_hot_code(swarmsweep_sim_backend)
 
 # MAVLink v2 codec and links (UDP, serial): plain C++ and OpenSSL's SHA-256, no HAL.
 set(SWARMSWEEP_MAVLINK_CODEC_SOURCES

@@ -6,6 +6,7 @@ add_library(swarmsweep_world STATIC
   model/src/spatial_grid.cpp)
 target_include_directories(swarmsweep_world PUBLIC model/include)
 target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal swarmsweep_config)
+swarmsweep_hot_code(swarmsweep_world)
 swarmsweep_forbid_includes(TARGET swarmsweep_world DIRS ${CMAKE_CURRENT_SOURCE_DIR}/model
   PATTERN "fastdds|fastrtps|fastcdr|swarmsweep/dds" REASON "the world model is transport-free")
 
@@ -14,6 +15,7 @@ find_package(ZLIB REQUIRED)
 add_library(swarmsweep_record STATIC record/src/recording.cpp record/src/world_frames.cpp)
 target_include_directories(swarmsweep_record PUBLIC record/include)
 target_link_libraries(swarmsweep_record PUBLIC swarmsweep_world nlohmann_json::nlohmann_json ZLIB::ZLIB)
+swarmsweep_hot_code(swarmsweep_record)
 
 # Run folders: metrics.json, visits.csv, coverage.csv, heatmap.png.
 add_library(swarmsweep_report STATIC report/src/run_folder.cpp)
@@ -35,8 +37,10 @@ target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarms
 add_library(swarmsweep_inproc STATIC inproc/inprocess_runner.cpp)
 target_include_directories(swarmsweep_inproc PUBLIC inproc)
 target_link_libraries(swarmsweep_inproc PUBLIC swarmsweep_world swarmsweep_record swarmsweep_sim_backend)
+swarmsweep_hot_code(swarmsweep_inproc)
 add_executable(inproc_run inproc/inproc_main.cpp)
 target_link_libraries(inproc_run PRIVATE swarmsweep_inproc swarmsweep_report CLI11::CLI11)
+swarmsweep_hot_code(inproc_run)
 
 # The result topic <-> run records (world server and monitor).
 add_library(swarmsweep_result_wire STATIC report/src/result_wire.cpp)
