@@ -36,7 +36,9 @@ TEST(IdMap, BehavesAsAStdMapUnderRandomOperations) {
       case 3: {
         const auto it = mine.find(k);
         ASSERT_EQ(it != mine.end(), theirs.count(k) == 1);
-        if (it != mine.end()) ASSERT_EQ(it->second, theirs[k]);
+        if (it != mine.end()) {
+          ASSERT_EQ(it->second, theirs[k]);
+        }
         break;
       }
       default:  // erase while iterating, as the nodes forget stale entries
@@ -49,6 +51,32 @@ TEST(IdMap, BehavesAsAStdMapUnderRandomOperations) {
   const std::vector<std::pair<int, int>> b(theirs.begin(), theirs.end());
   EXPECT_EQ(a, b);
   EXPECT_FALSE(mine.empty());
+}
+
+// A node's step looks its senders up in ascending order, mostly the same ones each step, some new,
+// some gone: the lookups that start from the entry after the last one found.
+TEST(IdMap, BehavesAsAStdMapUnderAscendingWalks) {
+  std::mt19937 rng(11);
+  std::bernoulli_distribution heard(0.8), forget(0.1);
+  IdMap<int> mine;
+  std::map<int, int> theirs;
+  for (int step = 0; step < 2000; ++step) {
+    for (int k = 0; k < 30; ++k) {
+      if (!heard(rng)) continue;
+      const auto [it, fresh] = mine.try_emplace(k);
+      ASSERT_EQ(fresh, theirs.try_emplace(k).second) << "step " << step << ", id " << k;
+      ASSERT_EQ(it->first, k);
+      it->second = step;
+      theirs[k] = step;
+      if (forget(rng)) {
+        const int gone = (k * 7 + step) % 30;
+        ASSERT_EQ(mine.erase(gone), theirs.erase(gone));
+      }
+      ASSERT_EQ(mine.count(k + 1), theirs.count(k + 1));
+    }
+    const std::vector<std::pair<int, int>> a(mine.begin(), mine.end()), b(theirs.begin(), theirs.end());
+    ASSERT_EQ(a, b) << "step " << step;
+  }
 }
 
 }  // namespace
