@@ -90,9 +90,12 @@ void DensityReduction::step() {
   const bool turning = core_.continue_turn();
   if (!turning) inhibition_.settle(now);
   const bool active = !turning && inhibition_.active(now);
-  radio_->broadcast({static_cast<std::uint8_t>(LdrMessage::Beacon)}, p_.beacon_range_m);
+  // The two payloads built once: a braced payload here allocated twice per UAV and step.
+  static const hal::Payload beacon{static_cast<std::uint8_t>(LdrMessage::Beacon)};
+  static const hal::Payload high_density{static_cast<std::uint8_t>(LdrMessage::HighDensity)};
+  radio_->broadcast(beacon, p_.beacon_range_m);
   if (active && static_cast<int>(heard.beacon_ids.size()) >= p_.density_threshold) {
-    radio_->broadcast({static_cast<std::uint8_t>(LdrMessage::HighDensity)}, p_.notify_range_m);
+    radio_->broadcast(high_density, p_.notify_range_m);
   }
   if (turning) return;
 
