@@ -61,6 +61,17 @@ peak_rss_kb() {
   awk '/^VmHWM:/ { if ($2 > m) m = $2 } END { print m + 0 }' "${files[@]}" 2>/dev/null || echo 0
 }
 
+# pss_kb WORLD_PID AGENT_PID...: "LARGEST_AGENT TOTAL", proportional set sizes in kB. Most of an
+# agent's RSS is shared library pages (Fast DDS, libstdc++) that every agent maps once for all: PSS
+# charges each process its share, so the total is what the swarm costs the machine. One pass.
+pss_kb() {
+  local world="/proc/$1/smaps_rollup" files=() p
+  for p in "$@"; do [ -r "/proc/${p}/smaps_rollup" ] && files+=("/proc/${p}/smaps_rollup"); done
+  ((${#files[@]})) || { echo "0 0"; return; }
+  awk -v world="${world}" '/^Pss:/ { t += $2; if (FILENAME != world && $2 > m) m = $2 } END { print m + 0, t + 0 }' \
+    "${files[@]}" 2>/dev/null || echo "0 0"
+}
+
 IFS=',' read -r -a dds_sizes <<< "${agents}"
 IFS=',' read -r -a transport_list <<< "${transports}"
 dds_run() {  # dds_run N RUN TRANSPORT
@@ -72,10 +83,17 @@ dds_run() {  # dds_run N RUN TRANSPORT
   AGENT_PIDS=()
   start_world --config "${config}"
   start_agents "${n}" --config "${config}"
-  local world_rss=0 agent_rss=0 w a
+  local world_rss=0 agent_rss=0 agent_pss=0 swarm_pss=0 w a ap sp sample=0
   while kill -0 "${WORLD_PID}" 2>/dev/null; do
     w=$(peak_rss_kb "${WORLD_PID}"); ((w > world_rss)) && world_rss=${w}
     a=$(peak_rss_kb "${AGENT_PIDS[@]}"); ((a > agent_rss)) && agent_rss=${a}
+    # Reading smaps walks each process's page tables (about 0.9 ms per process here): every
+    # n / 6 samples, so that it takes about 1-2 % of one core at any size.
+    if ((sample++ % (n / 6 + 1) == 0)); then
+      read -r ap sp <<<"$(pss_kb "${WORLD_PID}" "${AGENT_PIDS[@]}")"
+      ((ap > agent_pss)) && agent_pss=${ap}
+      ((sp > swarm_pss)) && swarm_pss=${sp}
+    fi
     sleep 0.5
   done
   local status=0
@@ -88,7 +106,7 @@ dds_run() {  # dds_run N RUN TRANSPORT
   go_t=$(grep -h 'lockstep starts' "${log}" | head -n 1 | sed -E 's/^\[([0-9:.]+)\].*/\1/')
   joined=$(grep -ho 'lockstep starts with [0-9]*' "${log}" | grep -o '[0-9]*$' || echo 0)
   linked=$(grep -ho '([0-9]* over the local link)' "${log}" | grep -o '[0-9]*' || echo 0)
-  record "{\"kind\": \"dds\", \"transport\": \"${transport}\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"over_local_link\": ${linked:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}}"
+  record "{\"kind\": \"dds\", \"transport\": \"${transport}\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"over_local_link\": ${linked:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}, \"agent_pss_kb\": ${agent_pss}, \"swarm_pss_kb\": ${swarm_pss}}"
   echo "bench.sh: ${n} agent processes, ${transport}, run ${r}/${repeat}: ${line#*lockstep: }, ${joined} joined, ${linked:-0} over the local link"
 }
 for n in "${dds_sizes[@]}"; do

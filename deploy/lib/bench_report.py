@@ -70,6 +70,9 @@ def summarise(rows: list[dict]) -> dict:
             "join_s": statistics.median(joins) if joins else None,
             "world_rss_mb": max((r["world_rss_kb"] for r in runs), default=0) / 1024,
             "agent_rss_mb": max((r["agent_rss_kb"] for r in runs), default=0) / 1024,
+            # Rows from before PSS was sampled have none.
+            "agent_pss_mb": max((r.get("agent_pss_kb", 0) for r in runs), default=0) / 1024,
+            "swarm_pss_mb": max((r.get("swarm_pss_kb", 0) for r in runs), default=0) / 1024,
         })
     # In-process: the median of the runs of one size, approach and recording (a VM's rate varies).
     groups = {}
@@ -87,12 +90,12 @@ def print_table(s: dict) -> None:
     print(f"bench on {m['cpu']} ({m['cores']} cores), kernel {m['kernel']}, revision {m['git_revision']}")
     if s["dds"]:
         print(f"{'agents':>7} {'transport':>9} {'steps/s':>8} {'pipe floor':>11} {'ratio':>6} {'join s':>7} "
-              f"{'world MB':>9} {'agent MB':>9} {'runs ok':>8}")
+              f"{'world MB':>9} {'agent MB':>9} {'agent PSS':>9} {'all PSS':>8} {'runs ok':>8}")
         for d in s["dds"]:
             join = f"{d['join_s']:.1f}" if d["join_s"] is not None else "-"
             print(f"{d['agents']:>7} {d['transport']:>9} {d['dds_steps_per_s']:>8.0f} {d['pipe_floor_steps_per_s']:>11.0f} "
                   f"{d['ratio_to_floor']:>6.0%} {join:>7} {d['world_rss_mb']:>9.1f} {d['agent_rss_mb']:>9.1f} "
-                  f"{d['runs_all_joined']:>4}/{d['runs']}")
+                  f"{d['agent_pss_mb']:>9.1f} {d['swarm_pss_mb']:>8.0f} {d['runs_all_joined']:>4}/{d['runs']}")
     if s["inprocess"]:
         print(f"{'UAVs':>7} {'in-process':>22} {'steps/s':>10} {'RSS MB':>7}")
         for r in s["inprocess"]:

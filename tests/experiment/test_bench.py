@@ -82,7 +82,8 @@ class Report(unittest.TestCase):
             {"kind": "pipe_floor", "agents": 25, "run": 1, "result": {"steps_per_s": 3000.0}},
             {"kind": "pipe_floor", "agents": 25, "run": 2, "result": {"steps_per_s": 2000.0}},
             {"kind": "dds", "agents": 25, "run": 1, "exit": 0, "steps_per_s": 600, "joined": 25,
-             "world_start": "10:00:00.000", "lockstep_start": "10:00:02.500", "world_rss_kb": 20480, "agent_rss_kb": 10240},
+             "world_start": "10:00:00.000", "lockstep_start": "10:00:02.500", "world_rss_kb": 20480, "agent_rss_kb": 10240,
+             "agent_pss_kb": 4096, "swarm_pss_kb": 25 * 4096 + 12288},
             {"kind": "dds", "agents": 25, "run": 2, "exit": 1, "steps_per_s": 0, "joined": 0,
              "world_start": "10:01:00.000", "lockstep_start": "", "world_rss_kb": 0, "agent_rss_kb": 0},
             {"kind": "inprocess", "agents": 25, "approach": "rb", "recording": False, "steps_per_s": 50000.0, "rss_kb": 6000},
@@ -98,6 +99,7 @@ class Report(unittest.TestCase):
         self.assertEqual(dds["pipe_floor_steps_per_s"], 2500)
         self.assertAlmostEqual(dds["ratio_to_floor"], 0.24)
         self.assertAlmostEqual(dds["join_s"], 2.5)
+        self.assertEqual((dds["agent_rss_mb"], dds["agent_pss_mb"], dds["swarm_pss_mb"]), (10.0, 4.0, 112.0))
         plain, recording = s["inprocess"]  # one entry per size, approach and recording: the runs' median
         self.assertEqual((plain["runs"], plain["steps_per_s"], plain["rss_mb"]), (3, 50000.0, 7000 / 1024))
         self.assertEqual((recording["runs"], recording["recording"], recording["steps_per_s"]), (1, True, 20000.0))
@@ -117,6 +119,7 @@ class Report(unittest.TestCase):
         self.assertAlmostEqual(by["dds"]["ratio_to_floor"], 0.1)
         self.assertAlmostEqual(by["local"]["ratio_to_floor"], 0.6)
         self.assertEqual(by["local"]["over_local_link"], [2])
+        self.assertEqual(by["local"]["swarm_pss_mb"], 0)  # rows without PSS, from before it was sampled
         self.assertEqual(len([line for line in stdout.splitlines() if line.split()[:1] == ["2"]]), 2, stdout)
 
 
