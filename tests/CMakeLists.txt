@@ -56,6 +56,10 @@ add_test(NAME integration.scale.equal.50 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR
 add_test(NAME integration.scale.join.100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} join 100 178)
 set_tests_properties(integration.scale.equal.50 integration.scale.join.100 PROPERTIES
                      LABELS "integration;scale" TIMEOUT 400 RUN_SERIAL TRUE)
+# 200 agents over emulated hosts with a discovery server: long, skipped unless SWARMSWEEP_LONG_TESTS=1.
+add_test(NAME integration.scale.hosts.200 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_hosts.sh ${CMAKE_BINARY_DIR} 200)
+set_tests_properties(integration.scale.hosts.200 PROPERTIES LABELS "integration;scale;long" TIMEOUT 600 RUN_SERIAL TRUE
+                     SKIP_RETURN_CODE 77)
 set(domain 160)
 foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw sons-arw)
   add_test(NAME integration.dds_matches_inprocess.${approach}
