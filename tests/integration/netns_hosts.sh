@@ -3,6 +3,8 @@
 #   make_hosts NAME...     creates one namespace per NAME (addresses 10.77.0.1, .2, ...)
 #   on NAME CMD...         runs CMD in that host
 #   cut_link NAME          takes that host's link down (at the switch)
+#   discovery_server_on NAME  a Fast DDS discovery server on that host, port 11811, for every
+#                          process started after it (ROS_DISCOVERY_SERVER), over UDP only
 NS_PREFIX="ss$$"
 declare -a NS_HOSTS=()
 declare -A NS_ADDR=()
@@ -51,4 +53,12 @@ cut_link() {
     [ "${h}" = "$1" ] && ip -n "${NS_PREFIX}-sw" link set "${NS_PREFIX}${i}s" down
     i=$((i + 1))
   done
+}
+
+discovery_server_on() {
+  export ROS_DISCOVERY_SERVER="${NS_ADDR[$1]}:11811"
+  export SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml"
+  on "$1" fastdds discovery -i 0 -l "${NS_ADDR[$1]}" -p 11811 > "${OUT}/discovery.out" 2>&1 &
+  AGENT_PIDS+=($!)
+  sleep 1
 }

@@ -7,11 +7,7 @@
 source "$(dirname "$0")/common.sh"
 source "${here}/netns_hosts.sh"
 make_hosts world hosta
-export ROS_DISCOVERY_SERVER="${NS_ADDR[world]}:11811"
-export SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml"
-on world fastdds discovery -i 0 -l "${NS_ADDR[world]}" -p 11811 > "${OUT}/discovery.out" 2>&1 &
-AGENT_PIDS+=($!)
-sleep 1
+discovery_server_on world
 
 RUN_DIR="${OUT}/mixed"
 mkdir -p "${RUN_DIR}/logs"

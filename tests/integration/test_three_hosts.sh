@@ -9,12 +9,8 @@
 source "$(dirname "$0")/common.sh"
 source "${here}/netns_hosts.sh"
 make_hosts world hosta hostb
-server="${NS_ADDR[world]}:11811"
-export ROS_DISCOVERY_SERVER="${ROS_DISCOVERY_SERVER-${server}}"
-export SWARMSWEEP_DDS_PROFILE="${here}/../../deploy/dds/udp_only.xml"
-on world fastdds discovery -i 0 -l "${NS_ADDR[world]}" -p 11811 > "${OUT}/discovery.out" 2>&1 &
-AGENT_PIDS+=($!)
-sleep 1
+discovery_server_on world
+server="${ROS_DISCOVERY_SERVER}"
 
 # run NAME SEED [CUT_AFTER_STEP]: one lockstep run across the hosts into ${OUT}/NAME.
 run() {
