@@ -148,6 +148,13 @@ TEST(SpatialGrid, RadioThroughTheGridEqualsBruteForceWithTheSameLossDraws) {
     hal::Random a(99), b(99);
     ASSERT_EQ(deliver(out, uavs, settings, a, &grid), deliver(out, uavs, settings, b));
     EXPECT_EQ(a.uniform01(), b.uniform01()) << "the loss draws differ in number";
+    // Sender positions from each receiver's rotation, computed once (as the world does): the same.
+    std::vector<hal::Rotation> frames;
+    for (const auto& u : uavs) frames.emplace_back(-u.yaw);
+    std::vector<std::vector<protocol::ReceivedMessage>> with_frames;
+    hal::Random c(99), d(99);
+    deliver(out, uavs, settings, c, &grid, with_frames, &frames);
+    ASSERT_EQ(with_frames, deliver(out, uavs, settings, d, &grid));
   }
 }
 
