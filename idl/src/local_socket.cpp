@@ -13,10 +13,10 @@
 
 #include <cerrno>
 #include <chrono>
-#include <mutex>
 #include <csignal>
 #include <cstddef>
 #include <cstring>
+#include <mutex>
 
 namespace swarmsweep::protocol {
 

@@ -30,11 +30,6 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct LinkWriteFailed : std::runtime_error {
-  LinkWriteFailed(const char* what, std::string why) : std::runtime_error(what), reason(std::move(why)) {}
-  std::string reason;  // for the run's failed_agents
-};
 }  // namespace
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
@@ -350,8 +345,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       if (over_link(id)) {
         const auto written = link->send_sensors(id, bundle);
         // A reader gone is the agent's death, also seen by the link's receive thread: same reason.
-        if (written == protocol::Written::ReaderGone) throw LinkWriteFailed("its local link closed", "local link closed");
-        if (written != protocol::Written::Whole) throw LinkWriteFailed("its local link is full", "local link write failed");
+        if (written == protocol::Written::ReaderGone) remove_unreachable(id, "its local link closed", "local link closed");
+        if (written == protocol::Written::Failed) remove_unreachable(id, "its local link is full", "local link write failed");
         return;
       }
       void* loaned = nullptr;
@@ -366,11 +361,14 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       sample->end_of_run(false);
       writer->write(sample);
     } catch (const std::exception& e) {
-      log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, e.what());
-      expected.erase(id);
-      const auto* over_link = dynamic_cast<const LinkWriteFailed*>(&e);
-      run->fail_agent(id, over_link ? over_link->reason : "DDS write failed");
+      remove_unreachable(id, e.what(), over_link(id) ? "local link write failed" : "DDS write failed");
     }
+  }
+
+  void remove_unreachable(int id, const std::string& why, const char* reason) {
+    log->warn("writing step {} to agent {} failed ({}): its UAV is removed", current_step, id, why);
+    expected.erase(id);
+    run->fail_agent(id, reason);
   }
 
   void write_progress(const LockstepProgress& p, msg::RunState state) {
