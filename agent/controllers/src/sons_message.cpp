@@ -5,12 +5,17 @@
 
 namespace swarmsweep::controllers {
 namespace {
-template <class T>
-void put(hal::Payload& out, T value) {
-  std::uint8_t bytes[sizeof(T)];
-  std::memcpy(bytes, &value, sizeof(T));
-  out.insert(out.end(), bytes, bytes + sizeof(T));
-}
+// Fields go into a buffer on the stack, and the payload is assigned once (every node encodes every step).
+struct Writer {
+  std::uint8_t bytes[SonsMessage::kFixedBytes + SonsMessage::kMaxAssignments * SonsMessage::kAssignmentBytes +
+                     SonsMessage::kMaxEdges * SonsMessage::kEdgeBytes];
+  std::size_t size = 0;
+  template <class T>
+  void put(T value) {
+    std::memcpy(bytes + size, &value, sizeof(T));
+    size += sizeof(T);
+  }
+};
 }  // namespace
 
 hal::Payload SonsMessage::encode() const {
@@ -20,30 +25,31 @@ hal::Payload SonsMessage::encode() const {
 }
 
 void SonsMessage::encode(hal::Payload& out) const {
-  out.clear();
-  put(out, kKind);
-  put(out, node);
-  put(out, parent);
-  put(out, sons_rank);
-  put(out, brain);
-  put(out, vx);
-  put(out, vy);
-  put(out, yaw_rate);
+  Writer w;
+  w.put(kKind);
+  w.put(node);
+  w.put(parent);
+  w.put(sons_rank);
+  w.put(brain);
+  w.put(vx);
+  w.put(vy);
+  w.put(yaw_rate);
   const std::size_t e = std::min(edges.size(), kMaxEdges);
-  put(out, static_cast<std::uint8_t>((flags & ~kEdgeCountMask) | (e << kEdgeCountShift)));
-  put(out, subtree_count);
+  w.put(static_cast<std::uint8_t>((flags & ~kEdgeCountMask) | (e << kEdgeCountShift)));
+  w.put(subtree_count);
   const auto n = static_cast<std::uint8_t>(std::min(assignments.size(), max_assignments(e)));
-  put(out, n);
+  w.put(n);
   for (std::size_t i = 0; i < n; ++i) {
-    put(out, assignments[i].first);
-    put(out, assignments[i].second);
+    w.put(assignments[i].first);
+    w.put(assignments[i].second);
   }
   for (std::size_t i = 0; i < e; ++i) {
     const double cm = std::clamp(std::round(edges[i].distance * 100), -32767.0, 32767.0);
     const double turn = std::atan2(edges[i].inward_normal.y(), edges[i].inward_normal.x()) / (2 * M_PI);
-    put(out, static_cast<std::int16_t>(cm));
-    put(out, static_cast<std::uint16_t>(static_cast<std::int32_t>(std::lround(turn * 65536)) & 0xFFFF));
+    w.put(static_cast<std::int16_t>(cm));
+    w.put(static_cast<std::uint16_t>(static_cast<std::int32_t>(std::lround(turn * 65536)) & 0xFFFF));
   }
+  out.assign(w.bytes, w.bytes + w.size);
 }
 
 std::optional<SonsMessage> SonsMessage::decode(const hal::Payload& in) {

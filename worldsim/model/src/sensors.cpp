@@ -62,10 +62,17 @@ std::vector<protocol::EdgeDetection> detect_boundaries(const Arena& arena, const
   return out;
 }
 
+double tan_half_fov(double fov_deg) { return std::tan(hal::deg2rad(fov_deg) / 2); }
+
 void detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg,
                        std::vector<protocol::EdgeDetection>& out) {
+  detect_boundaries_tan(arena, uav, tan_half_fov(fov_deg), out);
+}
+
+void detect_boundaries_tan(const Arena& arena, const UavState& uav, double tan_half_fov,
+                           std::vector<protocol::EdgeDetection>& out) {
   out.clear();
-  const double half_width = std::max(0.0, uav.position.z()) * std::tan(hal::deg2rad(fov_deg) / 2);
+  const double half_width = std::max(0.0, uav.position.z()) * tan_half_fov;
   // The footprint's corners are half_width * sqrt(2) from its centre: an edge whose line is farther
   // (with a margin far above rounding) cannot meet it, and needs no rotation into the body frame.
   const double reach = half_width * 1.4143 + 1e-9;

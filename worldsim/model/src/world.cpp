@@ -65,7 +65,8 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       inboxes_(uavs_.size()),
       bundles_(uavs_.size()),
       visits_(uavs_.size(), 0),
-      near_(std::max(params.obstacle_range_m, 1.0)) {
+      near_(std::max(params.obstacle_range_m, 1.0)),
+      camera_tan_half_fov_(tan_half_fov(params.camera_fov_deg)) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
   // A UAV that starts valid counts its current cell (sampling is off until its first command).
   near_.rebuild(uavs_);
@@ -208,7 +209,7 @@ void World::sense() {
     b.body_velocity = {v.x(), v.y(), v.z()};
     b.yaw = u.yaw;
     b.yaw_rate = u.yaw_rate;
-    detect_boundaries(arena_, u, p_.camera_fov_deg, b.edges);
+    detect_boundaries_tan(arena_, u, camera_tan_half_fov_, b.edges);
     // Unsorted: obstacles and neighbours are ordered by distance, then id, whatever the input order.
     const double sensed_m = neighbours_on_ ? std::max(p_.obstacle_range_m, p_.relpos_range_m) : p_.obstacle_range_m;
     near_.candidates(u.position.head<2>(), sensed_m, candidates_, false);

@@ -19,6 +19,10 @@ Eigen::Vector3d to_body(const Eigen::Vector3d& world_vector, const hal::Rotation
 std::vector<protocol::EdgeDetection> detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg);
 void detect_boundaries(const Arena& arena, const UavState& uav, double fov_deg,
                        std::vector<protocol::EdgeDetection>& out);
+// The same with tan(fov / 2) computed once (the world asks for every UAV every step).
+void detect_boundaries_tan(const Arena& arena, const UavState& uav, double tan_half_fov,
+                           std::vector<protocol::EdgeDetection>& out);
+double tan_half_fov(double fov_deg);
 
 // Live UAVs other than `self` within `range_m` horizontally and `band_m` vertically, nearest first,
 // at most protocol::kMaxObstacles.

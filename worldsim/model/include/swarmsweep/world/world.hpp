@@ -111,6 +111,7 @@ class World {
   std::int64_t step_ = 0;
   SpatialGrid near_;                     // the UAVs' positions now, for every range query; cells of the
                                          // obstacle range, the query every UAV makes every step
+  double camera_tan_half_fov_;
   std::vector<std::size_t> candidates_;  // scratch for near_ queries
 };
 
