@@ -76,6 +76,26 @@ TEST(SpatialGrid, CandidatesHoldEveryUavInRangeOnCellBoundaries) {
   for (const double r : {0.0, 1e-12, 9.999999, 10.0, 10.000001, 20.0}) expect_candidates_cover(uavs, 10, r);
 }
 
+TEST(SpatialGrid, AQueryOverTheWholeGridGivesEveryLiveUavInIdOrder) {
+  // A tight swarm (a formation) and a long range: the query's box holds every cell.
+  hal::Random rng(11);
+  const auto uavs = random_swarm(rng, 40, 12, 0.2);
+  std::vector<std::size_t> live;
+  for (std::size_t j = 0; j < uavs.size(); ++j) {
+    if (uavs[j].alive) live.push_back(j);
+  }
+  SpatialGrid grid(3);
+  grid.rebuild(uavs);
+  std::vector<std::size_t> got;
+  for (const bool sorted : {true, false}) {
+    grid.candidates({0, 0}, 40, got, sorted);
+    if (!sorted) std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, live);
+  }
+  expect_candidates_cover(uavs, 3, 40);
+  expect_candidates_cover(uavs, 3, 8);  // most of the grid: rows of cells, then ordered
+}
+
 TEST(SpatialGrid, QueriesOutsideTheSwarmsExtentAreClamped) {
   const auto uavs = on_cell_boundaries(10);
   SpatialGrid grid(10);

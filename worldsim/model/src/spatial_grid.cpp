@@ -55,9 +55,12 @@ void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
   }
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   ids_.resize(live);
+  live_.resize(live);
   std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
-  for (std::size_t i = 0; i < uavs.size(); ++i) {
-    if (cell_of_[i] >= 0) ids_[fill[static_cast<std::size_t>(cell_of_[i])]++] = i;  // ascending within a cell
+  for (std::size_t i = 0, k = 0; i < uavs.size(); ++i) {
+    if (cell_of_[i] < 0) continue;
+    ids_[fill[static_cast<std::size_t>(cell_of_[i])]++] = i;  // ascending within a cell
+    live_[k++] = i;
   }
 }
 
@@ -66,6 +69,10 @@ void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std
   if (ids_.empty() || !(r >= 0) || !p.allFinite()) return;
   const int x0 = column(p.x() - r), x1 = column(p.x() + r);
   const int y0 = row(p.y() - r), y1 = row(p.y() + r);
+  if (x0 == 0 && y0 == 0 && x1 == nx_ - 1 && y1 == ny_ - 1) {  // the whole grid: a small or tight swarm
+    out.assign(live_.begin(), live_.end());
+    return;
+  }
   // Cells are row-major and ids_ is laid out by cell, so a row's cells x0..x1 are one span.
   for (int y = y0; y <= y1; ++y) {
     const auto first = start_[static_cast<std::size_t>(y * nx_ + x0)];
@@ -73,6 +80,10 @@ void SpatialGrid::candidates(const Eigen::Vector2d& p, double r, std::vector<std
     out.insert(out.end(), ids_.begin() + static_cast<std::ptrdiff_t>(first), ids_.begin() + static_cast<std::ptrdiff_t>(last));
   }
   if (!sorted || (x1 == x0 && y1 == y0)) return;
+  if (out.size() == live_.size()) {
+    out.assign(live_.begin(), live_.end());
+    return;
+  }
   if (out.size() * 8 < cell_of_.size()) {
     std::sort(out.begin(), out.end());
     return;

@@ -37,6 +37,7 @@ class SpatialGrid {
   std::vector<std::size_t> start_;  // cell c holds ids_[start_[c] .. start_[c + 1])
   std::vector<std::size_t> ids_;
   std::vector<int> cell_of_;        // per UAV, -1 if not live
+  std::vector<std::size_t> live_;   // the live UAVs, ascending
 };
 
 }  // namespace swarmsweep::world
