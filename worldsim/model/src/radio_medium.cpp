@@ -23,7 +23,7 @@ void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, cons
   thread_local std::vector<std::size_t> used;  // messages in inboxes[r] so far; the rest is old storage
   used.assign(uavs.size(), 0);
   const std::vector<std::size_t> everyone = grid ? std::vector<std::size_t>{} : all_ids(uavs.size());
-  std::vector<std::size_t> near;
+  thread_local std::vector<std::size_t> near;
   for (std::size_t s = 0; s < outboxes.size() && s < uavs.size(); ++s) {
     if (!uavs[s].alive) continue;
     for (const auto& message : outboxes[s]) {

@@ -105,8 +105,10 @@ bool World::sampling_valid(std::size_t i) const {
 
 void World::advance(const std::vector<const protocol::Command*>& commands) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
-    outboxes_[i].clear();
-    if (i >= commands.size() || !commands[i] || !uavs_[i].alive) continue;
+    if (i >= commands.size() || !commands[i] || !uavs_[i].alive) {
+      outboxes_[i].clear();
+      continue;
+    }
     const auto& c = *commands[i];
     if (finite(c)) {
       actuation_[i].setpoint = {c.body_vx, c.body_vy, c.yaw_rate, c.altitude};
@@ -115,7 +117,7 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
     }
     actuation_[i].sampling = c.sampling;
     actuation_[i].parent = c.parent;
-    outboxes_[i] = c.outbox;
+    outboxes_[i] = c.outbox;  // assigned over the last step's broadcasts, reusing their payloads' storage
   }
   counted_cells_.clear();
   const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
