@@ -41,7 +41,7 @@ world::RunRecord run_inprocess(const config::Scenario& scenario,
         pointers[i] = nullptr;
         continue;
       }
-      agents[i]->step(run.world().bundle(i), commands[i]);
+      agents[i]->step_consuming(run.world().bundle_to_consume(i), commands[i]);
       pointers[i] = &commands[i];
     }
     run.advance(pointers);

@@ -30,6 +30,15 @@ protocol::Command SimAgent::step(const protocol::SensorBundle& bundle) {
 
 void SimAgent::step(const protocol::SensorBundle& bundle, protocol::Command& command) {
   robot_.load(bundle);
+  run_controller(command);
+}
+
+void SimAgent::step_consuming(protocol::SensorBundle& bundle, protocol::Command& command) {
+  robot_.consume(bundle);
+  run_controller(command);
+}
+
+void SimAgent::run_controller(protocol::Command& command) {
   if (!initialised_) {
     // Devices exist only once the first bundle says which the scenario grants (e.g. pheromones).
     controller_->init(robot_);

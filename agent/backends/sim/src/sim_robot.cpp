@@ -108,16 +108,19 @@ class Radio : public hal::Radio {
   const std::vector<hal::RadioMessage>& received() const override { return received_; }
   bool reports_sender_position() const override { return sender_positions_; }
   std::size_t max_payload_bytes() const override { return protocol::kRadioPayload; }
-  void load(const protocol::SensorBundle& b) {
+  // Element by element, so that each message's payload reuses the storage of the last step's
+  // (copied), or trades storage with the bundle's (taken).
+  template <bool kTake, class Bundle>
+  void load(Bundle& b) {
     sent = 0;
     sender_positions_ = b.sender_positions;
-    // Element by element, so that each message's payload reuses the storage of the last step's.
     received_.resize(b.inbox.size());
     for (std::size_t i = 0; i < b.inbox.size(); ++i) {
-      const auto& m = b.inbox[i];
+      auto& m = b.inbox[i];
       auto& r = received_[i];
       r.sender = m.sender;
-      r.payload.assign(m.payload.begin(), m.payload.end());
+      if constexpr (kTake) r.payload.swap(m.payload);
+      else r.payload.assign(m.payload.begin(), m.payload.end());
       r.sender_position = m.has_position ? std::optional<Eigen::Vector3d>(eig(m.position)) : std::nullopt;
     }
   }
@@ -166,13 +169,22 @@ SimRobot::SimRobot(int id, std::uint64_t run_seed, std::shared_ptr<spdlog::logge
 SimRobot::~SimRobot() = default;
 
 void SimRobot::load(const protocol::SensorBundle& b) {
+  load_devices(b);
+  devices_->radio.load<false>(b);
+}
+
+void SimRobot::consume(protocol::SensorBundle& b) {
+  load_devices(b);
+  devices_->radio.load<true>(b);
+}
+
+void SimRobot::load_devices(const protocol::SensorBundle& b) {
   auto& d = *devices_;
   d.flight.load(b);
   d.clock.load(b);
   d.camera.load(b);
   d.obstacles.load(b);
   d.positioning.load(b);
-  d.radio.load(b);
   d.pheromone.load(b);
   d.pheromone_available = b.pheromone.available;
 }

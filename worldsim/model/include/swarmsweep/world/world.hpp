@@ -37,6 +37,9 @@ class World {
   double period_s() const { return period_s_; }
   // What UAV `id` senses at the current step.
   const protocol::SensorBundle& bundle(std::size_t id) const { return bundles_[id]; }
+  // The same for an agent that takes its inbox's payloads (sim::SimAgent::step_consuming): nothing
+  // reads a bundle after its agent's step, and sense() fills every bundle afresh each step.
+  protocol::SensorBundle& bundle_to_consume(std::size_t id) { return bundles_[id]; }
 
   // Integrates one control period. commands[i] == nullptr: UAV i gets no new command this step
   // (it keeps its previous setpoint). Then senses for the next step.

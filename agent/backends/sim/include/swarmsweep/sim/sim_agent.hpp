@@ -37,11 +37,14 @@ class SimAgent {
   protocol::Command step(const protocol::SensorBundle& bundle);
   // The same into `command`, keeping its storage (the in-process runner steps thousands of agents).
   void step(const protocol::SensorBundle& bundle, protocol::Command& command);
+  // The same, taking the inbox's payloads from `bundle` (SimRobot::consume) rather than copying them.
+  void step_consuming(protocol::SensorBundle& bundle, protocol::Command& command);
   // What the controller reported at the last step (not part of the command's setpoint).
   const controllers::Telemetry& telemetry() const { return telemetry_; }
   int id() const { return robot_.id(); }
 
  private:
+  void run_controller(protocol::Command& command);
   SimRobot robot_;
   std::unique_ptr<controllers::Controller> controller_;
   bool initialised_ = false;

@@ -21,6 +21,9 @@ class SimRobot : public hal::Robot {
 
   // Starts a step: the devices now show this bundle and the outbox is empty.
   void load(const protocol::SensorBundle& bundle);
+  // The same, taking the inbox's payloads instead of copying them: `bundle`'s messages are left
+  // holding earlier payloads' storage, for whoever fills the bundle next.
+  void consume(protocol::SensorBundle& bundle);
   // Ends a step: the setpoints in force and the broadcasts made during it.
   protocol::Command command() const;
   // The same into `out`, keeping its outbox's storage.
@@ -47,6 +50,7 @@ class SimRobot : public hal::Robot {
   void seal() { sealed_ = true; }
 
  private:
+  void load_devices(const protocol::SensorBundle& bundle);  // every device but the radio
   void ask(bool DeviceSet::*device, const char* name) const;
   struct Devices;
   int id_;
