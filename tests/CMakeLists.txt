@@ -43,12 +43,28 @@ swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link swar
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
 
-# Whole-system scenarios with real processes over DDS on this machine (label: integration).
+# Whole-system scenarios with real processes over DDS on this machine (label: integration). They
+# run one at a time (RUN_SERIAL), except those that wait on the wall clock: flights of real flight
+# stacks and of the fake autopilot, which use a few percent of a core for a minute or three. Those
+# run beside each other and beside the unit tests (swarmsweep_wall_clock_test), each on a DDS
+# domain of its own; the fake autopilot's tests, which pick ports at random from 14600-14999,
+# never run two at once.
+function(swarmsweep_wall_clock_test test)
+  cmake_parse_arguments(ARG "" "LOCK" "" ${ARGN})
+  set_tests_properties(${test} PROPERTIES LABELS "integration;wall_clock" RUN_SERIAL FALSE)
+  if(ARG_LOCK)
+    set_tests_properties(${test} PROPERTIES RESOURCE_LOCK ${ARG_LOCK})
+  endif()
+endfunction()
+
 file(GLOB integration_scripts CONFIGURE_DEPENDS integration/test_*.sh)
 foreach(script ${integration_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+endforeach()
+foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
+  swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports)
 endforeach()
 # Beyond the paper's swarm: 50 agent processes equal the in-process run; 100 join and run (label
 # scale, to leave out with -LE scale).
@@ -89,26 +105,33 @@ set_tests_properties(integration.sons_self_healing.arw.1 PROPERTIES LABELS integ
 foreach(profile px4 ardupilot)
   add_test(NAME integration.mavlink_backend.${profile}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/mavlink_backend.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
-  set_tests_properties(integration.mavlink_backend.${profile} PROPERTIES LABELS integration TIMEOUT 180 RUN_SERIAL TRUE)
+  set_tests_properties(integration.mavlink_backend.${profile} PROPERTIES TIMEOUT 180)
+  swarmsweep_wall_clock_test(integration.mavlink_backend.${profile} LOCK mavlink_fake_ports)
   math(EXPR domain "${domain} + 1")
 endforeach()
 # Real flight stacks (ArduCopter SITL, PX4 SITL with SIH; deploy/sitl.sh finds them): skipped,
 # with the reason, where they are not installed. Label sitl: `ctest -L sitl` runs them alone.
+set(domain 189)
 foreach(profile ardupilot px4)
   add_test(NAME integration.sitl_${profile}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_flight.sh ${CMAKE_BINARY_DIR} ${profile})
-  set_tests_properties(integration.sitl_${profile} PROPERTIES LABELS "integration;sitl" TIMEOUT 300 RUN_SERIAL TRUE
-                       SKIP_RETURN_CODE 77)
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_flight.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
+  set_tests_properties(integration.sitl_${profile} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+  swarmsweep_wall_clock_test(integration.sitl_${profile})
+  set_property(TEST integration.sitl_${profile} APPEND PROPERTY LABELS sitl)
+  math(EXPR domain "${domain} + 1")
 endforeach()
 # Hardware in the loop: ArduCopter SITL vehicles among simulated UAVs (deploy/hil.sh); skipped
 # without ArduCopter SITL.
 add_test(NAME integration.hil_rb COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hil_rb.sh ${CMAKE_BINARY_DIR} 175)
 add_test(NAME integration.hil_sons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/hil_sons.sh ${CMAKE_BINARY_DIR} 176)
-set_tests_properties(integration.hil_rb integration.hil_sons PROPERTIES LABELS "integration;sitl;hil" TIMEOUT 480
-                     RUN_SERIAL TRUE SKIP_RETURN_CODE 77)
-add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR})
-set_tests_properties(integration.sitl_faults PROPERTIES LABELS "integration;sitl" TIMEOUT 600 RUN_SERIAL TRUE
-                     SKIP_RETURN_CODE 77)
+add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR} 191)
+set_tests_properties(integration.hil_rb integration.hil_sons PROPERTIES TIMEOUT 480 SKIP_RETURN_CODE 77)
+set_tests_properties(integration.sitl_faults PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+foreach(test integration.hil_rb integration.hil_sons integration.sitl_faults)
+  swarmsweep_wall_clock_test(${test})
+  set_property(TEST ${test} APPEND PROPERTY LABELS sitl)
+endforeach()
+set_property(TEST integration.hil_rb integration.hil_sons APPEND PROPERTY LABELS hil)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
 foreach(module test_summary test_figures test_experiment_run test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# sitl_faults.sh BUILD_DIR
+# sitl_faults.sh BUILD_DIR [DOMAIN]
 # Faults against the real flight stacks (ArduCopter SITL and PX4 SITL with SIH), each where it
 # applies, with a ground station of the test's own (tests/sitl/gcs.js) acting as the pilot:
 #  - a parameter that makes a pre-arm check fail (ArduPilot BATT_ARM_VOLT, PX4 SYS_HAS_NUM_DIST):
@@ -11,7 +11,7 @@
 # Skipped (exit 77) when neither flight stack is there.
 source "$(dirname "$0")/common.sh"
 source "${here}/sitl_common.sh"
-DOMAIN="$(free_domain)"
+DOMAIN="${2:-$(free_domain)}"
 RUN_DIR="${OUT}"
 mkdir -p "${OUT}/logs"
 profiles=()

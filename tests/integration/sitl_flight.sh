@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# sitl_flight.sh BUILD_DIR PROFILE
+# sitl_flight.sh BUILD_DIR PROFILE [DOMAIN]
 # An RB agent on the MAVLink backend flies a real flight stack (PROFILE ardupilot: ArduCopter SITL
 # over tcp://; px4: PX4 SITL with SIH over udp://), started with it, with scripted perception:
 #  - it waits until the autopilot is ready, takes control and takes off, with no refused arm;
@@ -15,7 +15,7 @@ source "$(dirname "$0")/common.sh"
 source "${here}/sitl_common.sh"
 profile="$2"
 sitl_available "${profile}" || exit 77
-DOMAIN="$(free_domain)"
+DOMAIN="${3:-$(free_domain)}"
 RUN_DIR="${OUT}"
 mkdir -p "${OUT}/logs"
 instance=1

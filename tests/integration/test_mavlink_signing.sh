@@ -7,7 +7,7 @@
 source "$(dirname "$0")/common.sh"
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
-DOMAIN="$(free_domain)"
+DOMAIN=193  # fixed: it runs beside the other wall-clock tests (tests/CMakeLists.txt)
 RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
 mkdir -p "${OUT}/logs"
 echo "swarmsweep signing test" > "${OUT}/right.key"
