@@ -168,6 +168,10 @@ TEST(SpatialGrid, RadioThroughTheGridEqualsBruteForceWithTheSameLossDraws) {
     hal::Random a(99), b(99);
     ASSERT_EQ(deliver(out, uavs, settings, a, &grid), deliver(out, uavs, settings, b));
     EXPECT_EQ(a.uniform01(), b.uniform01()) << "the loss draws differ in number";
+    // Without loss the grid's receivers come in no particular order: the inboxes are the same.
+    const RadioSettings lossless{10, 0, true};
+    hal::Random e(99), f(99);
+    ASSERT_EQ(deliver(out, uavs, lossless, e, &grid), deliver(out, uavs, lossless, f));
     // Sender positions from each receiver's rotation, computed once (as the world does): the same.
     std::vector<hal::Rotation> frames;
     for (const auto& u : uavs) frames.emplace_back(-u.yaw);

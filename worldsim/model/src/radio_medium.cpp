@@ -29,7 +29,8 @@ void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, cons
     for (const auto& message : outboxes[s]) {
       const double range = std::min(message.range, settings.max_range_m);
       if (std::isnan(range)) continue;  // a NaN range reaches no one
-      if (grid) grid->candidates(uavs[s].position.head<2>(), range, near);
+      // Receivers in id order only for the loss draws' order: each inbox fills in sender order.
+      if (grid) grid->candidates(uavs[s].position.head<2>(), range, near, settings.loss_probability > 0);
       for (const std::size_t r : grid ? near : everyone) {
         if (r == s || !uavs[r].alive) continue;
         const Eigen::Vector3d rel = uavs[s].position - uavs[r].position;
