@@ -171,7 +171,13 @@ Participant::Participant(int domain, const std::string& name, double lease_s, in
     udp->sendBufferSize = kSocketBufferBytes;
     transport.user_transports.push_back(udp);
   }
-  if (participant_id >= 0) {
+  // Fast DDS 2.9 identifies a participant by its process and participant id. When one with a fixed
+  // id fails to enable (another participant has its ports), deleting it also finds, by that
+  // identity, a participant of this process that got the same id automatically, and deletes that
+  // one's insides instead (found in link_tests run as one process: a world that vanished, then a
+  // crash). A process with one participant per domain (an agent, the world) never meets it; a
+  // process with several takes whatever id is free.
+  if (participant_id >= 0 && factory->lookup_participants(domain).empty()) {
     qos.wire_protocol().participant_id = participant_id;
     participant_ = factory->create_participant(domain, qos);
     qos.wire_protocol().participant_id = -1;
