@@ -50,8 +50,9 @@ target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config 
 # domain of its own; the fake autopilot's tests, which pick ports at random from 14600-14999,
 # never run two at once.
 function(swarmsweep_wall_clock_test test)
-  cmake_parse_arguments(ARG "" "LOCK" "" ${ARGN})
-  set_tests_properties(${test} PROPERTIES LABELS "integration;wall_clock" RUN_SERIAL FALSE)
+  cmake_parse_arguments(ARG "" "LOCK" "LABELS" ${ARGN})
+  set(labels integration wall_clock ${ARG_LABELS})
+  set_tests_properties(${test} PROPERTIES LABELS "${labels}" RUN_SERIAL FALSE)
   if(ARG_LOCK)
     set_tests_properties(${test} PROPERTIES RESOURCE_LOCK ${ARG_LOCK})
   endif()
@@ -116,8 +117,7 @@ foreach(profile ardupilot px4)
   add_test(NAME integration.sitl_${profile}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_flight.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
   set_tests_properties(integration.sitl_${profile} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
-  swarmsweep_wall_clock_test(integration.sitl_${profile})
-  set_property(TEST integration.sitl_${profile} APPEND PROPERTY LABELS sitl)
+  swarmsweep_wall_clock_test(integration.sitl_${profile} LABELS sitl)
   math(EXPR domain "${domain} + 1")
 endforeach()
 # Hardware in the loop: ArduCopter SITL vehicles among simulated UAVs (deploy/hil.sh); skipped
@@ -127,11 +127,9 @@ add_test(NAME integration.hil_sons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inte
 add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR} 191)
 set_tests_properties(integration.hil_rb integration.hil_sons PROPERTIES TIMEOUT 480 SKIP_RETURN_CODE 77)
 set_tests_properties(integration.sitl_faults PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
-foreach(test integration.hil_rb integration.hil_sons integration.sitl_faults)
-  swarmsweep_wall_clock_test(${test})
-  set_property(TEST ${test} APPEND PROPERTY LABELS sitl)
-endforeach()
-set_property(TEST integration.hil_rb integration.hil_sons APPEND PROPERTY LABELS hil)
+swarmsweep_wall_clock_test(integration.hil_rb LABELS sitl hil)
+swarmsweep_wall_clock_test(integration.hil_sons LABELS sitl hil)
+swarmsweep_wall_clock_test(integration.sitl_faults LABELS sitl)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
 foreach(module test_summary test_figures test_experiment_run test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)
