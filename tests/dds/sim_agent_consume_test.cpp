@@ -19,15 +19,6 @@ std::shared_ptr<spdlog::logger> quiet() {
   return std::make_shared<spdlog::logger>("consume", std::make_shared<spdlog::sinks::null_sink_mt>());
 }
 
-protocol::ReceivedMessage message(int sender, std::vector<std::uint8_t> payload, bool positioned) {
-  protocol::ReceivedMessage m;
-  m.sender = sender;
-  m.payload = std::move(payload);
-  m.has_position = positioned;
-  if (positioned) m.position = {1.0 * sender, -2.0, 0.5};
-  return m;
-}
-
 void expect_same_inbox(const hal::Radio& a, const hal::Radio& b) {
   ASSERT_EQ(a.received().size(), b.received().size());
   for (std::size_t i = 0; i < a.received().size(); ++i) {
@@ -43,7 +34,6 @@ TEST(SimRobotConsume, ShowsTheInboxAsLoadDoesStepAfterStep) {
   protocol::SensorBundle bundle;
   bundle.period_s = 0.1;
   bundle.sender_positions = true;
-  bundle.inbox = {message(1, {1, 2, 3}, true), message(4, {9}, false), message(7, {}, true)};
   // Steps with inboxes that grow, shrink and change their payloads' lengths, refilled in place as
   // the world refills a consumed bundle (its messages then hold the robot's older payloads).
   const std::vector<std::vector<std::vector<std::uint8_t>>> steps = {
