@@ -211,9 +211,7 @@ def summarise(plan, specs):
     summary.write_csv(rows, out / "summary.csv")
     table = summary.markdown_table(rows)
     (out / "summary.md").write_text(table)
-    figures.coverage_over_time(folders, out / "coverage_over_time.png")
-    figures.violins(records, out / "violins.png")
-    figures.heatmaps(folders, out / "heatmaps.png")
+    figures.draw_all(records, folders, out)
     print("\n" + table)
     print(f"experiment: wrote {', '.join(SUMMARY_FILES)} in {out}")
 
@@ -239,9 +237,11 @@ def main(argv):
             revision = git_revision()
             prepare_results(plan, revision)
             failures = run_all(plan, revision, specs)
-        summarise(plan, specs)
-        if args.publish:
-            publish(plan, args.publish.resolve())
+        every_run_failed = failures and not any(is_done(s, plan["out"]) for s in specs)
+        if not every_run_failed:  # with nothing to summarise, the failures below are the news
+            summarise(plan, specs)
+            if args.publish:
+                publish(plan, args.publish.resolve())
     except UsageError as e:
         print(f"experiment: {e}", file=sys.stderr)
         return 2

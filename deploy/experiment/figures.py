@@ -1,6 +1,8 @@
 """The experiment's figures, like the paper's: mean coverage over time, violin plots of CCT, TCU
 and LCU, and a mean visit-count heatmap per approach (PNG, Debian's matplotlib)."""
+import concurrent.futures
 import math
+import multiprocessing
 import warnings
 
 import matplotlib
@@ -116,3 +118,14 @@ def heatmaps(folders_by_approach, path):
     fig.colorbar(image, ax=axes, shrink=0.8, label="visits")
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def draw_all(records_by_approach, folders_by_approach, out):
+    """The three figures into out/, two at a time: each takes matplotlib about half a second to a
+    second, and a forked process needs no imports again."""
+    jobs = [(heatmaps, folders_by_approach, out / "heatmaps.png"),
+            (coverage_over_time, folders_by_approach, out / "coverage_over_time.png"),
+            (violins, records_by_approach, out / "violins.png")]
+    with concurrent.futures.ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork")) as pool:
+        for done in [pool.submit(draw, data, path) for draw, data, path in jobs]:
+            done.result()  # a figure's error is raised here

@@ -7,6 +7,7 @@ wall time) is written, so a folder without .partial is a finished run and is nev
 import dataclasses
 import json
 import os
+import select
 import shutil
 import signal
 import threading
@@ -58,6 +59,24 @@ def command(spec: RunSpec, config: Path, backend: str, build: Path, out: Path, d
             "--no-plots", "--quiet"]
 
 
+def wait_for_exit(child: subprocess.Popen, timeout_s: float):
+    """The child's exit code, or None once timeout_s has passed. Popen.wait(timeout) polls with
+    sleeps of up to 50 ms, which cost a short run about 30 ms after its end (measured); a pidfd
+    wakes us as the child exits."""
+    try:
+        pidfd = os.pidfd_open(child.pid)
+    except (AttributeError, OSError):  # no pidfd (an old kernel): poll after all
+        try:
+            return child.wait(timeout=timeout_s)
+        except subprocess.TimeoutExpired:
+            return None
+    try:
+        ready, _, _ = select.select([pidfd], [], [], timeout_s)
+    finally:
+        os.close(pidfd)
+    return child.wait() if ready else None
+
+
 class Runner:
     """Starts runs as child processes (each in its own process group, so that an interrupt stops
     a DDS run's world, monitor and agents too)."""
@@ -84,10 +103,9 @@ class Runner:
                                          stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
                 self.children.add(child)
             try:
-                code = child.wait(timeout=self.timeout_s)
-            except subprocess.TimeoutExpired:
-                self._kill(child)
-                code = None
+                code = wait_for_exit(child, self.timeout_s)
+                if code is None:
+                    self._kill(child)
             finally:
                 self.children.discard(child)
         wall = time.monotonic() - start

@@ -115,6 +115,18 @@ class BadInput(unittest.TestCase):
         self.check_refused("scenario: cannot read", "--scenario", "/nonexistent.yaml")
 
 
+class TimedOut(unittest.TestCase):
+    def test_a_run_past_its_time_limit_is_stopped_and_reported(self):
+        with tempfile.TemporaryDirectory() as d:
+            # No run can start, let alone finish, within a millisecond.
+            r = run_experiment(Path(d) / "out", "--scenario", str(SHORT), "--approaches", "rb", "--runs", "2",
+                               "--run-timeout-s", "0.001")
+            self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
+            self.assertIn("2 runs failed", r.stderr)
+            self.assertEqual(r.stderr.count("timed out after 0.001 s"), 2, r.stderr)
+            self.assertEqual(list((Path(d) / "out").glob("runs/*/*/run.json")), [])
+
+
 class Interrupted(unittest.TestCase):
     def test_ctrl_c_then_resume_redoes_no_finished_run(self):
         with tempfile.TemporaryDirectory() as d:
