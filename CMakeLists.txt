@@ -9,6 +9,12 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 # Bit-identical results across processes need the same floating-point code everywhere.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
+# Eigen's products use fused multiply-adds wherever the target has them, whatever -ffp-contract
+# says, so a build with CXXFLAGS=-march=native gave other results (an LDR-Repulsive run of seed 4).
+# agent/hal/include/swarmsweep/hal/geometry.hpp refuses to compile with FMA on.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i[3-6]86")
+  add_compile_options(-mno-fma -mno-fma4)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(spdlog REQUIRED)

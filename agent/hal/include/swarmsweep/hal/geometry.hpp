@@ -2,6 +2,10 @@
 
 #include <Eigen/Core>
 
+#if defined(__FMA__) || defined(__FMA4__)
+#error "swarmsweep: fused multiply-add is on (-march?); Eigen would use it and results would change (see CMakeLists.txt)"
+#endif
+
 #include <cmath>
 
 namespace swarmsweep::hal {
