@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
+
 namespace swarmsweep::record {
 namespace {
 
@@ -132,6 +136,32 @@ TEST(Recording, QuantisationIsMillimetresAndTenthsOfMilliradians) {
   EXPECT_EQ(quantise(3.14159, kRadiansPerUnit), 31416);
   EXPECT_EQ(quantise(std::nan(""), kMetresPerUnit), 0);
   EXPECT_NEAR(yaw_of(31416), 3.1416, 1e-12);
+}
+
+// The reference: what quantise was, std::round and a clamp.
+std::int32_t rounded(double value, double unit) {
+  const double q = std::round(value / unit);
+  if (!std::isfinite(q)) return 0;
+  return static_cast<std::int32_t>(std::clamp(q, -2.0e9, 2.0e9));
+}
+
+TEST(Recording, QuantisationEqualsRoundingHalvesAwayFromZero) {
+  const double edges[] = {0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                          std::nextafter(0.5, 1.0), std::nextafter(-0.5, -1.0), 4503599627370495.5,
+                          4503599627370496.0, -4503599627370497.0, 1.9999999995e9, 2.0000000005e9, -3e9, 1e300,
+                          -1e300, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
+                          std::numeric_limits<double>::denorm_min(), std::nan("")};
+  for (const double x : edges) EXPECT_EQ(quantise(x, 1.0), rounded(x, 1.0)) << x;
+  std::mt19937_64 random(7);
+  std::uniform_real_distribution<double> metres(-500.0, 500.0);
+  std::uniform_int_distribution<std::int64_t> halves(-8'000'000'000, 8'000'000'000);
+  for (int k = 0; k < 200'000; ++k) {
+    const double x = metres(random);
+    ASSERT_EQ(quantise(x, kMetresPerUnit), rounded(x, kMetresPerUnit)) << x;
+    ASSERT_EQ(quantise(x / 100, kRadiansPerUnit), rounded(x / 100, kRadiansPerUnit)) << x;
+    const double half = static_cast<double>(halves(random)) / 2;  // exact halves, and whole numbers
+    ASSERT_EQ(quantise(half, 1.0), rounded(half, 1.0)) << half;
+  }
 }
 
 }  // namespace

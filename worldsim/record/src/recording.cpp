@@ -143,7 +143,16 @@ std::vector<std::uint8_t> gunzip(const std::vector<std::uint8_t>& packed,
 }  // namespace
 
 std::int32_t quantise(double value, double unit) {
-  const double q = std::round(value / unit);
+  const double x = value / unit;
+  // std::round without its call (four per UAV per step): below 2^52 the part after the point is
+  // exactly x - trunc(x), and halves go away from zero.
+  if (std::abs(x) < 4503599627370496.0) {
+    const auto t = static_cast<std::int64_t>(x);
+    const double fraction = x - static_cast<double>(t);
+    const std::int64_t q = t + (fraction >= 0.5) - (fraction <= -0.5);
+    return static_cast<std::int32_t>(std::clamp<std::int64_t>(q, -2'000'000'000, 2'000'000'000));
+  }
+  const double q = std::round(x);
   if (!std::isfinite(q)) return 0;
   return static_cast<std::int32_t>(std::clamp(q, -2.0e9, 2.0e9));
 }
