@@ -400,13 +400,14 @@ void SonsNode::keep_formation(const BrainMotion&) {
   }
   const Heard& ph = parent_heard->second;
   const double psi = pose->yaw;  // parent's heading relative to ours
-  const Eigen::Vector2d offset = hal::rotate(formation_.offset_from(parent_node, node_), psi);
+  const hal::Rotation to_ours(psi);  // one sine and cosine for the offset and the feedforward
+  const Eigen::Vector2d offset = to_ours(formation_.offset_from(parent_node, node_));
   const Eigen::Vector2d target = pose->position.head<2>() + offset;
   formation_error_m_ = target.norm();
   own_settled_ = parent_node == formation_.node(node_).parent && target.norm() < p_.settle_tolerance_m &&
                  std::abs(flight.state().altitude - formation_.node(node_).altitude) < p_.settle_tolerance_m &&
                  std::abs(psi) < hal::deg2rad(2);
-  const Eigen::Vector2d feedforward = hal::rotate(ph.velocity, psi) + ph.yaw_rate * Eigen::Vector2d(-offset.y(), offset.x());
+  const Eigen::Vector2d feedforward = to_ours(ph.velocity) + ph.yaw_rate * Eigen::Vector2d(-offset.y(), offset.x());
   const bool sampling = formation_.node(node_).role == NodeRole::Sampling && go_ && !paused_;
   const double limit = sampling ? p_.speed_m_s * (1 + p_.sampling_speed_margin) : p_.max_speed_m_s;
   commanded_velocity_ = clamp_norm(feedforward + p_.position_gain * target, limit);
