@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 
@@ -72,6 +75,57 @@ TEST(Scenario, UnreadableFileIsNamed) {
   } catch (const ConfigError& e) {
     EXPECT_STREQ(e.what(), "config: cannot read '/nonexistent/scenario.yaml'");
   }
+}
+
+TEST(Scenario, ARepeatedKeyIsRefusedNotIgnored) {
+  EXPECT_EQ(error_of("agents: 25\nagents: 3\n"), "config: duplicate key 'agents'");
+  EXPECT_EQ(error_of("world:\n  cell_m: 1\n  cell_m: -1\n"), "config: duplicate key 'world.cell_m'");
+}
+
+TEST(Scenario, InfinityAndNanAreRefusedWithTheirKey) {
+  EXPECT_EQ(error_of("world:\n  max_time_s: .inf\n"), "config: world.max_time_s: expected a finite number, got '.inf'");
+  EXPECT_EQ(error_of("world:\n  start:\n    heading_min_deg: .nan\n"),
+            "config: world.start.heading_min_deg: expected a finite number, got '.nan'");
+  EXPECT_EQ(error_of("world:\n  camera:\n    noise_m: .inf\n"), "config: world.camera.noise_m: expected a finite number, got '.inf'");
+  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[0,0],[10,0],[.nan,10]]\n"),
+            "config: world.arena.polygon: vertex coordinates must be finite numbers");
+}
+
+TEST(Scenario, AStarPolygonIsRefusedThoughEveryTurnIsLeft) {
+  // A pentagram: its five turns are all counter-clockwise, and they add up to 4 pi.
+  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[20,0],[-16.2,11.8],[6.2,-19],[6.2,19],[-16.2,-11.8]]\n"),
+            "config: world.arena.polygon: must be convex: its edges cross each other");
+  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[0,0],[40,0],[40,40],[0,40]]\n"), "");
+}
+
+TEST(Scenario, SizesBeyondMemoryOrTimeAreRefusedBeforeTheRun) {
+  EXPECT_EQ(error_of("world:\n  cell_m: 0.000001\n  region_m: 0.000001\n"),
+            "config: world.cell_m: gives 1.6e+15 coverage cells over an arena of 40 x 40 m, more than 100000000");
+  EXPECT_EQ(error_of("world:\n  region_m: 0.5\n"), "config: world.region_m: must not be less than world.cell_m");
+  EXPECT_EQ(error_of("world:\n  substep_s: 0.000000001\n"),
+            "config: world.substep_s: gives 100000000 sub-steps per control step, more than 10000");
+  EXPECT_EQ(error_of("world:\n  max_time_s: 1e300\n"),
+            "config: world.max_time_s: gives 1e+301 control steps, more than 1000000000");
+  EXPECT_EQ(error_of("world:\n  cell_m: 0.01\n  region_m: 1\n"), "");  // 16 million cells
+}
+
+TEST(Scenario, ASonsBrainMustBeOneOfTheAgents) {
+  EXPECT_EQ(error_of("approach: sons-bs\nagents: 25\ncontrollers:\n  sons:\n    brain_id: 500\n"),
+            "config: controllers.sons.brain_id: 500 is not below agents (25)");
+  EXPECT_EQ(error_of("approach: rb\nagents: 25\ncontrollers:\n  sons:\n    brain_id: 500\n"), "");
+}
+
+TEST(Scenario, AFifoIsRefusedInsteadOfReadForEver) {
+  const auto fifo = std::filesystem::temp_directory_path() / ("scenario_fifo_" + std::to_string(::getpid()));
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  try {
+    load_scenario(fifo.string());
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "config: '" + fifo.string() + "' is not a regular file");
+  }
+  std::filesystem::remove(fifo);
 }
 
 TEST(Scenario, ShippedPaperConfigLoadsAndEqualsTheDefaults) {

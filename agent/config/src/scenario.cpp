@@ -3,7 +3,10 @@
 #include "swarmsweep/config/yaml_reader.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <sstream>
 
 namespace swarmsweep::config {
@@ -30,17 +33,24 @@ void read_polygon(YamlSection& s, WorldParams& w) {
     } catch (const YAML::Exception&) {
       s.fail("polygon", "vertex coordinates must be numbers");
     }
+    if (!std::isfinite(w.arena_polygon.back().first) || !std::isfinite(w.arena_polygon.back().second)) {
+      s.fail("polygon", "vertex coordinates must be finite numbers");
+    }
   }
   if (w.arena_polygon.empty()) return;  // [] = the square of size_m
   if (w.arena_polygon.size() < 3) s.fail("polygon", "needs at least 3 vertices");
   const auto n = w.arena_polygon.size();
+  double turned = 0;  // a star's turns are all left too, but they add up to 4 pi or more
   for (std::size_t i = 0; i < n; ++i) {
     const auto& a = w.arena_polygon[i];
     const auto& b = w.arena_polygon[(i + 1) % n];
     const auto& c = w.arena_polygon[(i + 2) % n];
     const double cross = (b.first - a.first) * (c.second - b.second) - (b.second - a.second) * (c.first - b.first);
+    const double dot = (b.first - a.first) * (c.first - b.first) + (b.second - a.second) * (c.second - b.second);
     if (cross <= 0) s.fail("polygon", "must be convex with vertices in counter-clockwise order");
+    turned += std::atan2(cross, dot);
   }
+  if (std::abs(turned - 2 * M_PI) > 1e-6) s.fail("polygon", "must be convex: its edges cross each other");
 }
 
 // `auto` (nullopt), true or false.
@@ -410,6 +420,35 @@ void validate(const Scenario& s) {
   if (s.world.substep_s > s.period_s()) {
     throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
   }
+  // Sizes that would not fit in memory or time: refused here, naming the key, rather than
+  // failing later as an allocation error or a run that never ends.
+  const auto amount = [](double v) {  // whole numbers as such, huge ones as 1.6e+15
+    std::ostringstream text;
+    if (v < 1e12) text << std::fixed << std::setprecision(0);
+    else text << std::setprecision(2);
+    text << v;
+    return text.str();
+  };
+  const auto too_many = [&](const std::string& key, double count, const std::string& what, double limit) {
+    if (count > limit) throw ConfigError("config: " + key + ": gives " + amount(count) + " " + what + ", more than " + amount(limit));
+  };
+  double width = s.world.arena_size_m, height = s.world.arena_size_m;
+  if (!s.world.arena_polygon.empty()) {
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (const auto& [x, y] : s.world.arena_polygon) {
+      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    }
+    width = x1 - x0, height = y1 - y0;
+  }
+  too_many("world.cell_m", std::ceil(width / s.world.cell_m) * std::ceil(height / s.world.cell_m),
+           "coverage cells over an arena of " + amount(width) + " x " + amount(height) + " m", 1e8);
+  if (s.world.region_m < s.world.cell_m) throw ConfigError("config: world.region_m: must not be less than world.cell_m");
+  too_many("world.substep_s", s.period_s() / s.world.substep_s, "sub-steps per control step", 1e4);
+  too_many("world.max_time_s", s.world.max_time_s / s.period_s(), "control steps", 1e9);
+  if (s.approach.rfind("sons", 0) == 0 && s.controllers.sons.brain_id >= s.agents) {
+    throw ConfigError("config: controllers.sons.brain_id: " + std::to_string(s.controllers.sons.brain_id) +
+                      " is not below agents (" + std::to_string(s.agents) + ")");
+  }
 }
 
 WorldParams resolved_world(const Scenario& s) {
@@ -432,6 +471,12 @@ Scenario parse_scenario(const std::string& yaml_text) {
 
 Scenario load_scenario(const std::string& path) {
   if (path.empty()) return Scenario{};
+  std::error_code error;
+  const auto type = std::filesystem::status(path, error).type();
+  if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular &&
+      type != std::filesystem::file_type::unknown) {  // a FIFO would block the read for ever
+    throw ConfigError("config: '" + path + "' is not a regular file");
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError("config: cannot read '" + path + "'");
   std::stringstream text;

@@ -6,9 +6,14 @@
 namespace swarmsweep::config {
 
 YamlSection::YamlSection(YAML::Node node, std::string path) : node_(node), path_(std::move(path)) {
-  if (node_ && !node_.IsNull() && !node_.IsMap()) {
-    throw ConfigError("config: " + (path_.empty() ? std::string("top level") : path_) +
-                      ": expected a mapping of keys");
+  const std::string where = path_.empty() ? std::string("top level") : path_;
+  if (node_ && !node_.IsNull() && !node_.IsMap()) throw ConfigError("config: " + where + ": expected a mapping of keys");
+  if (!node_ || !node_.IsMap()) return;
+  // yaml-cpp keeps both of a repeated key and answers with the first: the second would be ignored.
+  std::set<std::string> keys;
+  for (const auto& kv : node_) {
+    if (!kv.first.IsScalar()) throw ConfigError("config: " + where + ": keys must be plain names");
+    if (!keys.insert(kv.first.Scalar()).second) throw ConfigError("config: duplicate key '" + key_path(kv.first.Scalar()) + "'");
   }
 }
 

@@ -1,14 +1,17 @@
-// Strict YAML reading: every key must be known, every value of the right type; errors name the key.
+// Strict YAML reading: every key must be known and given once, every value of the right type (a
+// number finite); errors name the key.
 #pragma once
 
 #include "swarmsweep/config/config_error.hpp"
 
 #include <yaml-cpp/yaml.h>
 
+#include <cmath>
 #include <cstdint>
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace swarmsweep::config {
 
@@ -25,6 +28,9 @@ class YamlSection {
       value = child.as<T>();
     } catch (const YAML::Exception&) {
       fail(key, "expected " + type_name(T{}) + ", got '" + scalar_text(child) + "'");
+    }
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value)) fail(key, "expected a finite number, got '" + scalar_text(child) + "'");
     }
   }
   // A nested mapping; absent = empty (all defaults).
