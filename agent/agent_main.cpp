@@ -31,14 +31,10 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember({"px4", "ardupilot"}));
     app.add_option("--step-log", step_log, "write every step's sensor bundle and command here (JSON lines; agent_replay reads it)");
     app.add_option("--wait-world-s", wait_world_s, "give up when no world simulator appears for this long")
-        ->check(CLI::PositiveNumber);
+        ->check(config::positive_number());
     config::ProcessOptions process;
     process.add_to(app, true);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "agent")) return *code;
     auto log = config::setup_logging("agent-" + std::to_string(id), process.log_file, process.log_level);
     const auto scenario = options.load();
     if (id >= scenario.agents) {

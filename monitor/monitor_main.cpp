@@ -62,14 +62,14 @@ int main(int argc, char** argv) {
     app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
     app.add_option("--timeout-s", timeout_s, "give up after this long without a result (0 = never)")
-        ->check(CLI::NonNegativeNumber);
-    app.add_option("--every-s", every_s, "seconds between progress lines")->check(CLI::PositiveNumber);
+        ->check(config::non_negative_number());
+    app.add_option("--every-s", every_s, "seconds between progress lines")->check(config::positive_number());
     std::optional<int> http_port;
     app.add_option("--http", http_port, "serve the web view on this port (0 = any free port)")->check(CLI::Range(0, 65535));
     std::string http_host = "0.0.0.0";
     app.add_option("--http-host", http_host, "address the web view listens on");
     double linger_s = 2;
-    app.add_option("--http-linger-s", linger_s, "keep serving this long after the run ends")->check(CLI::NonNegativeNumber);
+    app.add_option("--http-linger-s", linger_s, "keep serving this long after the run ends")->check(config::non_negative_number());
     std::string replay_dir;
     app.add_option("--replay", replay_dir, "serve this run folder's recording instead of watching DDS (needs --http)")
         ->check(CLI::ExistingDirectory);
@@ -77,18 +77,16 @@ int main(int argc, char** argv) {
     app.add_option("--vehicles", vehicles, "watch N real vehicles (agent --backend mavlink) instead of a run (needs --http)")
         ->check(CLI::Range(1, 999));
     double replay_speed = 10;
-    app.add_option("--replay-speed", replay_speed, "replay speed, times real time")->check(CLI::Range(0.01, 10000.0));
+    app.add_option("--replay-speed", replay_speed, "replay speed, times real time")
+        ->check(config::finite_number())
+        ->check(CLI::Range(0.01, 10000.0));
     bool no_recording = false;
     app.add_flag("--no-recording", no_recording, "do not write recording.bin.gz (the replay) into the run folder");
     bool no_plots = false;
     app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     config::ProcessOptions process;
     process.add_to(app, true);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "monitor")) return *code;
     auto log = config::setup_logging("monitor", process.log_file, process.log_level);
     if (!replay_dir.empty()) {
       if (!http_port) throw config::ConfigError("--replay needs --http PORT");

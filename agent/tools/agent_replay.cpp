@@ -19,11 +19,7 @@ int main(int argc, char** argv) {
     config::ScenarioOptions options;
     options.add_to(app, false);
     app.add_option("step_log", path, "the step log (JSON lines)")->required()->check(CLI::ExistingFile);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "agent_replay")) return *code;
     std::ifstream in(path);
     std::string line;
     if (!std::getline(in, line)) throw config::ConfigError(path + ": empty step log");

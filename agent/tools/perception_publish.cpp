@@ -70,15 +70,11 @@ int main(int argc, char** argv) {
     app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
     app.add_option("--agent", agent, "the agent whose perception this is")->check(CLI::Range(0, 999));
     app.add_option("--script", script, "YAML script (see the source's header)")->required()->check(CLI::ExistingFile);
-    app.add_option("--rate-hz", rate_hz, "publishing rate")->check(CLI::PositiveNumber);
-    app.add_option("--duration-s", duration_s, "stop after this long (0 = after the last entry)")->check(CLI::NonNegativeNumber);
+    app.add_option("--rate-hz", rate_hz, "publishing rate")->check(config::positive_number());
+    app.add_option("--duration-s", duration_s, "stop after this long (0 = after the last entry)")->check(config::non_negative_number());
     config::ProcessOptions process;
     process.add_to(app, true);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "perception_publish")) return *code;
     auto log = config::setup_logging("perception", process.log_file, process.log_level);
     const auto entries = load_script(script);
     double end_s = duration_s;

@@ -29,16 +29,12 @@ int main(int argc, char** argv) {
     app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
     app.add_option("--as", as, "the agent whose command topic is written")->required()->check(CLI::Range(0, 999));
     app.add_option("--claim", claim, "agent_id written in the payload (default: --as)")->check(CLI::Range(0, 999));
-    app.add_option("--seconds", seconds, "how long to keep trying")->check(CLI::PositiveNumber);
+    app.add_option("--seconds", seconds, "how long to keep trying")->check(config::positive_number());
     std::string approach = "rb";
     app.add_option("--approach", approach, "the approach announced in the status (the world checks it)");
     config::ProcessOptions process;
     process.add_to(app, true);
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "command_injector")) return *code;
     if (claim < 0) claim = as;
     auto log = config::setup_logging("injector", process.log_file, process.log_level);
     sdds::load_profiles(process.dds_profile);

@@ -28,11 +28,7 @@ int main(int argc, char** argv) {
     app.add_flag("--no-plots", no_plots, "write the run folder's data files but not heatmap.png and coverage.png");
     bool no_recording = false;
     app.add_flag("--no-recording", no_recording, "do not write recording.bin.gz (the replay) into the run folder");
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "inproc_run")) return *code;
     auto log = config::setup_logging("inproc", process.log_file, process.log_level);
     const auto scenario = options.load();
     const auto dir = out_dir.empty() ? report::default_run_dir(scenario.approach, scenario.seed) : std::filesystem::path(out_dir);

@@ -26,11 +26,7 @@ int main(int argc, char** argv) {
     std::string print_key;
     app.add_option("--print", print_key, "check the scenario, print one of its values and exit")
         ->check(CLI::IsMember({"agents", "approach", "seed", "domain"}));
-    try {
-      app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-      return app.exit(e);
-    }
+    if (const auto code = config::parse_command_line(app, argc, argv, "worldsim")) return *code;
     auto scenario = options.load();
     if (free_run) scenario.lockstep.free_running = true;
     try {

@@ -4,16 +4,20 @@
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 
 namespace swarmsweep::config {
 
 void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
   app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
-  app.add_option("--seed", seed, "run seed");
+  app.add_option("--seed", seed, "run seed")->check(unsigned_integer());
   app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 10000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
   app.add_option("--real-ids", real_ids, "hardware in the loop: these agents fly real autopilots (added to hil.vehicles, "
@@ -72,6 +76,64 @@ std::shared_ptr<spdlog::logger> setup_logging(const std::string& name, const std
   logger->set_pattern("[%H:%M:%S.%e] [%n] [%l] %v");
   spdlog::set_default_logger(logger);
   return logger;
+}
+
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::string why = e.what();
+    std::replace(why.begin(), why.end(), '\n', ' ');
+    std::cerr << program << ": " << why << " (see --help)\n";
+    return 2;
+  }
+  return std::nullopt;
+}
+
+namespace {
+// A whole string that reads as a double, or nullopt.
+std::optional<double> number_in(const std::string& text) {
+  double value = 0;
+  const char* end = text.data() + text.size();
+  const auto [at, error] = std::from_chars(text.data(), end, value);
+  if (error != std::errc() || at != end || text.empty()) return std::nullopt;
+  return value;
+}
+
+CLI::Validator number_check(const std::string& name, const std::function<bool(double)>& good) {
+  return CLI::Validator(
+      [name, good](std::string& text) -> std::string {
+        const auto value = number_in(text);
+        return value && std::isfinite(*value) && good(*value) ? "" : "must be " + name + ", got '" + text + "'";
+      },
+      "", name);
+}
+}  // namespace
+
+CLI::Validator finite_number() {
+  return number_check("a finite number", [](double) { return true; });
+}
+
+CLI::Validator positive_number() {
+  return number_check("a positive number", [](double v) { return v > 0; });
+}
+
+CLI::Validator non_negative_number() {
+  return number_check("a number >= 0", [](double v) { return v >= 0; });
+}
+
+CLI::Validator unsigned_integer() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::uint64_t value = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, error] = std::from_chars(text.data(), end, value);
+        if (error == std::errc() && at == end && !text.empty()) return "";
+        return "must be a whole number from 0 to " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
+               ", got '" + text + "'";
+      },
+      "", "unsigned integer");
 }
 
 int run_main(const std::string& program, const std::function<int()>& body) {

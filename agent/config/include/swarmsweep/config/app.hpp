@@ -49,4 +49,15 @@ std::shared_ptr<spdlog::logger> setup_logging(const std::string& name, const std
 // Runs `body`, turning any exception into one line on stderr and exit code 1 (2 for bad usage).
 int run_main(const std::string& program, const std::function<int()>& body);
 
+// Parses the command line: nullopt to go on, or the exit code. --help prints the usage (0); a bad
+// option or value prints one line, "<program>: <why> (see --help)" (2).
+std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
+
+// Value checks that CLI11's own do not make: its number checks let NaN and infinity through, an
+// unsigned option reads "-1" as 2^64 - 1, and its range errors print DBL_MAX in full.
+CLI::Validator finite_number();
+CLI::Validator positive_number();
+CLI::Validator non_negative_number();
+CLI::Validator unsigned_integer();
+
 }  // namespace swarmsweep::config

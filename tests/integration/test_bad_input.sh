@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# test_bad_input.sh BUILD_DIR
+# Bad input to the executables gives one line on stderr and exit 2, never a crash, a hang or a run:
+#  - --help prints the usage and exits 0;
+#  - a bad option or value (a negative seed, NaN, an unknown option) is refused by name;
+#  - a bad scenario (a repeated key, infinity, a star arena, a FIFO) is refused by key.
+# Nothing here opens DDS: every case stops at the command line or the scenario.
+source "$(dirname "$0")/common.sh"
+B="${BUILD_DIR}"
+CFG="${OUT}/cfg"
+mkdir -p "${CFG}"
+
+# refused PATTERN COMMAND...: exit 2 within 20 s, one stderr line containing PATTERN.
+refused() {
+  local pattern="$1" status=0
+  shift
+  timeout 20 "$@" > "${OUT}/stdout" 2> "${OUT}/stderr" < /dev/null || status=$?
+  [ "${status}" = 2 ] || fail "$*: exit ${status}, expected 2 ($(head -c 300 "${OUT}/stderr"))"
+  [ "$(wc -l < "${OUT}/stderr")" = 1 ] || fail "$*: $(wc -l < "${OUT}/stderr") lines on stderr, expected 1: $(cat "${OUT}/stderr")"
+  grep -qF -- "${pattern}" "${OUT}/stderr" || fail "$*: no '${pattern}' in: $(cat "${OUT}/stderr")"
+  echo "refused: $* -> $(cat "${OUT}/stderr")"
+}
+
+for exe in worldsim/worldsim worldsim/inproc_run agent/agent monitor/monitor agent/agent_replay agent/perception_publish; do
+  timeout 20 "${B}/${exe}" --help > "${OUT}/help" 2>&1 || fail "${exe} --help did not exit 0"
+  grep -q "Usage" "${OUT}/help" || fail "${exe} --help printed no usage"
+done
+
+run=("${B}/worldsim/inproc_run" --approach rb --out "${OUT}/run" --quiet --no-plots)
+refused "--seed: must be a whole number from 0 to 18446744073709551615, got '-1'" "${run[@]}" --seed -1
+refused "--seed: must be a whole number" "${run[@]}" --seed 99999999999999999999999
+refused "not expected: --bogus" "${run[@]}" --bogus
+refused "--wait-world-s: must be a positive number, got 'nan'" "${B}/agent/agent" --id 0 --wait-world-s nan
+refused "--wait-world-s: must be a positive number, got '-1'" "${B}/agent/agent" --id 0 --wait-world-s -1
+refused "--id is required" "${B}/agent/agent"
+refused "--timeout-s: must be a number >= 0, got 'inf'" "${B}/monitor/monitor" --timeout-s inf
+refused "--replay-speed: must be a finite number, got 'nan'" "${B}/monitor/monitor" --replay-speed nan
+refused "--every-s: must be a positive number, got '0'" "${B}/monitor/monitor" --every-s 0
+refused "--rate-hz: must be a positive number" "${B}/agent/perception_publish" --script /dev/null --rate-hz nan
+
+printf 'agents: 25\nagents: 3\n' > "${CFG}/repeated.yaml"
+refused "config: duplicate key 'agents'" "${run[@]}" --config "${CFG}/repeated.yaml"
+printf 'world:\n  max_time_s: .inf\n' > "${CFG}/infinite.yaml"
+refused "world.max_time_s: expected a finite number, got '.inf'" "${run[@]}" --config "${CFG}/infinite.yaml"
+printf 'world:\n  arena:\n    polygon: [[20,0],[-16.2,11.8],[6.2,-19],[6.2,19],[-16.2,-11.8]]\n' > "${CFG}/star.yaml"
+refused "world.arena.polygon: must be convex: its edges cross each other" "${run[@]}" --config "${CFG}/star.yaml"
+printf 'world:\n  substep_s: 0.000000001\n' > "${CFG}/substeps.yaml"
+refused "world.substep_s: gives 100000000 sub-steps per control step" "${run[@]}" --config "${CFG}/substeps.yaml"
+mkfifo "${CFG}/fifo.yaml"
+refused "is not a regular file" "${run[@]}" --config "${CFG}/fifo.yaml"
+refused "is not a regular file" "${B}/worldsim/worldsim" --config "${CFG}/fifo.yaml" --print agents
+echo "PASS: bad input is refused in one line with exit 2"
