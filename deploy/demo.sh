@@ -22,6 +22,8 @@ for a in "$@"; do
     *) args+=("${a}") ;;
   esac
 done
+# Bad options are refused before the set-up, which can take minutes.
+SWARMSWEEP_SCRIPT_NAME=demo.sh "${root}/deploy/lib/dds_run.sh" --check-only "${args[@]}"
 if [ "${http}" = yes ]; then
   port=8080
   (exec 3<> /dev/tcp/127.0.0.1/8080) 2> /dev/null && port=0  # 8080 is taken: any free port

@@ -3,6 +3,13 @@
 # Usage: deploy/setup.sh [--no-build] [--tests]
 #   --tests  also the packages only the tests need (headless Chromium, its driver, Selenium)
 set -euo pipefail
+for arg in "$@"; do
+  case "${arg}" in
+    -h | --help) sed -n '2,4p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --no-build | --tests) ;;
+    *) echo "setup: unknown option '${arg}' (see --help)" >&2; exit 2 ;;
+  esac
+done
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 log="${root}/build/setup.log"
 mkdir -p "${root}/build"

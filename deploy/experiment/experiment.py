@@ -94,8 +94,9 @@ def validate(plan):
             raise UsageError(f"{key}: expected an integer >= {low}, got {plan[key]!r}")
     if plan["backend"] not in ("inprocess", "dds"):
         raise UsageError(f"backend: expected inprocess or dds, got {plan['backend']!r}")
-    if not isinstance(plan["run_timeout_s"], (int, float)) or plan["run_timeout_s"] <= 0:
-        raise UsageError(f"run_timeout_s: expected a positive number, got {plan['run_timeout_s']!r}")
+    timeout = plan["run_timeout_s"]
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout <= 1e7:  # NaN fails too
+        raise UsageError(f"run_timeout_s: expected a number of seconds in (0, 1e7], got {timeout!r}")
     plan["scenario"] = Path(plan["scenario"]).resolve()
     plan["out"] = Path(plan["out"]).resolve()
     if not plan["scenario"].is_file():

@@ -22,10 +22,11 @@ usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'; }
 approach="" seed="" agents="" config="${root}/deploy/configs/paper.yaml" out="" domain=""
 monitor_args=()
 world_args=()
-quiet=0
+quiet=0 check_only=0 http=""
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
+    --check-only) check_only=1; shift ;;  # demo.sh: check the options before it sets up
     --approach | --seed | --agents | --config | --out | --domain | --http)
       (($# >= 2)) || { echo "${me}: $1 needs a value (see --help)" >&2; exit 2; } ;;&
     --approach) approach="$2"; shift 2 ;;
@@ -34,13 +35,17 @@ while (($#)); do
     --config) config="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
-    --http) monitor_args+=(--http "$2" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}"); shift 2 ;;
+    --http) http="$2"; monitor_args+=(--http "$2" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}"); shift 2 ;;
     --no-plots) world_args+=(--no-plots); shift ;;
     --quiet) quiet=1; monitor_args+=(--every-s 1e9); shift ;;
     *) echo "${me}: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
 [ -r "${config}" ] || { echo "${me}: cannot read the config '${config}'" >&2; exit 2; }
+whole_in() { [[ "$1" =~ ^[0-9]{1,5}$ ]] && ((10#$1 <= $2)); }  # whole_in VALUE MAX: 0..MAX
+[ -z "${domain}" ] || whole_in "${domain}" 232 || { echo "${me}: --domain: expected 0..232, got '${domain}'" >&2; exit 2; }
+[ -z "${http}" ] || whole_in "${http}" 65535 || { echo "${me}: --http: expected a port 0..65535, got '${http}'" >&2; exit 2; }
+((check_only)) && exit 0
 
 scenario=(--config "${config}")
 [ -n "${approach}" ] && scenario+=(--approach "${approach}")

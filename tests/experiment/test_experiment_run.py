@@ -111,6 +111,10 @@ class BadInput(unittest.TestCase):
     def test_unknown_plan_key(self):
         self.check_refused("unknown key 'rounds'", plan_text="rounds: 3\n")
 
+    def test_a_time_limit_that_is_not_a_number_of_seconds(self):
+        for value in ("nan", "inf", "1e300", "0"):
+            self.check_refused("run_timeout_s: expected a number of seconds in (0, 1e7]", "--run-timeout-s", value)
+
     def test_missing_scenario(self):
         self.check_refused("scenario: cannot read", "--scenario", "/nonexistent.yaml")
 

@@ -49,4 +49,14 @@ refused "world.substep_s: gives 100000000 sub-steps per control step" "${run[@]}
 mkfifo "${CFG}/fifo.yaml"
 refused "is not a regular file" "${run[@]}" --config "${CFG}/fifo.yaml"
 refused "is not a regular file" "${B}/worldsim/worldsim" --config "${CFG}/fifo.yaml" --print agents
+
+# The scripts check their options before they set anything up.
+ROOT="${here}/../.."
+timeout 20 bash "${ROOT}/deploy/setup.sh" --help > "${OUT}/help" 2>&1 || fail "setup.sh --help did not exit 0"
+grep -q "Usage" "${OUT}/help" || fail "setup.sh --help printed no usage"
+refused "setup: unknown option '--bogus'" bash "${ROOT}/deploy/setup.sh" --bogus
+refused "demo.sh: --domain: expected 0..232, got 'abc'" bash "${ROOT}/deploy/demo.sh" --domain abc
+refused "demo.sh: --domain: expected 0..232, got '500'" bash "${ROOT}/deploy/demo.sh" --no-http --domain 500
+refused "demo.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/demo.sh" --http abc
+refused "demo.sh: unknown option '--bogus'" bash "${ROOT}/deploy/demo.sh" --bogus
 echo "PASS: bad input is refused in one line with exit 2"
