@@ -37,6 +37,11 @@ start_discovery() {
   [ -z "${SWARMSWEEP_DDS_PROFILE:-}" ] || return 0
   mkdir -p "${RUN_DIR}/logs"
   local port=$((11811 + DOMAIN)) tools="${SWARMSWEEP_ROOT}/deploy/dds/make_discovery_profile.sh"
+  # A server that cannot bind its port says so only in its log, and the run would wait for ever.
+  if ss -Hlun "sport = :${port}" 2>/dev/null | grep -q .; then
+    echo "launch: UDP port ${port}, the discovery server's (11811 + domain ${DOMAIN}), is in use: pick another --domain" >&2
+    return 1
+  fi
   bash "${tools}" "127.0.0.1:${port}" --server --out "${RUN_DIR}/logs/discovery_server.xml"
   bash "${tools}" "127.0.0.1:${port}" --out "${RUN_DIR}/logs/discovery_client.xml"
   fast-discovery-server -x "${RUN_DIR}/logs/discovery_server.xml" -i 0 -l 127.0.0.1 -p "${port}" \

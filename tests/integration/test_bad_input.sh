@@ -59,4 +59,15 @@ refused "demo.sh: --domain: expected 0..232, got 'abc'" bash "${ROOT}/deploy/dem
 refused "demo.sh: --domain: expected 0..232, got '500'" bash "${ROOT}/deploy/demo.sh" --no-http --domain 500
 refused "demo.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/demo.sh" --http abc
 refused "demo.sh: unknown option '--bogus'" bash "${ROOT}/deploy/demo.sh" --bogus
+
+# A domain whose discovery port is taken is refused at once (the run used to wait for ever).
+"${PYTHON}" -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 11811 + 231)); time.sleep(60)" &
+holder=$!
+sleep 0.5
+status=0
+timeout 30 bash "${ROOT}/deploy/lib/dds_run.sh" --config "${ROOT}/tests/experiment/short_arena.yaml" --agents 2 --domain 231 \
+  --out "${OUT}/busy" --quiet > "${OUT}/stdout" 2> "${OUT}/stderr" || status=$?
+kill "${holder}"
+((status != 0 && status != 124)) || fail "a busy discovery port: exit ${status} ($(cat "${OUT}/stderr"))"
+grep -q "UDP port 12042, the discovery server's (11811 + domain 231), is in use" "${OUT}/stderr" || fail "a busy discovery port: $(cat "${OUT}/stderr")"
 echo "PASS: bad input is refused in one line with exit 2"
