@@ -22,6 +22,8 @@ usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
+    --agents | --inprocess | --repeat | --steps | --transports | --json | --png)
+      (($# >= 2)) || { echo "bench.sh: $1 needs a value (see --help)" >&2; exit 2; } ;;&
     --agents) agents="${2-}"; shift 2 ;;
     --inprocess) inprocess="${2-}"; shift 2 ;;
     --repeat) repeat="${2-}"; shift 2 ;;
@@ -33,12 +35,16 @@ while (($#)); do
     *) echo "bench.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
-sizes_ok() { [[ -z "$1" || "$1" =~ ^[0-9]+(,[0-9]+)*$ ]]; }
+sizes_ok() { [[ -z "$1" || "$1" =~ ^[1-9][0-9]*(,[1-9][0-9]*)*$ ]]; }
 sizes_ok "${agents}" || { echo "bench.sh: --agents needs a comma-separated list of sizes, got '${agents}'" >&2; exit 2; }
 sizes_ok "${inprocess}" || { echo "bench.sh: --inprocess needs a comma-separated list of sizes, got '${inprocess}'" >&2; exit 2; }
 [[ "${transports}" =~ ^(dds|local)(,(dds|local))*$ ]] || { echo "bench.sh: --transports needs a comma-separated list of dds and local, got '${transports}'" >&2; exit 2; }
 [[ "${repeat}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --repeat needs a positive integer" >&2; exit 2; }
 [[ "${steps}" =~ ^[1-9][0-9]*$ ]] || { echo "bench.sh: --steps needs a positive integer" >&2; exit 2; }
+[ -n "${agents}${inprocess}" ] || { echo "bench.sh: nothing to measure: --agents and --inprocess are both empty" >&2; exit 2; }
+for f in "${json}" "${png}"; do
+  [ -z "${f}" ] || [ ! -d "${f}" ] || { echo "bench.sh: --json and --png need file names, got the folder '${f}'" >&2; exit 2; }
+done
 stamp="$(date +%Y%m%d-%H%M%S)"
 json="${json:-${root}/runs/bench-${stamp}.json}"
 png="${png:-${json%.json}.png}"

@@ -57,6 +57,8 @@ def load_plan(args):
             plan = yaml.safe_load(f) or {}
     except OSError as e:
         raise UsageError(f"cannot read the plan {args.plan}: {e.strerror}")
+    except UnicodeDecodeError:
+        raise UsageError(f"plan {args.plan}: not UTF-8 text")
     except yaml.YAMLError as e:
         raise UsageError(f"plan {args.plan}: not valid YAML ({str(e).splitlines()[0]})")
     if not isinstance(plan, dict):
@@ -65,6 +67,9 @@ def load_plan(args):
     if unknown:
         raise UsageError(f"plan {args.plan}: unknown key '{unknown[0]}' (known: {', '.join(sorted(PLAN_KEYS))})")
     base = args.plan.resolve().parent
+    for key in ("scenario", "out"):
+        if plan.get(key) is not None and not isinstance(plan[key], str):
+            raise UsageError(f"plan {args.plan}: {key}: expected a path, got {plan[key]!r}")
     if plan.get("scenario") is not None:
         plan["scenario"] = base / plan["scenario"]
     if plan.get("out") is not None:
@@ -246,6 +251,9 @@ def main(argv):
     except UsageError as e:
         print(f"experiment: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a results folder that cannot be made or written, say
+        print(f"experiment: {e.strerror or e}: {e.filename or ''}", file=sys.stderr)
+        return 1
     if failures:
         print(f"experiment: {len(failures)} runs failed (rerun to retry them):", file=sys.stderr)
         for f in failures:

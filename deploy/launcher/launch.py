@@ -47,6 +47,8 @@ ROOT = Path(__file__).resolve().parents[2]
 KEYS = {"scenario", "approach", "seed", "domain", "discovery_server", "dds_profile", "shared_memory", "root", "hosts",
         "world", "monitor", "agents", "vehicles", "land_wait_s"}
 VEHICLE_KEYS = {"mavlink", "autopilot", "step_log"}
+APPROACHES = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw", "sons-arw"]
+MAX_AGENT_ID = 999  # the agent's own limit (agent --id)
 LINK_SCHEMES = ("udp://", "udpout://", "tcp://", "serial://")
 AUTOPILOTS = ("px4", "ardupilot")
 OTHERS_WAIT_S = 3  # on stopping, how long every process but a real vehicle's agent gets before SIGKILL
@@ -66,6 +68,8 @@ def parse_ids(text, where):
         lo, hi = int(m.group(1)), int(m.group(2) or m.group(1))
         if hi < lo:
             raise ManifestError(f"{where}: range {part} runs backwards")
+        if hi > MAX_AGENT_ID:
+            raise ManifestError(f"{where}: agent ids run from 0 to {MAX_AGENT_ID}, got {hi}")
         ids.extend(range(lo, hi + 1))
     return ids
 
@@ -75,6 +79,8 @@ def load_manifest(path):
         m = yaml.safe_load(Path(path).read_text()) or {}
     except OSError as e:
         raise ManifestError(f"cannot read {path}: {e.strerror}")
+    except UnicodeDecodeError:
+        raise ManifestError(f"{path}: not UTF-8 text")
     except yaml.YAMLError as e:
         raise ManifestError(f"{path}: not valid YAML ({str(e).splitlines()[0]})")
     if not isinstance(m, dict):
@@ -87,12 +93,21 @@ def load_manifest(path):
         raise ManifestError(f"{path}: hosts: expected at least one host")
     for name, h in hosts.items():
         h = hosts[name] = h or {}
+        if not isinstance(h, dict):
+            raise ManifestError(f"{path}: hosts.{name}: expected a mapping (ssh, prefix, address), got '{h}'")
         if set(h) - {"ssh", "prefix", "address"}:
             raise ManifestError(f"{path}: hosts.{name}: unknown key '{sorted(set(h) - {'ssh', 'prefix', 'address'})[0]}'")
         if "ssh" in h and "prefix" in h:
             raise ManifestError(f"{path}: hosts.{name}: give ssh or prefix, not both")
+        if isinstance(h.get("prefix"), str):  # "ip netns exec ns1", as a shell would split it
+            h["prefix"] = shlex.split(h["prefix"])
+        if "prefix" in h and not (isinstance(h["prefix"], list) and all(isinstance(w, str) for w in h["prefix"])):
+            raise ManifestError(f"{path}: hosts.{name}: prefix: expected a command, as a list of words or one string")
+        for key in ("ssh", "address"):
+            if key in h and not isinstance(h[key], str):
+                raise ManifestError(f"{path}: hosts.{name}: {key}: expected a string, got '{h[key]}'")
     for role in ("world", "monitor"):
-        if m.get(role) not in hosts:
+        if not isinstance(m.get(role), str) or m.get(role) not in hosts:
             raise ManifestError(f"{path}: {role}: expected one of the hosts ({', '.join(hosts)})")
     agents = m.get("agents") or {}
     if not isinstance(agents, dict) or not agents:
@@ -112,12 +127,24 @@ def load_manifest(path):
         host, _, port = str(m["discovery_server"]).partition(":")
         if host not in hosts or not port.isdigit():
             raise ManifestError(f"{path}: discovery_server: expected HOST:PORT with HOST one of the hosts")
+    if not isinstance(m.get("scenario", ""), str):
+        raise ManifestError(f"{path}: scenario: expected a file name, got '{m['scenario']}'")
+    domain = m.get("domain")
+    if domain is not None and (isinstance(domain, bool) or not isinstance(domain, int) or not 0 <= domain <= 232):
+        raise ManifestError(f"{path}: domain: expected 0..232, got '{domain}'")
+    seed = m.get("seed")
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed < 2**64):
+        raise ManifestError(f"{path}: seed: expected a whole number from 0 to 2^64 - 1, got '{seed}'")
+    if m.get("approach") is not None and m["approach"] not in APPROACHES:
+        raise ManifestError(f"{path}: approach: unknown approach '{m['approach']}' (known: {', '.join(APPROACHES)})")
     scenario = ROOT / m.get("scenario", "deploy/configs/paper.yaml")
     if not scenario.is_file():
         raise ManifestError(f"{path}: scenario: cannot read {scenario}")
     m["scenario_path"] = scenario
     try:
         top = yaml.safe_load(scenario.read_text()) or {}
+    except UnicodeDecodeError:
+        raise ManifestError(f"{path}: scenario: {scenario} is not UTF-8 text")
     except yaml.YAMLError as e:
         raise ManifestError(f"{path}: scenario: {scenario} is not valid YAML ({str(e).splitlines()[0]})")
     if not isinstance(top, dict):
@@ -460,7 +487,11 @@ def main(argv):
     # Ctrl-C and SIGTERM stop the run (a shell starts background jobs with SIGINT ignored: undo that).
     signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, signal.default_int_handler)
-    return launcher.run()
+    try:
+        return launcher.run()
+    except OSError as e:  # the run folder cannot be made or written, say
+        print(f"launch: {e.strerror or e}: {e.filename or out}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

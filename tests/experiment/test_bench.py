@@ -138,6 +138,13 @@ class BadInput(unittest.TestCase):
         self.check_refused("--frobnicate")
         self.check_refused("--transports", "dds,shm")
 
+    def test_a_missing_value_a_zero_size_nothing_to_do_or_a_folder_as_output_are_refused(self):
+        self.check_refused("--repeat")
+        self.check_refused("--inprocess", "0")
+        self.check_refused("--agents", "", "--inprocess", "")
+        with tempfile.TemporaryDirectory() as d:
+            self.check_refused("--json", d)
+
 
 if __name__ == "__main__":
     unittest.main()

@@ -115,6 +115,9 @@ class BadInput(unittest.TestCase):
         for value in ("nan", "inf", "1e300", "0"):
             self.check_refused("run_timeout_s: expected a number of seconds in (0, 1e7]", "--run-timeout-s", value)
 
+    def test_a_path_that_is_not_a_string(self):
+        self.check_refused("scenario: expected a path, got 5", plan_text="scenario: 5\n")
+
     def test_missing_scenario(self):
         self.check_refused("scenario: cannot read", "--scenario", "/nonexistent.yaml")
 

@@ -58,6 +58,23 @@ class ManifestErrors(unittest.TestCase):
         self.refused(GOOD + "discovery_server: nowhere:11811\n", "discovery_server: expected HOST:PORT")
         self.refused(GOOD.replace("b: {prefix: [env]}", "b: {prefix: [env], ssh: x@y}"), "give ssh or prefix, not both")
 
+    def test_wrong_types_and_sizes(self):
+        self.refused(GOOD.replace("b: {prefix: [env]}", "b: 5"), "hosts.b: expected a mapping (ssh, prefix, address)")
+        self.refused(GOOD.replace("b: {prefix: [env]}", "b: {prefix: 5}"), "hosts.b: prefix: expected a command")
+        self.refused(GOOD.replace("b: {prefix: [env]}", "b: {ssh: 5}"), "hosts.b: ssh: expected a string")
+        self.refused(GOOD.replace("world: a", "world: [a]"), "world: expected one of the hosts")
+        self.refused(GOOD + "scenario: 5\n", "scenario: expected a file name")
+        self.refused(GOOD.replace('"0-2"', '"0-99999999"'), "agent ids run from 0 to 999, got 99999999")
+        self.refused(GOOD + "approach: zigzag\n", "unknown approach 'zigzag'")
+        self.refused(GOOD + "domain: 999\n", "domain: expected 0..232, got '999'")
+        self.refused(GOOD + "domain: abc\n", "domain: expected 0..232, got 'abc'")
+        self.refused(GOOD + "seed: -1\n", "seed: expected a whole number from 0 to 2^64 - 1, got '-1'")
+
+    def test_a_prefix_given_as_one_string_is_split_as_a_shell_would(self):
+        r = launch(GOOD.replace("b: {prefix: [env]}", 'b: {prefix: "env A=1"}'), "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("agent 3 @ b: env A=1 env", r.stdout)
+
     def test_a_good_hil_manifest_plans_every_process(self):
         r = launch(HIL, "--dry-run")
         self.assertEqual(r.returncode, 0, r.stderr)
