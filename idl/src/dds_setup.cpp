@@ -3,9 +3,11 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/types/TypesBase.h>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
@@ -121,7 +123,16 @@ void load_profiles(const std::string& xml_file) {
     if (const char* env = std::getenv("SWARMSWEEP_DDS_PROFILE")) file = env;
   }
   if (file.empty()) return;
-  if (!std::ifstream(file)) throw std::runtime_error("cannot read the Fast DDS profile file '" + file + "'");
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(file, error) || !std::ifstream(file)) {
+    throw std::runtime_error("cannot read the Fast DDS profile file '" + file + "'");
+  }
+  // Fast DDS's own load of a bad file logs the errors and goes on with its defaults: for a
+  // DDS-Security profile, that is a run without security. Parsing it here first refuses it; the
+  // factory's load below then finds it parsed already.
+  if (eprosima::fastrtps::xmlparser::XMLProfileManager::loadXMLFile(file) != eprosima::fastrtps::xmlparser::XMLP_ret::XML_OK) {
+    throw std::runtime_error("the Fast DDS profile file '" + file + "' is not valid (its errors are above)");
+  }
   // Only the factory's own first load applies a file's default profile (is_default_profile) to
   // new participants; a later load_XML_profiles_file() does not. So hand it the file that way,
   // before anything else has created the factory.

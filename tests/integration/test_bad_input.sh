@@ -50,6 +50,14 @@ mkfifo "${CFG}/fifo.yaml"
 refused "is not a regular file" "${run[@]}" --config "${CFG}/fifo.yaml"
 refused "is not a regular file" "${B}/worldsim/worldsim" --config "${CFG}/fifo.yaml" --print agents
 
+# A Fast DDS profile that does not parse is refused: Fast DDS itself would go on with its defaults,
+# which for a DDS-Security profile means no security.
+printf '<?xml version="1.0"?>\n<dds><profiles><participant profile_name="p" is_default_profile="true"><rtps><bogus>1</bogus></rtps></participant></profiles></dds>\n' > "${CFG}/bad_profile.xml"
+status=0
+timeout 20 "${B}/worldsim/worldsim" --domain 230 --dds-profile "${CFG}/bad_profile.xml" > "${OUT}/stdout" 2> "${OUT}/stderr" || status=$?
+[ "${status}" = 1 ] || fail "a bad DDS profile: exit ${status}, expected 1 ($(cat "${OUT}/stderr"))"
+grep -q "bad_profile.xml' is not valid" "${OUT}/stderr" || fail "a bad DDS profile: $(cat "${OUT}/stderr")"
+
 # The scripts check their options before they set anything up.
 ROOT="${here}/../.."
 timeout 20 bash "${ROOT}/deploy/setup.sh" --help > "${OUT}/help" 2>&1 || fail "setup.sh --help did not exit 0"
