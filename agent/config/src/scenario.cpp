@@ -400,28 +400,9 @@ Scenario from_node(const YAML::Node& root) {
   return s;
 }
 
-}  // namespace
-
-void validate(const Scenario& s) {
-  if (s.agents < 1 || s.agents > 10000) {
-    throw ConfigError("config: agents: must be within [1, 10000], got " + std::to_string(s.agents));
-  }
-  const auto& known = controllers::available_approaches();
-  if (std::find(known.begin(), known.end(), s.approach) == known.end()) {
-    throw ConfigError("config: approach: unknown approach '" + s.approach +
-                      "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm, sons-arw)");
-  }
-  for (const auto& v : s.hil.vehicles) {
-    if (v.id >= s.agents) {
-      throw ConfigError("config: hil.vehicles: agent " + std::to_string(v.id) + " is not below agents (" +
-                        std::to_string(s.agents) + ")");
-    }
-  }
-  if (s.world.substep_s > s.period_s()) {
-    throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
-  }
-  // Sizes that would not fit in memory or time: refused here, naming the key, rather than
-  // failing later as an allocation error or a run that never ends.
+// Sizes that would not fit in memory or time: refused here, naming the key, rather than failing
+// later as an allocation error or a run that never ends.
+void refuse_sizes_beyond_memory_or_time(const Scenario& s) {
   const auto amount = [](double v) {  // whole numbers as such, huge ones as 1.6e+15
     std::ostringstream text;
     if (v < 1e12) text << std::fixed << std::setprecision(0);
@@ -445,6 +426,29 @@ void validate(const Scenario& s) {
   if (s.world.region_m < s.world.cell_m) throw ConfigError("config: world.region_m: must not be less than world.cell_m");
   too_many("world.substep_s", s.period_s() / s.world.substep_s, "sub-steps per control step", 1e4);
   too_many("world.max_time_s", s.world.max_time_s / s.period_s(), "control steps", 1e9);
+}
+
+}  // namespace
+
+void validate(const Scenario& s) {
+  if (s.agents < 1 || s.agents > 10000) {
+    throw ConfigError("config: agents: must be within [1, 10000], got " + std::to_string(s.agents));
+  }
+  const auto& known = controllers::available_approaches();
+  if (std::find(known.begin(), known.end(), s.approach) == known.end()) {
+    throw ConfigError("config: approach: unknown approach '" + s.approach +
+                      "' (known: sons-bs, sons-rw, rb, ldr-random, ldr-repulsive, pm, sons-arw)");
+  }
+  for (const auto& v : s.hil.vehicles) {
+    if (v.id >= s.agents) {
+      throw ConfigError("config: hil.vehicles: agent " + std::to_string(v.id) + " is not below agents (" +
+                        std::to_string(s.agents) + ")");
+    }
+  }
+  if (s.world.substep_s > s.period_s()) {
+    throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
+  }
+  refuse_sizes_beyond_memory_or_time(s);
   if (s.approach.rfind("sons", 0) == 0 && s.controllers.sons.brain_id >= s.agents) {
     throw ConfigError("config: controllers.sons.brain_id: " + std::to_string(s.controllers.sons.brain_id) +
                       " is not below agents (" + std::to_string(s.agents) + ")");
