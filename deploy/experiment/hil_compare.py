@@ -272,10 +272,22 @@ def main(argv):
         print("hil_compare: --k and --seeds take comma-separated integers", file=sys.stderr)
         return 2
     args.approaches = args.approaches.split(",")
+    known = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw", "sons-arw"]
+    unknown = [a for a in args.approaches if a not in known]
+    if unknown:
+        print(f"hil_compare: --approaches: unknown approach '{unknown[0]}' (known: {', '.join(known)})", file=sys.stderr)
+        return 2
+    if min(args.k) < 0 or min(args.seeds) < 0 or args.lanes < 1:
+        print("hil_compare: --k and --seeds take integers >= 0, --lanes an integer >= 1", file=sys.stderr)
+        return 2
     if not args.config.is_file():
         print(f"hil_compare: cannot read the config {args.config}", file=sys.stderr)
         return 2
-    args.out.mkdir(parents=True, exist_ok=True)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        print(f"hil_compare: cannot make {args.out}: {e.strerror}", file=sys.stderr)
+        return 2
     jobs = [(a, k, s) for a in args.approaches for s in args.seeds for k in args.k]
     # One lane per approach keeps long and short runs apart; each lane has its own domain and SITL ports.
     lanes = max(1, min(args.lanes, len(jobs)))

@@ -33,6 +33,7 @@ refused "not expected: --bogus" "${run[@]}" --bogus
 refused "--wait-world-s: must be a positive number, got 'nan'" "${B}/agent/agent" --id 0 --wait-world-s nan
 refused "--wait-world-s: must be a positive number, got '-1'" "${B}/agent/agent" --id 0 --wait-world-s -1
 refused "--id is required" "${B}/agent/agent"
+refused "--log-level: unknown level 'loud'" "${B}/worldsim/worldsim" --print agents --log-level loud
 refused "--timeout-s: must be a number >= 0, got 'inf'" "${B}/monitor/monitor" --timeout-s inf
 refused "--replay-speed: must be a finite number, got 'nan'" "${B}/monitor/monitor" --replay-speed nan
 refused "--every-s: must be a positive number, got '0'" "${B}/monitor/monitor" --every-s 0
@@ -67,6 +68,8 @@ refused "demo.sh: --domain: expected 0..232, got 'abc'" bash "${ROOT}/deploy/dem
 refused "demo.sh: --domain: expected 0..232, got '500'" bash "${ROOT}/deploy/demo.sh" --no-http --domain 500
 refused "demo.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/demo.sh" --http abc
 refused "demo.sh: unknown option '--bogus'" bash "${ROOT}/deploy/demo.sh" --bogus
+refused "hil_compare: --approaches: unknown approach 'zigzag'" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --approaches zigzag
+refused "hil_compare: --k and --seeds take integers >= 0" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --seeds -1
 
 # A domain whose discovery port is taken is refused at once (the run used to wait for ever).
 "${PYTHON}" -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 11811 + 231)); time.sleep(60)" &

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw config::ConfigError(e.what());
     }
+    auto log = config::setup_logging("worldsim", process.log_file, process.log_level);  // --print checks the level too
     if (!print_key.empty()) {
       if (print_key == "agents") std::cout << scenario.agents << '\n';
       if (print_key == "approach") std::cout << scenario.approach << '\n';
@@ -41,7 +42,6 @@ int main(int argc, char** argv) {
       if (print_key == "domain") std::cout << scenario.lockstep.domain << '\n';
       return 0;
     }
-    auto log = config::setup_logging("worldsim", process.log_file, process.log_level);
     swarmsweep::dds::load_profiles(process.dds_profile);
     const auto& g_stop = config::install_stop_handler();
 
