@@ -12,8 +12,9 @@ add_compile_options(-Wall -Wextra -ffp-contract=off)
 # Eigen's products use fused multiply-adds wherever the target has them, whatever -ffp-contract
 # says, so a build with CXXFLAGS=-march=native gave other results (an LDR-Repulsive run of seed 4).
 # agent/hal/include/swarmsweep/hal/geometry.hpp refuses to compile with FMA on.
+# AVX-512 goes too: with it on, Eigen 3.4 refuses to build without FMA.
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|i[3-6]86")
-  add_compile_options(-mno-fma -mno-fma4)
+  add_compile_options(-mno-fma -mno-fma4 -mno-avx512f)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

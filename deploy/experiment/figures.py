@@ -126,6 +126,10 @@ def draw_all(records_by_approach, folders_by_approach, out):
     jobs = [(heatmaps, folders_by_approach, out / "heatmaps.png"),
             (coverage_over_time, folders_by_approach, out / "coverage_over_time.png"),
             (violins, records_by_approach, out / "violins.png")]
-    with concurrent.futures.ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork")) as pool:
-        for done in [pool.submit(draw, data, path) for draw, data, path in jobs]:
-            done.result()  # a figure's error is raised here
+    try:
+        with concurrent.futures.ProcessPoolExecutor(max_workers=2, mp_context=multiprocessing.get_context("fork")) as pool:
+            for done in [pool.submit(draw, data, path) for draw, data, path in jobs]:
+                done.result()  # a figure's error is raised here
+    except (OSError, concurrent.futures.process.BrokenProcessPool):  # no POSIX semaphores here, say
+        for draw, data, path in jobs:
+            draw(data, path)

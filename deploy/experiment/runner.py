@@ -71,7 +71,13 @@ def wait_for_exit(child: subprocess.Popen, timeout_s: float):
         except subprocess.TimeoutExpired:
             return None
     try:
-        ready, _, _ = select.select([pidfd], [], [], timeout_s)
+        if child.poll() is not None:  # reaped already (by stop()): the pid may be another process's now
+            return child.returncode
+        poller = select.poll()
+        poller.register(pidfd, select.POLLIN)
+        deadline, ready = time.monotonic() + timeout_s, False
+        while not ready and (left := deadline - time.monotonic()) > 0:
+            ready = bool(poller.poll(min(left, 86400.0) * 1000))  # poll() takes at most 2^31 ms
     finally:
         os.close(pidfd)
     return child.wait() if ready else None

@@ -100,7 +100,13 @@ def load_manifest(path):
         if "ssh" in h and "prefix" in h:
             raise ManifestError(f"{path}: hosts.{name}: give ssh or prefix, not both")
         if isinstance(h.get("prefix"), str):  # "ip netns exec ns1", as a shell would split it
-            h["prefix"] = shlex.split(h["prefix"])
+            try:
+                h["prefix"] = shlex.split(h["prefix"])
+            except ValueError as e:
+                raise ManifestError(f"{path}: hosts.{name}: prefix: {e}")
+        if isinstance(h.get("prefix"), list):  # [nice, -n, 10]: YAML reads 10 as a number
+            h["prefix"] = [w if isinstance(w, str) or isinstance(w, bool) else str(w) if isinstance(w, (int, float)) else w
+                           for w in h["prefix"]]
         if "prefix" in h and not (isinstance(h["prefix"], list) and all(isinstance(w, str) for w in h["prefix"])):
             raise ManifestError(f"{path}: hosts.{name}: prefix: expected a command, as a list of words or one string")
         for key in ("ssh", "address"):

@@ -35,7 +35,7 @@ while (($#)); do
     --config) config="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
     --domain) domain="$2"; shift 2 ;;
-    --http) http="$2"; monitor_args+=(--http "$2" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}"); shift 2 ;;
+    --http) http="$2"; shift 2 ;;
     --no-plots) world_args+=(--no-plots); shift ;;
     --quiet) quiet=1; monitor_args+=(--every-s 1e9); shift ;;
     *) echo "${me}: unknown option '$1' (see --help)" >&2; exit 2 ;;
@@ -45,6 +45,8 @@ done
 whole_in() { [[ "$1" =~ ^[0-9]{1,5}$ ]] && ((10#$1 <= $2)); }  # whole_in VALUE MAX: 0..MAX
 [ -z "${domain}" ] || whole_in "${domain}" 232 || { echo "${me}: --domain: expected 0..232, got '${domain}'" >&2; exit 2; }
 [ -z "${http}" ] || whole_in "${http}" 65535 || { echo "${me}: --http: expected a port 0..65535, got '${http}'" >&2; exit 2; }
+[ -z "${domain}" ] || domain=$((10#${domain}))  # 08 is 8, not a bad octal number
+[ -z "${http}" ] || monitor_args+=(--http "$((10#${http}))" --http-linger-s "${SWARMSWEEP_HTTP_LINGER_S:-5}")
 ((check_only)) && exit 0
 
 scenario=(--config "${config}")

@@ -74,6 +74,10 @@ class ManifestErrors(unittest.TestCase):
         r = launch(GOOD.replace("b: {prefix: [env]}", 'b: {prefix: "env A=1"}'), "--dry-run")
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertIn("agent 3 @ b: env A=1 env", r.stdout)
+        r = launch(GOOD.replace("b: {prefix: [env]}", "b: {prefix: [nice, -n, 10]}"), "--dry-run")
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIn("agent 3 @ b: nice -n 10 env", r.stdout)
+        self.refused(GOOD.replace("b: {prefix: [env]}", "b: {prefix: \"ip netns exec 'ns1\"}"), "hosts.b: prefix: No closing quotation")
 
     def test_a_good_hil_manifest_plans_every_process(self):
         r = launch(HIL, "--dry-run")

@@ -1,7 +1,9 @@
 """runner.wait_for_exit: a child's exit code as it exits, or None at the time limit."""
+import os
 import subprocess
 import sys
 import unittest
+from unittest import mock
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "deploy" / "experiment"))
@@ -27,6 +29,15 @@ class WaitForExit(unittest.TestCase):
         finally:
             child.kill()
             child.wait()
+
+    def test_waits_on_the_pidfd_not_by_polling(self):
+        child = subprocess.Popen(["sh", "-c", "exit 4"])
+        with mock.patch("runner.os.pidfd_open", wraps=os.pidfd_open) as pidfd_open, \
+                mock.patch.object(child, "wait", wraps=child.wait) as wait:
+            self.assertEqual(wait_for_exit(child, 60), 4)
+        pidfd_open.assert_called_once_with(child.pid)
+        for call in wait.call_args_list:  # the child's own wait only reaps it, after the pidfd said so
+            self.assertNotIn("timeout", call.kwargs)
 
     def test_a_killed_child_gives_minus_its_signal(self):
         child = subprocess.Popen(["sleep", "60"])

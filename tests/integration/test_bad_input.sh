@@ -74,7 +74,8 @@ refused "hil_compare: --k and --seeds take integers >= 0" "${PYTHON}" "${ROOT}/d
 # A domain whose discovery port is taken is refused at once (the run used to wait for ever).
 "${PYTHON}" -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 11811 + 231)); time.sleep(60)" &
 holder=$!
-sleep 0.5
+for _ in $(seq 100); do ss -Hlun "sport = :12042" | grep -q . && break; sleep 0.1; done
+ss -Hlun "sport = :12042" | grep -q . || fail "the port holder did not bind UDP 12042 within 10 s"
 status=0
 timeout 30 bash "${ROOT}/deploy/lib/dds_run.sh" --config "${ROOT}/tests/experiment/short_arena.yaml" --agents 2 --domain 231 \
   --out "${OUT}/busy" --quiet > "${OUT}/stdout" 2> "${OUT}/stderr" || status=$?

@@ -17,7 +17,7 @@ namespace swarmsweep::config {
 void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
   app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
-  app.add_option("--seed", seed, "run seed")->check(unsigned_integer());
+  app.add_option("--seed", seed, "run seed")->transform(unsigned_integer());
   app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 10000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
   app.add_option("--real-ids", real_ids, "hardware in the loop: these agents fly real autopilots (added to hil.vehicles, "
@@ -129,7 +129,10 @@ CLI::Validator unsigned_integer() {
         std::uint64_t value = 0;
         const char* end = text.data() + text.size();
         const auto [at, error] = std::from_chars(text.data(), end, value);
-        if (error == std::errc() && at == end && !text.empty()) return "";
+        if (error == std::errc() && at == end && !text.empty()) {
+          text = std::to_string(value);  // decimal: CLI11 itself would read 010 as octal 8
+          return "";
+        }
         return "must be a whole number from 0 to " + std::to_string(std::numeric_limits<std::uint64_t>::max()) +
                ", got '" + text + "'";
       },

@@ -476,9 +476,10 @@ Scenario parse_scenario(const std::string& yaml_text) {
 Scenario load_scenario(const std::string& path) {
   if (path.empty()) return Scenario{};
   std::error_code error;
+  using std::filesystem::file_type;
   const auto type = std::filesystem::status(path, error).type();
-  if (type != std::filesystem::file_type::not_found && type != std::filesystem::file_type::regular &&
-      type != std::filesystem::file_type::unknown) {  // a FIFO would block the read for ever
+  if (type == file_type::fifo || type == file_type::socket || type == file_type::block ||
+      type == file_type::character || type == file_type::directory) {  // a FIFO would block the read for ever
     throw ConfigError("config: '" + path + "' is not a regular file");
   }
   std::ifstream in(path);

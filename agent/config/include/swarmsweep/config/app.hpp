@@ -54,7 +54,8 @@ int run_main(const std::string& program, const std::function<int()>& body);
 std::optional<int> parse_command_line(CLI::App& app, int argc, char** argv, const std::string& program);
 
 // Value checks that CLI11's own do not make: its number checks let NaN and infinity through, an
-// unsigned option reads "-1" as 2^64 - 1, and its range errors print DBL_MAX in full.
+// unsigned option reads "-1" as 2^64 - 1 (and "010" as octal 8), and its range errors print DBL_MAX
+// in full. unsigned_integer rewrites the value in decimal: give it with ->transform().
 CLI::Validator finite_number();
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();

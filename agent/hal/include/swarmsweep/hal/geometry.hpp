@@ -1,10 +1,10 @@
 #pragma once
 
-#include <Eigen/Core>
-
-#if defined(__FMA__) || defined(__FMA4__)
+#if defined(__FMA__) || defined(__FMA4__) || defined(__AVX512F__)
 #error "swarmsweep: fused multiply-add is on (-march?); Eigen would use it and results would change (see CMakeLists.txt)"
 #endif
+
+#include <Eigen/Core>
 
 #include <cmath>
 
