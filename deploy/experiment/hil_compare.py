@@ -23,6 +23,8 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
+from experiment import APPROACHES
+
 ROOT = Path(__file__).resolve().parents[2]
 GCS_JS = ROOT / "tests" / "sitl" / "gcs.js"
 
@@ -272,10 +274,9 @@ def main(argv):
         print("hil_compare: --k and --seeds take comma-separated integers", file=sys.stderr)
         return 2
     args.approaches = args.approaches.split(",")
-    known = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw", "sons-arw"]
-    unknown = [a for a in args.approaches if a not in known]
+    unknown = [a for a in args.approaches if a not in APPROACHES]
     if unknown:
-        print(f"hil_compare: --approaches: unknown approach '{unknown[0]}' (known: {', '.join(known)})", file=sys.stderr)
+        print(f"hil_compare: --approaches: unknown approach '{unknown[0]}' (known: {', '.join(APPROACHES)})", file=sys.stderr)
         return 2
     if min(args.k) < 0 or min(args.seeds) < 0 or args.lanes < 1:
         print("hil_compare: --k and --seeds take integers >= 0, --lanes an integer >= 1", file=sys.stderr)

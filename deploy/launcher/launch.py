@@ -105,8 +105,7 @@ def load_manifest(path):
             except ValueError as e:
                 raise ManifestError(f"{path}: hosts.{name}: prefix: {e}")
         if isinstance(h.get("prefix"), list):  # [nice, -n, 10]: YAML reads 10 as a number
-            h["prefix"] = [w if isinstance(w, str) or isinstance(w, bool) else str(w) if isinstance(w, (int, float)) else w
-                           for w in h["prefix"]]
+            h["prefix"] = [str(w) if isinstance(w, (int, float)) and not isinstance(w, bool) else w for w in h["prefix"]]
         if "prefix" in h and not (isinstance(h["prefix"], list) and all(isinstance(w, str) for w in h["prefix"])):
             raise ManifestError(f"{path}: hosts.{name}: prefix: expected a command, as a list of words or one string")
         for key in ("ssh", "address"):
