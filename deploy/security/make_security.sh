@@ -47,8 +47,8 @@ until="$(date -u -d "+${days} days" +%Y-%m-%dT%H:%M:%S)"
 topics() {  # topics PARTICIPANT publish|subscribe
   local p="$1" dir="$2" id
   case "${p}:${dir}" in
-    world:publish) echo "swarmsweep/sensors/* swarmsweep/progress swarmsweep/result swarmsweep/view/* swarmsweep/perception/*" ;;
-    world:subscribe) echo "swarmsweep/commands/* swarmsweep/agent_status/* swarmsweep/monitor_ack swarmsweep/telemetry/* swarmsweep/radio/*" ;;
+    world:publish) echo "swarmsweep/sensors/* swarmsweep/worlds swarmsweep/progress swarmsweep/result swarmsweep/view/* swarmsweep/perception/*" ;;
+    world:subscribe) echo "swarmsweep/worlds swarmsweep/commands/* swarmsweep/agent_status/* swarmsweep/monitor_ack swarmsweep/telemetry/* swarmsweep/radio/*" ;;
     monitor:publish) echo "swarmsweep/monitor_ack" ;;
     monitor:subscribe) echo "swarmsweep/progress swarmsweep/result swarmsweep/agent_status/* swarmsweep/view/* swarmsweep/vehicle_state/*" ;;
     agent_*:publish)

@@ -232,6 +232,8 @@ fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriter
   return w;
 }
 
+void Participant::delete_writer(fdds::DataWriter* writer) { publisher_->delete_datawriter(writer); }
+
 fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
                                       fdds::DataReaderListener* listener) {
   fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);

@@ -68,6 +68,16 @@ struct ScriptedWorld {
     s.end_of_run(true);
     for (int i = 0; i < 3; ++i) sensors->write(&s);
   }
+  // Sends the step a few times without waiting for an answer.
+  void send(std::int64_t k) {
+    msg::SensorStep s;
+    s.agent_id(kId);
+    s.step(k);
+    for (int i = 0; i < 10; ++i) {
+      sensors->write(&s);
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   // Distinct agent participants whose status writer this world has matched so far.
   int status_writers_seen() {
     fdds::SubscriptionMatchedStatus st;
@@ -176,6 +186,31 @@ TEST(DdsSimLink, JoinsAgainWhileNoWorldIsThereAndMeetsOneThatComesLate) {
   world.end();
   ASSERT_TRUE(ready_within(agent.outcome, 10));
   EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+}
+
+// A second world on the domain (its own run refuses to start once it sees the first, but its
+// steps may come before): its steps, its end of run and its leaving do not reach this run.
+TEST(DdsSimLink, IgnoresASecondWorldOnTheDomain) {
+  TestDomain domain;
+  ScriptedWorld first(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return first.sensors_matched(); }, 10));
+  ASSERT_TRUE(first.step(0));
+  ASSERT_TRUE(first.step(1));
+  {
+    ScriptedWorld second(domain.id());
+    ASSERT_TRUE(eventually([&] { return second.sensors_matched(); }, 10));
+    second.send(2);
+    second.end();
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ(agent.link.steps_done(), 2) << "the agent stepped for the second world";
+  }
+  EXPECT_FALSE(ready_within(agent.outcome, 1)) << "the second world's end or its leaving ended the run";
+  ASSERT_TRUE(first.step(2));
+  first.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 3);
 }
 
 // ---- lockstep.transport local: the same agent, with the world's local link beside its DDS.

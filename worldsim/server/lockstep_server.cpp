@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <map>
@@ -69,6 +70,9 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
                                          dds::stream_writer_qos());
     result_writer = participant.writer(participant.topic<msg::RunResultPubSubType>(dds::topics::kResult),
                                        dds::state_writer_qos());
+    auto* worlds = participant.topic<msg::RunProgressPubSubType>(dds::topics::kWorlds);
+    presence_writer = participant.writer(worlds, dds::stream_writer_qos());
+    presence_reader = participant.reader(worlds, dds::stream_reader_qos(), this);
   }
 
   // Before the DDS participant: an agent tries the link once it sees the world's participant.
@@ -89,6 +93,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     for (auto* r : command_readers) r->set_listener(nullptr);
     for (auto* r : status_readers) r->set_listener(nullptr);
     if (ack_reader) ack_reader->set_listener(nullptr);
+    if (presence_reader) presence_reader->set_listener(nullptr);
     std::lock_guard lock(mutex);
   }
 
@@ -322,6 +327,58 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     });
   }
 
+  // Another world on this domain would step the same agents. The presence reader matches every
+  // world's presence writer, this one's too.
+  void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& status) override {
+    if (reader != presence_reader || status.last_publication_handle == presence_writer->get_instance_handle()) return;
+    std::lock_guard lock(mutex);
+    const auto it = std::find(other_worlds.begin(), other_worlds.end(), status.last_publication_handle);
+    if (status.current_count_change > 0 && it == other_worlds.end()) {
+      other_worlds.push_back(status.last_publication_handle);
+      if (stepping) {
+        log->warn("another world simulator appeared on DDS domain {}; this run's agents answer only the world "
+                  "they heard first", scenario.lockstep.domain);
+      }
+    } else if (status.current_count_change < 0 && it != other_worlds.end()) {
+      other_worlds.erase(it);
+    }
+    cv.notify_all();
+  }
+
+  // Before the first step: true once another world has been on the domain for a participant
+  // lease and a second (a killed one stays matched until its lease runs out), with fatal_error set.
+  bool other_world_stays_locked() {
+    if (other_worlds.empty()) {
+      other_world_since.reset();
+      return false;
+    }
+    if (!other_world_since) {
+      other_world_since = Clock::now();
+      log->warn("another world simulator is on DDS domain {}: waiting up to {:g} s for it to go",
+                scenario.lockstep.domain, scenario.lockstep.world_lease_s + 1);
+    }
+    if (seconds_since(*other_world_since) <= scenario.lockstep.world_lease_s + 1) return false;
+    if (fatal_error.empty()) {
+      fatal_error = "another world simulator is running on DDS domain " + std::to_string(scenario.lockstep.domain) +
+                    ": give this run a domain of its own (lockstep.domain, --domain)";
+    }
+    return true;
+  }
+
+  void wait_out_other_worlds(const std::atomic<bool>& stop) {
+    std::unique_lock lock(mutex);
+    while (!stop && fatal_error.empty() && !other_worlds.empty() && !other_world_stays_locked()) {
+      cv.wait_for(lock, std::chrono::milliseconds(50));
+    }
+  }
+
+  // Once this world steps no more, a new one may start on the domain while this one lingers.
+  void leave_presence() {
+    if (!presence_writer) return;
+    participant.delete_writer(presence_writer);
+    presence_writer = nullptr;
+  }
+
   bool real(int id) const { return hil && hil->real(id); }
 
   // Joined: a simulated agent is ready and reads its sensor topic; a real vehicle's agent reports
@@ -414,6 +471,10 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   fdds::DataReader* ack_reader = nullptr;
   fdds::DataWriter* progress_writer = nullptr;
   fdds::DataWriter* result_writer = nullptr;
+  fdds::DataWriter* presence_writer = nullptr;
+  fdds::DataReader* presence_reader = nullptr;
+  std::vector<fdds::InstanceHandle_t> other_worlds;  // their presence writers
+  std::optional<Clock::time_point> other_world_since;
   msg::SensorStep sensor_sample;
 
   std::mutex mutex;
@@ -482,7 +543,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
       for (int id = 0; id < s.agents; ++id) joined += m.joined_locked(id);
-      if (!m.fatal_error.empty()) break;
+      if (m.other_world_stays_locked() || !m.fatal_error.empty()) break;
     }
     if (joined == n || stop) break;
     if (seconds_since(join_start) > s.lockstep.join_timeout_s) {
@@ -495,6 +556,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
       last_report = Clock::now();
     }
   }
+  m.wait_out_other_worlds(stop);
   timing_.join_wall_s = seconds_since(join_start);
   if (m.link) {
     m.link->start([&m](int id, const protocol::Command& c) { m.guarded([&] { m.take_link_answer(id, c); }); },
@@ -507,7 +569,9 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   }
   timing_.joined = m.run->world().live_count();
   for (int id = 0; id < s.agents; ++id) timing_.over_local_link += m.run->world().uavs()[static_cast<std::size_t>(id)].alive && m.over_link(id);
-  m.log->info("lockstep starts with {} agents ({} over the local link)", timing_.joined, timing_.over_local_link);
+  // Refused before the first step (another world on the domain): its agents are not this run's.
+  const bool refused = !m.fatal_error.empty();
+  if (!refused) m.log->info("lockstep starts with {} agents ({} over the local link)", timing_.joined, timing_.over_local_link);
   m.lockstep_start = Clock::now();
   m.last_answer.assign(n, m.lockstep_start);
   m.stepping = m.fatal_error.empty() && timing_.joined > 0 && !stop;
@@ -532,10 +596,11 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto record = m.run->record();
   record.recording = recorder.finish();
   lock.unlock();
+  m.leave_presence();
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.
   // Real vehicles' agents land on the final progress report.
-  for (int repeat = 0; repeat < 3; ++repeat) {
+  for (int repeat = 0; repeat < 3 && !refused; ++repeat) {
     for (int id = 0; id < s.agents; ++id) {
       if (!m.real(id)) m.publish_end(id);
     }

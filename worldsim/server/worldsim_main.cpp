@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
         g_stop);
     if (g_stop) log->warn("interrupted at step {}", record.steps);
     const auto& t = server.timing();
+    if (!t.error.empty() && record.steps == 0) {  // nothing to report
+      log->error("{}", t.error);
+      return 1;
+    }
     auto metrics = report::metrics_json(record);
     metrics["timing"] = {{"wall_s", t.wall_s}, {"steps_per_s", t.steps_per_s}, {"join_wall_s", t.join_wall_s},
                          {"resends", t.resends}, {"backend", "dds"}, {"over_local_link", t.over_local_link}};
@@ -76,6 +80,7 @@ int main(int argc, char** argv) {
     std::string failure;
     if (!t.error.empty()) failure = t.error;
     else if (t.joined == 0 && !g_stop) failure = "no agent joined within lockstep.join_timeout_s";
+    else if (record.steps == 0 && !g_stop) failure = "the world never completed a step: every agent failed at step 0 (see above)";
     if (!failure.empty()) {
       log->error("{}", failure);
       return 1;

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace swarmsweep::agent {
@@ -147,6 +148,7 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     }
     if (status.current_count_change >= 0) return;
     std::lock_guard lock(mutex);
+    if (world_writer && status.last_publication_handle != *world_writer) return;  // another world left
     // Before the first step it is not fatal: with 200 agents joining through one discovery server,
     // the world's short lease ran out at agents while the server was busy, and came back.
     if (!heard_world) return;
@@ -216,8 +218,21 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     return true;
   }
 
+  // Steps come from the first world heard. A second world on the domain refuses to start, but
+  // until it sees this one, what it sends must not reach this run.
+  bool from_other_world_locked(const fdds::InstanceHandle_t& writer) {
+    if (!world_writer) world_writer = writer;
+    if (*world_writer == writer) return false;
+    if (!other_world_reported) {
+      log->warn("steps from a second world simulator on DDS domain {} ignored", options.domain);
+      other_world_reported = true;
+    }
+    return true;
+  }
+
   void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
     std::unique_lock lock(mutex);
+    if (from_other_world_locked(info.publication_handle)) return;
     const auto arrival = arrival_locked(incoming.end_of_run(), incoming.step());
     if (arrival == Arrival::Ignore) return;
     if (arrival == Arrival::Repeat) {
@@ -260,6 +275,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   bool world_seen = false;  // a world's writer of this agent's steps matched
   bool finished = false;
   bool world_lost = false;
+  std::optional<fdds::InstanceHandle_t> world_writer;  // of this agent's steps, from the first step heard
+  bool other_world_reported = false;
   bool closing = false;  // being replaced by a new participant (rejoin)
   bool outcome_error = false;
   std::string error_message;

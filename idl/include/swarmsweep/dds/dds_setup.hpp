@@ -32,6 +32,8 @@ std::string telemetry(int agent_id);     // real vehicle's agent -> world (hardw
 inline constexpr const char* kProgress = "swarmsweep/progress";
 inline constexpr const char* kResult = "swarmsweep/result";
 inline constexpr const char* kMonitorAck = "swarmsweep/monitor_ack";
+// Every world simulator both writes and reads it (nothing is sent): worlds on one domain see each other.
+inline constexpr const char* kWorlds = "swarmsweep/worlds";
 inline constexpr const char* kViewHeader = "swarmsweep/view/header";
 inline constexpr const char* kViewState = "swarmsweep/view/state";
 inline constexpr const char* kViewHeatmap = "swarmsweep/view/heatmap";
@@ -86,6 +88,7 @@ class Participant {
                            fdds::DataWriterListener* listener = nullptr);
   fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
                            fdds::DataReaderListener* listener = nullptr);
+  void delete_writer(fdds::DataWriter* writer);
   fdds::DomainParticipant* get() { return participant_; }
 
  private:
