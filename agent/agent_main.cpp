@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
     int id = -1;
     std::string backend = "sim";
     double wait_world_s = 120;
-    app.add_option("--id", id, "this agent's id, 0..agents-1")->required()->check(CLI::Range(0, 999));
+    app.add_option("--id", id, "this agent's id, 0..agents-1")->required()->transform(config::whole_number_in(0, 999));
     std::string mavlink_url, autopilot_name, step_log;
     app.add_option("--backend", backend, "sim (lockstep world simulator over DDS) | mavlink (a PX4 or ArduPilot vehicle)")
         ->check(CLI::IsMember({"sim", "mavlink"}));

@@ -3,12 +3,8 @@
 # Sets up (packages, build) first if needed. Interrupt with Ctrl-C; the same command resumes.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-case " $* " in
-  *" -h "* | *" --help "*) ;;
-  *)
-    "${root}/deploy/setup.sh"
-    bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
-    ;;
-esac
+source "${root}/deploy/lib/check_and_set_up.sh"
+check_and_set_up "${root}/deploy/experiment/experiment.py" "$@"
+bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
 # Debian's python3, which has Debian's matplotlib and yaml (a python3 earlier on PATH may not).
 exec /usr/bin/python3 "${root}/deploy/experiment/experiment.py" "$@"

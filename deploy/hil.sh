@@ -59,9 +59,13 @@ fi
 IFS=, read -r -a real <<< "${real_ids}"
 ((${#real[@]} == sitl_count)) || die "--real-ids '${real_ids}' names ${#real[@]} agents, not --sitl ${sitl_count}"
 for id in "${real[@]}"; do [[ "${id}" =~ ^[0-9]+$ ]] || die "--real-ids: '${id}' is not an agent id"; done
+source "${root}/deploy/lib/launch.sh"
+[ -z "${domain}" ] || whole_in "${domain}" 232 || die "--domain: expected 0..232, got '${domain}'"
+[ -z "${http_port}" ] || whole_in "${http_port}" 65535 || die "--http: expected a port 0..65535, got '${http_port}'"
+[ -z "${domain}" ] || domain=$((10#${domain}))
+[ -z "${http_port}" ] || http_port=$((10#${http_port}))
 
 ((setup)) && "${root}/deploy/setup.sh"
-source "${root}/deploy/lib/launch.sh"
 bash "${root}/deploy/lib/shm_clean.sh" --quiet || true
 if ((sitl_count > 0)); then
   reason="$("${root}/deploy/sitl.sh" --autopilot ardupilot --check 2>&1)" || { echo "hil.sh: ${reason#sitl.sh: }" >&2; exit 1; }

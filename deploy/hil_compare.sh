@@ -4,8 +4,6 @@
 # (see --help). Sets up (packages, build) first if needed; a finished run is not run again.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-case " $* " in
-  *" -h "* | *" --help "*) ;;
-  *) "${root}/deploy/setup.sh" ;;
-esac
+source "${root}/deploy/lib/check_and_set_up.sh"
+check_and_set_up "${root}/deploy/experiment/hil_compare.py" "$@"
 exec /usr/bin/python3 "${root}/deploy/experiment/hil_compare.py" "$@"

@@ -59,13 +59,13 @@ int main(int argc, char** argv) {
     int domain = 0;
     std::string out_dir;
     double timeout_s = 3600, every_s = 1.0;
-    app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
+    app.add_option("--domain", domain, "DDS domain of the run")->transform(config::whole_number_in(0, 232));
     app.add_option("--out", out_dir, "run folder (default runs/<date-time>-<approach>-<seed>)");
     app.add_option("--timeout-s", timeout_s, "give up after this long without a result (0 = never)")
         ->check(config::non_negative_number());
     app.add_option("--every-s", every_s, "seconds between progress lines")->check(config::positive_number());
     std::optional<int> http_port;
-    app.add_option("--http", http_port, "serve the web view on this port (0 = any free port)")->check(CLI::Range(0, 65535));
+    app.add_option("--http", http_port, "serve the web view on this port (0 = any free port)")->transform(config::whole_number_in(0, 65535));
     std::string http_host = "0.0.0.0";
     app.add_option("--http-host", http_host, "address the web view listens on");
     double linger_s = 2;
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         ->check(CLI::ExistingDirectory);
     int vehicles = 0;
     app.add_option("--vehicles", vehicles, "watch N real vehicles (agent --backend mavlink) instead of a run (needs --http)")
-        ->check(CLI::Range(1, 999));
+        ->transform(config::whole_number_in(1, 999));
     double replay_speed = 10;
     app.add_option("--replay-speed", replay_speed, "replay speed, times real time")
         ->check(config::finite_number())

@@ -1,10 +1,13 @@
 #include "web_server.hpp"
 
 #include <httplib.h>
+#include <netdb.h>
 #include <sys/socket.h>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -143,10 +146,29 @@ WebServer::~WebServer() { stop(); }
 
 void WebServer::on_control(std::function<std::string(const std::string&)> handler) { impl_->control = std::move(handler); }
 
+namespace {
+// Why a bind failed, as far as can be told: httplib returns only false, but leaves bind's errno.
+std::string bind_failure(const std::string& host, int port, int error) {
+  addrinfo hints{};
+  hints.ai_flags = AI_PASSIVE;
+  hints.ai_socktype = SOCK_STREAM;
+  addrinfo* found = nullptr;
+  const int gai = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (found) ::freeaddrinfo(found);
+  const std::string where = "cannot serve http on " + host + ":" + std::to_string(port);
+  if (gai != 0) return where + ": '" + host + "' is not an address (" + ::gai_strerror(gai) + ")";
+  if (error == EADDRNOTAVAIL) return where + ": " + host + " is not an address of this machine";
+  if (error == EADDRINUSE) return where + ": port in use";
+  if (error == EACCES) return where + ": not allowed (ports below 1024 need privileges)";
+  return where + (error ? std::string(": ") + std::strerror(error) : std::string(" (port in use?)"));
+}
+}  // namespace
+
 int WebServer::start(const std::string& host, int port) {
   auto& m = *impl_;
+  errno = 0;
   const int bound = port == 0 ? m.server.bind_to_any_port(host) : (m.server.bind_to_port(host, port) ? port : -1);
-  if (bound < 0) throw std::runtime_error("cannot serve http on " + host + ":" + std::to_string(port) + " (port in use?)");
+  if (bound < 0) throw std::runtime_error(bind_failure(host, port, errno));
   m.thread = std::thread([&m] { m.server.listen_after_bind(); });
   // httplib's stop() does nothing until the server listens: wait for it, so that stop() always ends.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);

@@ -49,4 +49,4 @@ target_link_libraries(swarmsweep_result_wire PUBLIC swarmsweep_report swarmsweep
 
 # The OS floor of a one-process-per-agent lockstep (plain pipes), for deploy/bench.sh.
 add_executable(pipe_floor bench/pipe_floor.cpp)
-target_link_libraries(pipe_floor PRIVATE CLI11::CLI11)
+target_link_libraries(pipe_floor PRIVATE swarmsweep_config)

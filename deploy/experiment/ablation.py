@@ -35,9 +35,11 @@ def parse_args(argv):
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "sons-arw-ablation", help="results folder")
     p.add_argument("--build-dir", type=Path, default=ROOT / "build", help="where the executables are")
     p.add_argument("--publish", type=Path, help="also copy ablation.md and ablation.csv here")
+    p.add_argument("--check-only", action="store_true", help="check the options and exit (sons_arw_ablation.sh does it before its set-up)")
     args = p.parse_args(argv)
     if args.runs < 1:
-        p.error("--runs must be at least 1")
+        print(f"ablation: --runs must be at least 1, got {args.runs}", file=sys.stderr)
+        sys.exit(2)
     return args
 
 
@@ -65,6 +67,8 @@ def fmt(value, digits):
 
 def main(argv):
     args = parse_args(argv)
+    if args.check_only:
+        return 0
     rows = []
     for i, (name, override) in enumerate(VARIANTS, 1):
         print(f"ablation: [{i}/{len(VARIANTS)}] {name}", flush=True)

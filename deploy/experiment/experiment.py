@@ -14,9 +14,6 @@ import threading
 import time
 from pathlib import Path
 
-import yaml
-
-import figures
 import summary
 from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics
 
@@ -48,10 +45,24 @@ def parse_args(argv):
     p.add_argument("--build-dir", type=Path, default=ROOT / "build", help="where the executables are")
     p.add_argument("--summary-only", action="store_true", help="only summarise the runs already in --out")
     p.add_argument("--publish", type=Path, help="also copy the summary and figures into this folder (e.g. docs/results)")
+    p.add_argument("--check-only", action="store_true",
+                   help="check the command line's values (not the plan file's) and exit; experiment.sh does it before its set-up")
     return p.parse_args(argv)
 
 
+def check_command_line(args):
+    """What can be checked before the set-up has installed YAML: the values given on the command line."""
+    if not args.plan.is_file():
+        raise UsageError(f"cannot read the plan {args.plan}")
+    given = {"scenario": args.scenario, "runs": args.runs, "first_seed": args.first_seed, "backend": args.backend,
+             "jobs": args.jobs, "run_timeout_s": args.run_timeout_s, "dds_first_domain": args.dds_first_domain}
+    if args.approaches is not None:
+        given["approaches"] = [a.strip() for a in args.approaches.split(",") if a.strip()]
+    validate({k: v for k, v in given.items() if v is not None})
+
+
 def load_plan(args):
+    import yaml  # Debian's, installed by the set-up (--check-only runs before it)
     try:
         with open(args.plan) as f:
             plan = yaml.safe_load(f) or {}
@@ -217,6 +228,7 @@ def summarise(plan, specs):
     summary.write_csv(rows, out / "summary.csv")
     table = summary.markdown_table(rows)
     (out / "summary.md").write_text(table)
+    import figures  # matplotlib, installed by the set-up
     figures.draw_all(records, folders, out)
     print("\n" + table)
     print(f"experiment: wrote {', '.join(SUMMARY_FILES)} in {out}")
@@ -232,6 +244,9 @@ def publish(plan, folder):
 def main(argv):
     args = parse_args(argv)
     try:
+        if args.check_only:
+            check_command_line(args)
+            return 0
         plan = load_plan(args)
         plan["build_dir"] = args.build_dir.resolve()
         specs = specs_of(plan)

@@ -266,6 +266,7 @@ def main(argv):
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "hil_compare")
     p.add_argument("--lanes", type=int, default=2)
     p.add_argument("--fast-boot", action="store_true")
+    p.add_argument("--check-only", action="store_true", help="check the options and exit (hil_compare.sh does it before its set-up)")
     args = p.parse_args(argv)
     try:
         args.k = [int(x) for x in args.k.split(",")]
@@ -284,6 +285,8 @@ def main(argv):
     if not args.config.is_file():
         print(f"hil_compare: cannot read the config {args.config}", file=sys.stderr)
         return 2
+    if args.check_only:
+        return 0
     try:
         args.out.mkdir(parents=True, exist_ok=True)
     except OSError as e:

@@ -42,7 +42,6 @@ while (($#)); do
   esac
 done
 [ -r "${config}" ] || { echo "${me}: cannot read the config '${config}'" >&2; exit 2; }
-whole_in() { [[ "$1" =~ ^[0-9]{1,5}$ ]] && ((10#$1 <= $2)); }  # whole_in VALUE MAX: 0..MAX
 [ -z "${domain}" ] || whole_in "${domain}" 232 || { echo "${me}: --domain: expected 0..232, got '${domain}'" >&2; exit 2; }
 [ -z "${http}" ] || whole_in "${http}" 65535 || { echo "${me}: --http: expected a port 0..65535, got '${http}'" >&2; exit 2; }
 [ -z "${domain}" ] || domain=$((10#${domain}))  # 08 is 8, not a bad octal number

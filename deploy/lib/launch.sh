@@ -127,6 +127,9 @@ wait_for_log() {
   done
 }
 
+# whole_in VALUE MAX: VALUE is a whole number 0..MAX, read as decimal (08 is 8).
+whole_in() { [[ "$1" =~ ^[0-9]{1,5}$ ]] && ((10#$1 <= $2)); }
+
 # free_domain: a DDS domain unlikely to be used by another run on this machine.
 free_domain() {
   echo $((100 + (RANDOM + $$) % 100))

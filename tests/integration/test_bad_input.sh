@@ -38,6 +38,11 @@ refused "--timeout-s: must be a number >= 0, got 'inf'" "${B}/monitor/monitor" -
 refused "--replay-speed: must be a finite number, got 'nan'" "${B}/monitor/monitor" --replay-speed nan
 refused "--every-s: must be a positive number, got '0'" "${B}/monitor/monitor" --every-s 0
 refused "--rate-hz: must be a positive number" "${B}/agent/perception_publish" --script /dev/null --rate-hz nan
+refused "--agents: must be a whole number from 1 to 10000, got 'ten'" "${run[@]}" --agents ten
+refused "--domain: must be a whole number from 0 to 232, got '0x10'" "${B}/worldsim/worldsim" --domain 0x10 --print domain
+refused "pipe_floor: --agents: must be a whole number from 1 to 10000, got '0'" "${B}/worldsim/pipe_floor" --agents 0
+# CLI11 alone read a leading 0 as octal: --domain 010 was domain 8.
+[ "$("${B}/worldsim/worldsim" --domain 010 --print domain)" = 10 ] || fail "--domain 010 is not domain 10"
 
 printf 'agents: 25\nagents: 3\n' > "${CFG}/repeated.yaml"
 refused "config: duplicate key 'agents'" "${run[@]}" --config "${CFG}/repeated.yaml"
@@ -68,8 +73,18 @@ refused "demo.sh: --domain: expected 0..232, got 'abc'" bash "${ROOT}/deploy/dem
 refused "demo.sh: --domain: expected 0..232, got '500'" bash "${ROOT}/deploy/demo.sh" --no-http --domain 500
 refused "demo.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/demo.sh" --http abc
 refused "demo.sh: unknown option '--bogus'" bash "${ROOT}/deploy/demo.sh" --bogus
+refused "hil.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/hil.sh" --sitl 0 --no-setup --http abc
 refused "hil_compare: --approaches: unknown approach 'zigzag'" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --approaches zigzag
 refused "hil_compare: --k and --seeds take integers >= 0" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --seeds -1
+# The wrappers of the Python entry points check before deploy/setup.sh (which says "setup: ...").
+refused_before_setup() {
+  refused "$@"
+  ! grep -q "^setup:" "${OUT}/stdout" || fail "${*:2}: set up before refusing"
+}
+refused_before_setup "experiment: runs: expected an integer >= 1, got 0" bash "${ROOT}/deploy/experiment.sh" --runs 0
+refused_before_setup "experiment: approaches: unknown approach 'zigzag'" bash "${ROOT}/deploy/experiment.sh" --approaches zigzag
+refused_before_setup "hil_compare: --k and --seeds take comma-separated integers" bash "${ROOT}/deploy/hil_compare.sh" --k a
+refused_before_setup "ablation: --runs must be at least 1, got 0" bash "${ROOT}/deploy/sons_arw_ablation.sh" --runs 0
 
 # A domain whose discovery port is taken is refused at once (the run used to wait for ever).
 "${PYTHON}" -c "import socket, time; s = socket.socket(socket.AF_INET, socket.SOCK_DGRAM); s.bind(('127.0.0.1', 11811 + 231)); time.sleep(60)" &

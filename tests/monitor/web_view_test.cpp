@@ -167,6 +167,18 @@ TEST_F(Served, APortInUseIsAnError) {
   }
 }
 
+// 192.0.2.1 is TEST-NET-1, for documentation only: no machine has it. (A host that is no address
+// at all is not tried: its look-up would go to DNS.)
+TEST_F(Served, AnAddressOfAnotherMachineSaysSo) {
+  WebServer other(hub, default_web_dir(), quiet());
+  try {
+    other.start("192.0.2.1", 0);
+    FAIL() << "served on 192.0.2.1";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("192.0.2.1 is not an address of this machine"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(Served, ALiveRunHasNoReplayControls) {
   auto res = client().Post("/api/control", "{\"play\":false}", "application/json");
   ASSERT_TRUE(res);

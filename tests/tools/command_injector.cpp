@@ -26,9 +26,9 @@ int main(int argc, char** argv) {
     CLI::App app{"Test attacker: answers one agent's sensor steps with forged commands on that agent's topic."};
     int domain = 0, as = 0, claim = -1;
     double seconds = 10;
-    app.add_option("--domain", domain, "DDS domain")->check(CLI::Range(0, 232));
-    app.add_option("--as", as, "the agent whose command topic is written")->required()->check(CLI::Range(0, 999));
-    app.add_option("--claim", claim, "agent_id written in the payload (default: --as)")->check(CLI::Range(0, 999));
+    app.add_option("--domain", domain, "DDS domain")->transform(config::whole_number_in(0, 232));
+    app.add_option("--as", as, "the agent whose command topic is written")->required()->transform(config::whole_number_in(0, 999));
+    app.add_option("--claim", claim, "agent_id written in the payload (default: --as)")->transform(config::whole_number_in(0, 999));
     app.add_option("--seconds", seconds, "how long to keep trying")->check(config::positive_number());
     std::string approach = "rb";
     app.add_option("--approach", approach, "the approach announced in the status (the world checks it)");

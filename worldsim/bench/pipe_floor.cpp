@@ -3,6 +3,8 @@
 // for one byte back from each. No serialisation, no middleware: what is left is the wake-ups and
 // context switches that any one-process-per-agent lockstep pays. deploy/bench.sh measures it in
 // the same run as the DDS lockstep it bounds.
+#include "swarmsweep/config/app.hpp"
+
 #include <CLI/CLI.hpp>
 
 #include <sys/wait.h>
@@ -39,10 +41,10 @@ int main(int argc, char** argv) {
   int agents = 25;
   int steps = 2000;
   bool json = false;
-  app.add_option("--agents", agents, "processes (default 25)")->check(CLI::Range(1, 10000));
-  app.add_option("--steps", steps, "lockstep steps (default 2000)")->check(CLI::Range(1, 100000000));
+  app.add_option("--agents", agents, "processes (default 25)")->transform(swarmsweep::config::whole_number_in(1, 10000));
+  app.add_option("--steps", steps, "lockstep steps (default 2000)")->transform(swarmsweep::config::whole_number_in(1, 100000000));
   app.add_flag("--json", json, "print {\"agents\", \"steps\", \"wall_s\", \"steps_per_s\"}");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto code = swarmsweep::config::parse_command_line(app, argc, argv, "pipe_floor")) return *code;
 
   std::vector<int> to_child, from_child;
   std::vector<pid_t> children;

@@ -18,12 +18,12 @@ void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
   app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
   app.add_option("--seed", seed, "run seed")->transform(unsigned_integer());
-  app.add_option("--agents", agents, "number of UAVs")->check(CLI::Range(1, 10000));
-  if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->check(CLI::Range(0, 232));
+  app.add_option("--agents", agents, "number of UAVs")->transform(whole_number_in(1, 10000));
+  if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->transform(whole_number_in(0, 232));
   app.add_option("--real-ids", real_ids, "hardware in the loop: these agents fly real autopilots (added to hil.vehicles, "
                                          "each starting where the simulator would start it)")
       ->delimiter(',')
-      ->check(CLI::Range(0, 9999));
+      ->transform(whole_number_in(0, 9999));
 }
 
 void ProcessOptions::add_to(CLI::App& app, bool with_dds_profile) {
@@ -137,6 +137,22 @@ CLI::Validator unsigned_integer() {
                ", got '" + text + "'";
       },
       "", "unsigned integer");
+}
+
+CLI::Validator whole_number_in(long long lo, long long hi) {
+  const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
+  return CLI::Validator(
+      [lo, hi, range](std::string& text) -> std::string {
+        long long value = 0;
+        const char* end = text.data() + text.size();
+        const auto [at, error] = std::from_chars(text.data(), end, value);
+        if (error == std::errc() && at == end && !text.empty() && value >= lo && value <= hi) {
+          text = std::to_string(value);
+          return "";
+        }
+        return "must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + text + "'";
+      },
+      "INT in " + range, "whole number in " + range);
 }
 
 int run_main(const std::string& program, const std::function<int()>& body) {

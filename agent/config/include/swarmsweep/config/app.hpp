@@ -60,5 +60,8 @@ CLI::Validator finite_number();
 CLI::Validator positive_number();
 CLI::Validator non_negative_number();
 CLI::Validator unsigned_integer();
+// A whole number lo..hi, rewritten in decimal (CLI11 reads "010" as 8 and "0x10" as 16); give it
+// with ->transform(). CLI11's own range check says "Value ten not in range".
+CLI::Validator whole_number_in(long long lo, long long hi);
 
 }  // namespace swarmsweep::config
