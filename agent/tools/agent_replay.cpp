@@ -18,7 +18,7 @@ int main(int argc, char** argv) {
     std::string path;
     config::ScenarioOptions options;
     options.add_to(app, false);
-    app.add_option("step_log", path, "the step log (JSON lines)")->required()->check(CLI::ExistingFile);
+    app.add_option("step_log", path, "the step log (JSON lines)")->required()->check(config::regular_file());
     if (const auto code = config::parse_command_line(app, argc, argv, "agent_replay")) return *code;
     std::ifstream in(path);
     std::string line;

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
     std::string script;
     app.add_option("--domain", domain, "DDS domain")->transform(config::whole_number_in(0, 232));
     app.add_option("--agent", agent, "the agent whose perception this is")->transform(config::whole_number_in(0, 999));
-    app.add_option("--script", script, "YAML script (see the source's header)")->required()->check(CLI::ExistingFile);
+    app.add_option("--script", script, "YAML script (see the source's header)")->required()->check(config::regular_file());
     app.add_option("--rate-hz", rate_hz, "publishing rate")->check(config::positive_number());
     app.add_option("--duration-s", duration_s, "stop after this long (0 = after the last entry)")->check(config::non_negative_number());
     config::ProcessOptions process;

@@ -52,6 +52,8 @@ def parse_args(argv):
 
 def check_command_line(args):
     """What can be checked before the set-up has installed YAML: the values given on the command line."""
+    if args.plan.exists() and not args.plan.is_file():
+        raise UsageError(f"plan {args.plan}: not a regular file")
     if not args.plan.is_file():
         raise UsageError(f"cannot read the plan {args.plan}")
     given = {"scenario": args.scenario, "runs": args.runs, "first_seed": args.first_seed, "backend": args.backend,
@@ -63,6 +65,8 @@ def check_command_line(args):
 
 def load_plan(args):
     import yaml  # Debian's, installed by the set-up (--check-only runs before it)
+    if args.plan.exists() and not args.plan.is_file():  # a FIFO's read would block for ever
+        raise UsageError(f"plan {args.plan}: not a regular file")
     try:
         with open(args.plan) as f:
             plan = yaml.safe_load(f) or {}

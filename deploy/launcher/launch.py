@@ -75,6 +75,8 @@ def parse_ids(text, where):
 
 
 def load_manifest(path):
+    if Path(path).exists() and not Path(path).is_file():  # a FIFO's read would block for ever
+        raise ManifestError(f"{path}: not a regular file")
     try:
         m = yaml.safe_load(Path(path).read_text()) or {}
     except OSError as e:

@@ -95,7 +95,7 @@ TEST(Scenario, AStarPolygonIsRefusedThoughEveryTurnIsLeft) {
   // A pentagram: its five turns are all counter-clockwise, and they add up to 4 pi.
   EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[20,0],[-16.2,11.8],[6.2,-19],[6.2,19],[-16.2,-11.8]]\n"),
             "config: world.arena.polygon: must be convex: its edges cross each other");
-  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[0,0],[40,0],[40,40],[0,40]]\n"), "");
+  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[-20,-20],[20,-20],[20,20],[-20,20]]\n"), "");
 }
 
 TEST(Scenario, SizesBeyondMemoryOrTimeAreRefusedBeforeTheRun) {
@@ -107,6 +107,22 @@ TEST(Scenario, SizesBeyondMemoryOrTimeAreRefusedBeforeTheRun) {
   EXPECT_EQ(error_of("world:\n  max_time_s: 1e300\n"),
             "config: world.max_time_s: gives 1e+301 control steps, more than 1000000000");
   EXPECT_EQ(error_of("world:\n  cell_m: 0.01\n  region_m: 1\n"), "");  // 16 million cells
+}
+
+TEST(Scenario, ACellWiderThanTheArenaIsRefused) {
+  EXPECT_EQ(error_of("world:\n  cell_m: 50\n  region_m: 50\n"),
+            "config: world.cell_m: 50 m is wider than the arena (40 x 40 m): one visit would cover it");
+  EXPECT_EQ(error_of("world:\n  cell_m: 40\n  region_m: 40\n"), "");
+}
+
+TEST(Scenario, AStartAreaWhollyOutsideTheArenaIsRefusedUnlessTheSonsStartFormed) {
+  const std::string away = "world:\n  start:\n    area: {x_min: 100, x_max: 110, y_min: 0, y_max: 3}\n";
+  EXPECT_EQ(error_of(away),
+            "config: world.start.area: x 100..110, y 0..3 lies wholly outside the arena (x -20..20, y -20..20)");
+  EXPECT_EQ(error_of("approach: sons-bs\n" + away), "");  // it starts at the brain's pose instead
+  EXPECT_NE(error_of("approach: sons-bs\n" + away + "  sons_start:\n    kind: scattered\n"), "");
+  // Overlapping the arena is enough: SoNS-RW's own start is half outside.
+  EXPECT_EQ(error_of("world:\n  start:\n    area: {x_min: 15, x_max: 25, y_min: -25, y_max: -15}\n"), "");
 }
 
 TEST(Scenario, ASonsBrainMustBeOneOfTheAgents) {

@@ -37,7 +37,8 @@ refused "--log-level: unknown level 'loud'" "${B}/worldsim/worldsim" --print age
 refused "--timeout-s: must be a number >= 0, got 'inf'" "${B}/monitor/monitor" --timeout-s inf
 refused "--replay-speed: must be a finite number, got 'nan'" "${B}/monitor/monitor" --replay-speed nan
 refused "--every-s: must be a positive number, got '0'" "${B}/monitor/monitor" --every-s 0
-refused "--rate-hz: must be a positive number" "${B}/agent/perception_publish" --script /dev/null --rate-hz nan
+: > "${CFG}/empty.yaml"
+refused "--rate-hz: must be a positive number" "${B}/agent/perception_publish" --script "${CFG}/empty.yaml" --rate-hz nan
 refused "--agents: must be a whole number from 1 to 10000, got 'ten'" "${run[@]}" --agents ten
 refused "--domain: must be a whole number from 0 to 232, got '0x10'" "${B}/worldsim/worldsim" --domain 0x10 --print domain
 refused "pipe_floor: --agents: must be a whole number from 1 to 10000, got '0'" "${B}/worldsim/pipe_floor" --agents 0
@@ -55,6 +56,8 @@ refused "world.substep_s: gives 100000000 sub-steps per control step" "${run[@]}
 mkfifo "${CFG}/fifo.yaml"
 refused "is not a regular file" "${run[@]}" --config "${CFG}/fifo.yaml"
 refused "is not a regular file" "${B}/worldsim/worldsim" --config "${CFG}/fifo.yaml" --print agents
+refused "step_log: '${CFG}/fifo.yaml' is not a regular file" "${B}/agent/agent_replay" "${CFG}/fifo.yaml"
+refused "--script: '${CFG}/fifo.yaml' is not a regular file" "${B}/agent/perception_publish" --script "${CFG}/fifo.yaml"
 
 # A Fast DDS profile that does not parse is refused: Fast DDS itself would go on with its defaults,
 # which for a DDS-Security profile means no security.
@@ -76,6 +79,8 @@ refused "demo.sh: unknown option '--bogus'" bash "${ROOT}/deploy/demo.sh" --bogu
 refused "hil.sh: --http: expected a port 0..65535, got 'abc'" bash "${ROOT}/deploy/hil.sh" --sitl 0 --no-setup --http abc
 refused "hil_compare: --approaches: unknown approach 'zigzag'" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --approaches zigzag
 refused "hil_compare: --k and --seeds take integers >= 0" "${PYTHON}" "${ROOT}/deploy/experiment/hil_compare.py" --seeds -1
+refused "launch: ${CFG}/fifo.yaml: not a regular file" bash "${ROOT}/deploy/launch" "${CFG}/fifo.yaml" --dry-run
+refused "experiment: plan ${CFG}/fifo.yaml: not a regular file" "${PYTHON}" "${ROOT}/deploy/experiment/experiment.py" --plan "${CFG}/fifo.yaml"
 # The wrappers of the Python entry points check before deploy/setup.sh (which says "setup: ...").
 refused_before_setup() {
   refused "$@"

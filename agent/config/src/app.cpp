@@ -15,7 +15,7 @@
 namespace swarmsweep::config {
 
 void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
-  app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(CLI::ExistingFile);
+  app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(regular_file());
   app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
   app.add_option("--seed", seed, "run seed")->transform(unsigned_integer());
   app.add_option("--agents", agents, "number of UAVs")->transform(whole_number_in(1, 10000));
@@ -153,6 +153,18 @@ CLI::Validator whole_number_in(long long lo, long long hi) {
         return "must be a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + text + "'";
       },
       "INT in " + range, "whole number in " + range);
+}
+
+CLI::Validator regular_file() {
+  return CLI::Validator(
+      [](std::string& path) -> std::string {
+        std::error_code error;
+        const auto type = std::filesystem::status(path, error).type();
+        if (type == std::filesystem::file_type::regular) return "";
+        if (type == std::filesystem::file_type::not_found || error) return "no such file: '" + path + "'";
+        return "'" + path + "' is not a regular file";
+      },
+      "FILE", "regular file");
 }
 
 int run_main(const std::string& program, const std::function<int()>& body) {

@@ -402,6 +402,34 @@ Scenario from_node(const YAML::Node& root) {
 
 // Sizes that would not fit in memory or time: refused here, naming the key, rather than failing
 // later as an allocation error or a run that never ends.
+struct Box {
+  double x0, x1, y0, y1;
+};
+
+Box arena_box(const WorldParams& w) {
+  if (w.arena_polygon.empty()) return {-w.arena_size_m / 2, w.arena_size_m / 2, -w.arena_size_m / 2, w.arena_size_m / 2};
+  Box b{INFINITY, -INFINITY, INFINITY, -INFINITY};
+  for (const auto& [x, y] : w.arena_polygon) {
+    b.x0 = std::min(b.x0, x), b.x1 = std::max(b.x1, x), b.y0 = std::min(b.y0, y), b.y1 = std::max(b.y1, y);
+  }
+  return b;
+}
+
+// UAVs that start nowhere near the arena would search for it, not cover it. Only what the run
+// uses is checked: the start area, unless the SoNS start in formation.
+void refuse_a_start_outside_the_arena(const Scenario& s) {
+  const bool formed_sons = s.approach.rfind("sons", 0) == 0 && s.world.sons_start.formed;
+  if (formed_sons) return;
+  const auto box = arena_box(s.world);
+  const auto& a = s.world.start;
+  if (a.x_max < box.x0 || a.x_min > box.x1 || a.y_max < box.y0 || a.y_min > box.y1) {
+    std::ostringstream text;
+    text << "config: world.start.area: x " << a.x_min << ".." << a.x_max << ", y " << a.y_min << ".." << a.y_max
+         << " lies wholly outside the arena (x " << box.x0 << ".." << box.x1 << ", y " << box.y0 << ".." << box.y1 << ")";
+    throw ConfigError(text.str());
+  }
+}
+
 void refuse_sizes_beyond_memory_or_time(const Scenario& s) {
   const auto amount = [](double v) {  // whole numbers as such, huge ones as 1.6e+15
     std::ostringstream text;
@@ -413,17 +441,15 @@ void refuse_sizes_beyond_memory_or_time(const Scenario& s) {
   const auto too_many = [&](const std::string& key, double count, const std::string& what, double limit) {
     if (count > limit) throw ConfigError("config: " + key + ": gives " + amount(count) + " " + what + ", more than " + amount(limit));
   };
-  double width = s.world.arena_size_m, height = s.world.arena_size_m;
-  if (!s.world.arena_polygon.empty()) {
-    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-    for (const auto& [x, y] : s.world.arena_polygon) {
-      x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
-    }
-    width = x1 - x0, height = y1 - y0;
-  }
+  const auto box = arena_box(s.world);
+  const double width = box.x1 - box.x0, height = box.y1 - box.y0;
   too_many("world.cell_m", std::ceil(width / s.world.cell_m) * std::ceil(height / s.world.cell_m),
            "coverage cells over an arena of " + amount(width) + " x " + amount(height) + " m", 1e8);
   if (s.world.region_m < s.world.cell_m) throw ConfigError("config: world.region_m: must not be less than world.cell_m");
+  if (s.world.cell_m > std::min(width, height)) {
+    throw ConfigError("config: world.cell_m: " + amount(s.world.cell_m) + " m is wider than the arena (" + amount(width) +
+                      " x " + amount(height) + " m): one visit would cover it");
+  }
   too_many("world.substep_s", s.period_s() / s.world.substep_s, "sub-steps per control step", 1e4);
   too_many("world.max_time_s", s.world.max_time_s / s.period_s(), "control steps", 1e9);
 }
@@ -449,6 +475,7 @@ void validate(const Scenario& s) {
     throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
   }
   refuse_sizes_beyond_memory_or_time(s);
+  refuse_a_start_outside_the_arena(s);
   if (s.approach.rfind("sons", 0) == 0 && s.controllers.sons.brain_id >= s.agents) {
     throw ConfigError("config: controllers.sons.brain_id: " + std::to_string(s.controllers.sons.brain_id) +
                       " is not below agents (" + std::to_string(s.agents) + ")");

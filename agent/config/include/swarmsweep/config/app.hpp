@@ -63,5 +63,7 @@ CLI::Validator unsigned_integer();
 // A whole number lo..hi, rewritten in decimal (CLI11 reads "010" as 8 and "0x10" as 16); give it
 // with ->transform(). CLI11's own range check says "Value ten not in range".
 CLI::Validator whole_number_in(long long lo, long long hi);
+// An existing regular file: CLI11's ExistingFile lets a FIFO through, whose read blocks for ever.
+CLI::Validator regular_file();
 
 }  // namespace swarmsweep::config
