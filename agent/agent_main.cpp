@@ -2,6 +2,7 @@
 #include "backends/dds/dds_sim_link.hpp"
 
 #include "swarmsweep/config/app.hpp"
+#include "swarmsweep/config/same_libm.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/mavlink/link.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
@@ -14,6 +15,7 @@
 using namespace swarmsweep;
 
 int main(int argc, char** argv) {
+  swarmsweep::config::use_the_libm_every_cpu_has(argv);
   return config::run_main("agent", [&] {
     CLI::App app{"One UAV agent: runs a swarm controller against a hardware abstraction layer backend."};
     config::ScenarioOptions options;

@@ -40,6 +40,9 @@ file(GLOB link_sources CONFIGURE_DEPENDS link/*.cpp)
 swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link swarmsweep_local_link_server)
 
 # An impostor for the security scenarios (not installed: a test tool).
+add_executable(libm_probe tools/libm_probe.cpp)
+target_link_libraries(libm_probe PRIVATE swarmsweep_config)
+add_test(NAME libm.same_on_every_cpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/libm_same.sh $<TARGET_FILE:libm_probe>)
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
 

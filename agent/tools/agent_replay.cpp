@@ -3,6 +3,7 @@
 #include "step_log.hpp"
 #include "vehicle_run.hpp"
 #include "swarmsweep/config/app.hpp"
+#include "swarmsweep/config/same_libm.hpp"
 #include "swarmsweep/sim/sim_agent.hpp"
 
 #include <spdlog/sinks/null_sink.h>
@@ -13,6 +14,7 @@
 using namespace swarmsweep;
 
 int main(int argc, char** argv) {
+  swarmsweep::config::use_the_libm_every_cpu_has(argv);
   return config::run_main("agent_replay", [&] {
     CLI::App app{"Replays an agent's step log (agent --backend mavlink --step-log) into its controller and compares the commands."};
     std::string path;

@@ -2,6 +2,7 @@
 #include "inprocess_runner.hpp"
 
 #include "swarmsweep/config/app.hpp"
+#include "swarmsweep/config/same_libm.hpp"
 #include "swarmsweep/report/run_folder.hpp"
 
 #include <spdlog/spdlog.h>
@@ -12,6 +13,7 @@
 using namespace swarmsweep;
 
 int main(int argc, char** argv) {
+  swarmsweep::config::use_the_libm_every_cpu_has(argv);
   return config::run_main("inproc_run", [&] {
     CLI::App app{"Runs one coverage run with the world and every agent's controller in one process."};
     config::ScenarioOptions options;

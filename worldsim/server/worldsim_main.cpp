@@ -2,6 +2,7 @@
 #include "lockstep_server.hpp"
 
 #include "swarmsweep/config/app.hpp"
+#include "swarmsweep/config/same_libm.hpp"
 #include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
@@ -11,6 +12,7 @@
 using namespace swarmsweep;
 
 int main(int argc, char** argv) {
+  swarmsweep::config::use_the_libm_every_cpu_has(argv);
   return config::run_main("worldsim", [&] {
     CLI::App app{"The lockstep world simulator: steps the world with every agent process over DDS."};
     config::ScenarioOptions options;
