@@ -3,7 +3,7 @@ add_library(swarmsweep_world STATIC
   model/src/arena.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
   model/src/sensors.cpp model/src/radio_medium.cpp model/src/start_placement.cpp model/src/world.cpp
   model/src/coverage_run.cpp model/src/pheromone_field.cpp model/src/hil_frame.cpp
-  model/src/spatial_grid.cpp)
+  model/src/spatial_grid.cpp model/src/norm_bound.cpp)
 target_include_directories(swarmsweep_world PUBLIC model/include)
 target_link_libraries(swarmsweep_world PUBLIC swarmsweep_protocol swarmsweep_hal swarmsweep_config)
 swarmsweep_hot_code(swarmsweep_world)

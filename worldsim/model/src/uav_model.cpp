@@ -18,27 +18,35 @@ const hal::Rotation& HeadingCache::of(double yaw) {
   return rotation_;
 }
 
+StepLimits::StepLimits(const config::UavLimits& limits, double step_s)
+    : dt(step_s),
+      max_yaw_rate(hal::deg2rad(limits.max_yaw_rate_deg_s)),
+      max_speed(limits.max_speed_m_s),
+      max_dv(limits.max_accel_m_s2 * step_s),
+      max_climb(limits.max_climb_m_s),
+      speed(max_speed),
+      dv(max_dv) {}
+
 void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt) {
   HeadingCache heading;
-  integrate(s, sp, limits, dt, heading);
+  integrate(s, sp, StepLimits(limits, dt), heading);
 }
 
-void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt, HeadingCache& heading) {
-  const double max_rate = hal::deg2rad(limits.max_yaw_rate_deg_s);
-  s.yaw_rate = std::clamp(sp.yaw_rate, -max_rate, max_rate);
+void integrate(UavState& s, const UavSetpoint& sp, const StepLimits& limits, HeadingCache& heading) {
+  const double dt = limits.dt;
+  s.yaw_rate = std::clamp(sp.yaw_rate, -limits.max_yaw_rate, limits.max_yaw_rate);
   s.yaw = hal::wrap_angle(s.yaw + s.yaw_rate * dt);
 
   Eigen::Vector2d target = heading.of(s.yaw)({sp.body_vx, sp.body_vy});
-  const double speed = target.norm();
-  if (speed > limits.max_speed_m_s) target *= limits.max_speed_m_s / speed;
+  const double speed_squared = target.squaredNorm();
+  if (limits.speed.exceeds(speed_squared)) target *= limits.max_speed / std::sqrt(speed_squared);
   Eigen::Vector2d v = s.velocity.head<2>();
   const Eigen::Vector2d dv = target - v;
-  const double max_dv = limits.max_accel_m_s2 * dt;
-  const double dv_norm = dv.norm();
-  v += dv_norm > max_dv ? Eigen::Vector2d(dv * (max_dv / dv_norm)) : dv;
+  const double dv_squared = dv.squaredNorm();
+  v += limits.dv.exceeds(dv_squared) ? Eigen::Vector2d(dv * (limits.max_dv / std::sqrt(dv_squared))) : dv;
 
   const double dz = sp.altitude - s.position.z();
-  const double vz = std::clamp(dz / dt, -limits.max_climb_m_s, limits.max_climb_m_s);
+  const double vz = std::clamp(dz / dt, -limits.max_climb, limits.max_climb);
 
   s.velocity = {v.x(), v.y(), vz};
   s.position += s.velocity * dt;

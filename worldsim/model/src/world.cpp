@@ -46,6 +46,9 @@ constexpr std::uint64_t kWorldStream = 0xFFFF'FFFF'0000'0001ULL;
 World::World(const config::WorldParams& params, double period_s, std::vector<UavState> start, std::uint64_t seed)
     : p_(params),
       period_s_(period_s),
+      substeps_(std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)))),
+      step_limits_(p_.uav, period_s_ / substeps_),
+      sampling_speed_(p_.sampling.max_speed_m_s * (1 + p_.sampling.speed_tolerance)),
       arena_(make_arena(params)),
       grid_(arena_, params.cell_m),
       pheromone_(grid_),
@@ -100,7 +103,7 @@ bool World::sampling_valid(std::size_t i) const {
   const auto& rule = p_.sampling;
   return u.alive && actuation_[i].sampling &&
          std::abs(u.position.z() - rule.altitude_m) <= rule.altitude_tolerance_m + 1e-12 &&
-         u.velocity.head<2>().norm() <= rule.max_speed_m_s * (1 + rule.speed_tolerance);
+         sampling_speed_.within(u.velocity.head<2>().squaredNorm());
 }
 
 void World::advance(const std::vector<const protocol::Command*>& commands) {
@@ -120,12 +123,10 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
     outboxes_[i] = c.outbox;  // assigned over the last step's broadcasts, reusing their payloads' storage
   }
   counted_cells_.clear();
-  const int substeps = std::max(1, static_cast<int>(std::lround(period_s_ / p_.substep_s)));
-  const double dt = period_s_ / substeps;
   if (any_real_) {
     for (std::size_t i = 0; i < uavs_.size(); ++i) from_[i] = uavs_[i].position;
   }
-  for (int k = 0; k < substeps; ++k) substep(dt, static_cast<double>(k + 1) / substeps);
+  for (int k = 0; k < substeps_; ++k) substep(step_limits_.dt, static_cast<double>(k + 1) / substeps_);
   if (pheromone_on_) pheromone_.evaporate(p_.pheromone_evaporation_per_s * period_s_);
   ++step_;
   near_.rebuild(uavs_);
@@ -150,7 +151,7 @@ void World::substep(double dt, double fraction) {
       u.yaw = m.yaw;
       u.yaw_rate = m.yaw_rate;
     } else {
-      integrate(u, actuation_[i].setpoint, p_.uav, dt, headings_[i]);
+      integrate(u, actuation_[i].setpoint, step_limits_, headings_[i]);
     }
     const Eigen::Vector2d after = u.position.head<2>();
     stats_.distance_flown_m += (after - before).norm();

@@ -3,6 +3,7 @@
 #include "swarmsweep/config/scenario.hpp"
 
 #include "swarmsweep/hal/geometry.hpp"
+#include "swarmsweep/world/norm_bound.hpp"
 
 #include <Eigen/Core>
 
@@ -22,6 +23,13 @@ struct UavSetpoint {
   double body_vx = 0, body_vy = 0, yaw_rate = 0, altitude = 0;
 };
 
+// The bounds of one integration step of dt, worked out once per run.
+struct StepLimits {
+  StepLimits(const config::UavLimits& limits, double dt);
+  double dt, max_yaw_rate, max_speed, max_dv, max_climb;
+  NormBound speed, dv;  // max_speed and max_dv, on squared norms
+};
+
 // Point-mass step of dt: horizontal velocity tracks the body-frame setpoint with bounded
 // acceleration, altitude tracks its target with a bounded climb rate, yaw follows the commanded
 // rate up to its bound.
@@ -37,6 +45,6 @@ class HeadingCache {
   std::uint64_t bits_ = ~std::uint64_t{0};  // a NaN's bits: no yaw seen yet
   hal::Rotation rotation_{0};
 };
-void integrate(UavState& s, const UavSetpoint& sp, const config::UavLimits& limits, double dt, HeadingCache& heading);
+void integrate(UavState& s, const UavSetpoint& sp, const StepLimits& limits, HeadingCache& heading);
 
 }  // namespace swarmsweep::world

@@ -7,6 +7,7 @@
 #include "swarmsweep/protocol/step_data.hpp"
 #include "swarmsweep/world/arena.hpp"
 #include "swarmsweep/world/coverage_grid.hpp"
+#include "swarmsweep/world/norm_bound.hpp"
 #include "swarmsweep/world/pheromone_field.hpp"
 #include "swarmsweep/world/radio_medium.hpp"
 #include "swarmsweep/world/spatial_grid.hpp"
@@ -87,6 +88,9 @@ class World {
 
   config::WorldParams p_;
   double period_s_;
+  int substeps_;            // per control step
+  StepLimits step_limits_;  // of one sub-step
+  NormBound sampling_speed_;
   Arena arena_;
   CoverageGrid grid_;
   PheromoneField pheromone_;
