@@ -80,7 +80,7 @@ scenario=(--config "${config}")
 n_agents=$("$(bin_of worldsim)" "${scenario[@]}" --print agents) || exit 2
 approach_name=$("$(bin_of worldsim)" "${scenario[@]}" --print approach)
 seed_value=$("$(bin_of worldsim)" "${scenario[@]}" --print seed)
-for id in "${real[@]}"; do ((id < n_agents)) || die "--real-ids: agent ${id} is not below the ${n_agents} agents"; done
+for id in "${real[@]}"; do ((10#${id} < n_agents)) || die "--real-ids: agent ${id} is not below the ${n_agents} agents"; done
 
 DOMAIN="${domain:-$(free_domain)}"
 RUN_DIR="${out:-${root}/runs/$(date +%Y%m%d-%H%M%S)-hil-${approach_name}-${seed_value}}"

@@ -30,10 +30,12 @@ TEST(WholeNumberIn, ReadsDecimalWhereCli11AloneReadsOctalOrHex) {
   EXPECT_EQ(parse<int>({"--x", "010"}, whole_number_in(0, 232), &error), 10);
   EXPECT_EQ(parse<int>({"--x", "0"}, whole_number_in(0, 232), &error), 0);
   EXPECT_EQ(parse<int>({"--x", "232"}, whole_number_in(0, 232), &error), 232);
+  EXPECT_EQ(parse<int>({"--x", " 7 "}, whole_number_in(0, 232), &error), 7);
+  EXPECT_EQ(parse<int>({"--x", "+7"}, whole_number_in(0, 232), &error), 7);
 }
 
 TEST(WholeNumberIn, RefusesByNameWhatIsNoWholeNumberInRange) {
-  for (const std::string bad : {"ten", "0x10", "233", "-1", "1.5", "", " 7", "99999999999999999999"}) {
+  for (const std::string bad : {"ten", "0x10", "233", "-1", "1.5", "", " ", "+", "7 7", "99999999999999999999"}) {
     std::string error;
     EXPECT_FALSE(parse<int>({"--x", bad}, whole_number_in(0, 232), &error)) << bad;
     EXPECT_NE(error.find("must be a whole number from 0 to 232, got '" + bad + "'"), std::string::npos) << error;

@@ -213,6 +213,41 @@ TEST(DdsSimLink, IgnoresASecondWorldOnTheDomain) {
   EXPECT_EQ(agent.link.steps_done(), 3);
 }
 
+// An agent started on a domain where another run is going: that run's world is at step 40, and
+// this agent is not its agent. It waits for its own world's step 0.
+TEST(DdsSimLink, ARunAlreadyGoingOnTheDomainIsNotThisAgentsRun) {
+  TestDomain domain;
+  ScriptedWorld running(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return running.sensors_matched(); }, 10));
+  running.send(40);
+  running.end();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(agent.link.steps_done(), 0) << "the agent stepped for a run already going";
+  EXPECT_FALSE(ready_within(agent.outcome, 0.5)) << "another run's end ended this agent";
+  ScriptedWorld own(domain.id());
+  ASSERT_TRUE(eventually([&] { return own.sensors_matched(); }, 10));
+  ASSERT_TRUE(own.step(0));
+  own.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 1);
+}
+
+// Its own world gone while another world on the domain stays matched: lost at once all the same.
+TEST(DdsSimLink, ItsWorldGoneIsLostThoughAnotherWorldStaysMatched) {
+  TestDomain domain;
+  auto own = std::make_unique<ScriptedWorld>(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return own->sensors_matched(); }, 10));
+  ASSERT_TRUE(own->step(0));
+  ScriptedWorld other(domain.id());
+  ASSERT_TRUE(eventually([&] { return other.sensors_matched(); }, 10));
+  own.reset();
+  ASSERT_TRUE(ready_within(agent.outcome, 10)) << "the agent waited for its 30 s silence timeout";
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::WorldLost);
+}
+
 // ---- lockstep.transport local: the same agent, with the world's local link beside its DDS.
 
 struct Heard {

@@ -8,6 +8,8 @@
 #include "web_server.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <httplib.h>
 #include <spdlog/sinks/null_sink.h>
 
@@ -170,6 +172,9 @@ TEST_F(Served, APortInUseIsAnError) {
 // 192.0.2.1 is TEST-NET-1, for documentation only: no machine has it. (A host that is no address
 // at all is not tried: its look-up would go to DNS.)
 TEST_F(Served, AnAddressOfAnotherMachineSaysSo) {
+  std::ifstream nonlocal("/proc/sys/net/ipv4/ip_nonlocal_bind");
+  int allowed = 0;
+  if (nonlocal >> allowed && allowed) GTEST_SKIP() << "net.ipv4.ip_nonlocal_bind is on: any address binds";
   WebServer other(hub, default_web_dir(), quiet());
   try {
     other.start("192.0.2.1", 0);

@@ -70,9 +70,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
                                          dds::stream_writer_qos());
     result_writer = participant.writer(participant.topic<msg::RunResultPubSubType>(dds::topics::kResult),
                                        dds::state_writer_qos());
-    auto* worlds = participant.topic<msg::RunProgressPubSubType>(dds::topics::kWorlds);
-    presence_writer = participant.writer(worlds, dds::stream_writer_qos());
-    presence_reader = participant.reader(worlds, dds::stream_reader_qos(), this);
+    join_presence();
   }
 
   // Before the DDS participant: an agent tries the link once it sees the world's participant.
@@ -93,7 +91,6 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     for (auto* r : command_readers) r->set_listener(nullptr);
     for (auto* r : status_readers) r->set_listener(nullptr);
     if (ack_reader) ack_reader->set_listener(nullptr);
-    if (presence_reader) presence_reader->set_listener(nullptr);
     std::lock_guard lock(mutex);
   }
 
@@ -327,28 +324,33 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     });
   }
 
-  // Another world on this domain would step the same agents. The presence reader matches every
-  // world's presence writer, this one's too.
-  void on_subscription_matched(fdds::DataReader* reader, const fdds::SubscriptionMatchedStatus& status) override {
-    if (reader != presence_reader || status.last_publication_handle == presence_writer->get_instance_handle()) return;
-    std::lock_guard lock(mutex);
-    const auto it = std::find(other_worlds.begin(), other_worlds.end(), status.last_publication_handle);
-    if (status.current_count_change > 0 && it == other_worlds.end()) {
-      other_worlds.push_back(status.last_publication_handle);
-      if (stepping) {
-        log->warn("another world simulator appeared on DDS domain {}; this run's agents answer only the world "
-                  "they heard first", scenario.lockstep.domain);
-      }
-    } else if (status.current_count_change < 0 && it != other_worlds.end()) {
-      other_worlds.erase(it);
+  // Worlds on one domain see each other on dds::topics::kWorlds, where each has a writer and a
+  // reader (nothing is sent): another world would step the same agents. Polled, not heard through
+  // a listener: matches made while the reader is being created would not reach one.
+  void join_presence() {
+    try {
+      auto* worlds = participant.topic<msg::RunProgressPubSubType>(dds::topics::kWorlds);
+      presence_writer = participant.writer(worlds, dds::stream_writer_qos());
+      presence_reader = participant.reader(worlds, dds::stream_reader_qos());
+    } catch (const std::exception& e) {
+      log->warn("another world simulator on this domain will not be detected: {} (DDS permissions made before "
+                "{} existed? make them again with deploy/security/make_security.sh)", e.what(), dds::topics::kWorlds);
     }
-    cv.notify_all();
+  }
+
+  // Other worlds' presence writers matched now (the reader matches this world's own as well).
+  // Never with `mutex` held.
+  int other_worlds() const {
+    if (!presence_reader) return 0;
+    fdds::SubscriptionMatchedStatus status;
+    presence_reader->get_subscription_matched_status(status);
+    return std::max(0, status.current_count - (presence_writer ? 1 : 0));
   }
 
   // Before the first step: true once another world has been on the domain for a participant
   // lease and a second (a killed one stays matched until its lease runs out), with fatal_error set.
-  bool other_world_stays_locked() {
-    if (other_worlds.empty()) {
+  bool other_world_stays_locked(int others) {
+    if (others == 0) {
       other_world_since.reset();
       return false;
     }
@@ -366,9 +368,13 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   }
 
   void wait_out_other_worlds(const std::atomic<bool>& stop) {
-    std::unique_lock lock(mutex);
-    while (!stop && fatal_error.empty() && !other_worlds.empty() && !other_world_stays_locked()) {
-      cv.wait_for(lock, std::chrono::milliseconds(50));
+    for (;;) {
+      const int others = other_worlds();
+      {
+        std::lock_guard lock(mutex);
+        if (stop || !fatal_error.empty() || others == 0 || other_world_stays_locked(others)) return;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   }
 
@@ -473,8 +479,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   fdds::DataWriter* result_writer = nullptr;
   fdds::DataWriter* presence_writer = nullptr;
   fdds::DataReader* presence_reader = nullptr;
-  std::vector<fdds::InstanceHandle_t> other_worlds;  // their presence writers
-  std::optional<Clock::time_point> other_world_since;
+  std::optional<Clock::time_point> other_world_since;  // seen on the domain since, before the first step
   msg::SensorStep sensor_sample;
 
   std::mutex mutex;
@@ -539,11 +544,12 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto last_report = join_start;
   for (;;) {
     std::size_t joined = 0;
+    const int others = m.other_worlds();
     {
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
       for (int id = 0; id < s.agents; ++id) joined += m.joined_locked(id);
-      if (m.other_world_stays_locked() || !m.fatal_error.empty()) break;
+      if (m.other_world_stays_locked(others) || !m.fatal_error.empty()) break;
     }
     if (joined == n || stop) break;
     if (seconds_since(join_start) > s.lockstep.join_timeout_s) {
@@ -596,7 +602,6 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto record = m.run->record();
   record.recording = recorder.finish();
   lock.unlock();
-  m.leave_presence();
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.
   // Real vehicles' agents land on the final progress report.
@@ -607,6 +612,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     if (m.hil) m.publish_finished();
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
+  m.leave_presence();
   return record;
 }
 

@@ -137,21 +137,20 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     }
   }
 
-  // The world's writer of this agent's sensors unmatched before the end of the run: the world's
-  // participant lease (lockstep.world_lease_s) ran out, so its process is gone.
+  // This run's world's writer of this agent's sensors unmatched before the end of the run: the
+  // world's participant lease (lockstep.world_lease_s) ran out, so its process is gone. Another
+  // world on the domain may stay matched, or leave: neither is this run's business.
   void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& status) override {
-    if (status.current_count > 0) {
-      std::lock_guard lock(mutex);
+    std::lock_guard lock(mutex);
+    if (status.current_count_change > 0) {
       world_seen = true;
       cv.notify_all();
       return;
     }
-    if (status.current_count_change >= 0) return;
-    std::lock_guard lock(mutex);
-    if (world_writer && status.last_publication_handle != *world_writer) return;  // another world left
+    if (status.current_count_change == 0) return;
     // Before the first step it is not fatal: with 200 agents joining through one discovery server,
     // the world's short lease ran out at agents while the server was busy, and came back.
-    if (!heard_world) return;
+    if (!heard_world || !world_writer || status.last_publication_handle != *world_writer) return;
     world_lost = true;
     cv.notify_all();
   }
@@ -218,13 +217,15 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     return true;
   }
 
-  // Steps come from the first world heard. A second world on the domain refuses to start, but
-  // until it sees this one, what it sends must not reach this run.
-  bool from_other_world_locked(const fdds::InstanceHandle_t& writer) {
-    if (!world_writer) world_writer = writer;
-    if (*world_writer == writer) return false;
+  // This run's world is the one whose step 0 this agent hears first: a run already going on the
+  // domain is another's (its world steps other agents with this id), and a second world there
+  // refuses to start, but what it sends before it sees this one must not reach this run either.
+  bool from_other_world_locked(const fdds::InstanceHandle_t& writer, std::int64_t step, bool end_of_run) {
+    if (!world_writer && step == 0 && !end_of_run) world_writer = writer;
+    if (world_writer && *world_writer == writer) return false;
     if (!other_world_reported) {
-      log->warn("steps from a second world simulator on DDS domain {} ignored", options.domain);
+      log->warn("steps from another world simulator on DDS domain {} ignored (its step {}): not this agent's run",
+                options.domain, step);
       other_world_reported = true;
     }
     return true;
@@ -232,7 +233,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
 
   void handle(const msg::SensorStep& incoming, const fdds::SampleInfo& info) {
     std::unique_lock lock(mutex);
-    if (from_other_world_locked(info.publication_handle)) return;
+    if (link_steps) return;  // this run's world steps this agent over the local link
+    if (from_other_world_locked(info.publication_handle, incoming.step(), incoming.end_of_run())) return;
     const auto arrival = arrival_locked(incoming.end_of_run(), incoming.step());
     if (arrival == Arrival::Ignore) return;
     if (arrival == Arrival::Repeat) {

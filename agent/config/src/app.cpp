@@ -143,10 +143,14 @@ CLI::Validator whole_number_in(long long lo, long long hi) {
   const std::string range = std::to_string(lo) + ".." + std::to_string(hi);
   return CLI::Validator(
       [lo, hi, range](std::string& text) -> std::string {
+        // Spaces around it (--real-ids "1, 2") and a plus sign are fine, as they were for CLI11.
+        const auto first = text.find_first_not_of(" \t"), last = text.find_last_not_of(" \t");
+        std::string digits = first == std::string::npos ? "" : text.substr(first, last - first + 1);
+        if (digits.size() > 1 && digits[0] == '+') digits.erase(0, 1);
         long long value = 0;
-        const char* end = text.data() + text.size();
-        const auto [at, error] = std::from_chars(text.data(), end, value);
-        if (error == std::errc() && at == end && !text.empty() && value >= lo && value <= hi) {
+        const char* end = digits.data() + digits.size();
+        const auto [at, error] = std::from_chars(digits.data(), end, value);
+        if (error == std::errc() && at == end && !digits.empty() && value >= lo && value <= hi) {
           text = std::to_string(value);
           return "";
         }

@@ -1,5 +1,7 @@
 #include "swarmsweep/world/radio_medium.hpp"
 
+#include "swarmsweep/world/norm_bound.hpp"
+
 #include "swarmsweep/world/sensors.hpp"
 
 #include <algorithm>
@@ -24,17 +26,19 @@ void deliver(const std::vector<std::vector<protocol::Broadcast>>& outboxes, cons
   used.assign(uavs.size(), 0);
   const std::vector<std::size_t> everyone = grid ? std::vector<std::size_t>{} : all_ids(uavs.size());
   thread_local std::vector<std::size_t> near;
+  thread_local RememberedBound in_range;
   for (std::size_t s = 0; s < outboxes.size() && s < uavs.size(); ++s) {
     if (!uavs[s].alive) continue;
     for (const auto& message : outboxes[s]) {
       const double range = std::min(message.range, settings.max_range_m);
       if (std::isnan(range)) continue;  // a NaN range reaches no one
+      const NormBound& reaches = in_range.of(range);
       // Receivers in id order only for the loss draws' order: each inbox fills in sender order.
       if (grid) grid->candidates(uavs[s].position.head<2>(), range, near, settings.loss_probability > 0);
       for (const std::size_t r : grid ? near : everyone) {
         if (r == s || !uavs[r].alive) continue;
         const Eigen::Vector3d rel = uavs[s].position - uavs[r].position;
-        if (rel.norm() > range) continue;
+        if (reaches.exceeds(rel.squaredNorm())) continue;
         if (settings.loss_probability > 0 && rng.bernoulli(settings.loss_probability)) continue;
         if (used[r] >= protocol::kMaxInbox) continue;
         auto& inbox = inboxes[r];

@@ -1,5 +1,7 @@
 #include "swarmsweep/world/sensors.hpp"
 
+#include "swarmsweep/world/norm_bound.hpp"
+
 #include "swarmsweep/hal/geometry.hpp"
 
 #include <algorithm>
@@ -109,13 +111,15 @@ void detect_obstacles(const std::vector<UavState>& uavs, std::size_t self, doubl
   out.clear();
   thread_local std::vector<Found> found;
   found.clear();
+  thread_local RememberedBound in_range;
+  const NormBound& seen = in_range.of(range_m);
   const auto& me = uavs[self];
   for (const std::size_t j : candidates) {
     if (j == self || !uavs[j].alive) continue;
     const Eigen::Vector3d rel = uavs[j].position - me.position;
-    const double horizontal = rel.head<2>().norm();
-    if (!(horizontal <= range_m) || std::abs(rel.z()) > band_m) continue;  // a NaN position is not seen
-    found.push_back({horizontal, j});
+    const double horizontal_squared = rel.head<2>().squaredNorm();
+    if (!seen.within(horizontal_squared) || std::abs(rel.z()) > band_m) continue;  // a NaN position is not seen
+    found.push_back({std::sqrt(horizontal_squared), j});
   }
   keep_nearest(found, protocol::kMaxObstacles);
   for (const auto& f : found) {

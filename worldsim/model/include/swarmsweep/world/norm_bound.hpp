@@ -17,4 +17,20 @@ class NormBound {
   double max_squared_;
 };
 
+// NormBound(limit) for the limit asked last: the world asks with the same few ranges every step.
+class RememberedBound {
+ public:
+  const NormBound& of(double limit) {
+    if (!(limit == limit_)) {  // a NaN limit is worked out again each time (it never happens)
+      bound_ = NormBound(limit);
+      limit_ = limit;
+    }
+    return bound_;
+  }
+
+ private:
+  double limit_ = -1;
+  NormBound bound_{-1};
+};
+
 }  // namespace swarmsweep::world
