@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
     agent::SimLinkOptions link_options{id, scenario.lockstep.domain, scenario.approach,
                                        wait_world_s, std::max(30.0, 4 * scenario.lockstep.deadline_s),
                                        scenario.lockstep.liveliness_lease_s, scenario.lockstep.rejoin_after_s,
-                                       scenario.lockstep.transport == "local"};
+                                       scenario.lockstep.transport == "local", scenario.free_running()};
     std::optional<vehicle::StepLog> sim_step_log;
     if (!step_log.empty()) sim_step_log.emplace(step_log, id, scenario.approach, scenario.seed);
     agent::DdsSimLink link(link_options, [&](const protocol::SensorBundle& b) {

@@ -22,6 +22,7 @@ for id in 0 1 2 3 4; do
   "$(bin_of agent)" --id "${id}" --domain "${DOMAIN}" --config "${config}" --wait-world-s 20 \
     --log-file "${OUT}/second_agent_${id}.log" > /dev/null 2>&1 &
   second+=($!)
+  AGENT_PIDS+=($!)  # stop_all ends them too if the test fails
 done
 status=0
 timeout 60 "$(bin_of worldsim)" --config "${config}" --domain "${DOMAIN}" --out "${OUT}/second_run" \

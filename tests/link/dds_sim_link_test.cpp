@@ -62,9 +62,10 @@ struct ScriptedWorld {
     }
     return false;
   }
-  void end() {
+  void end(std::int64_t at_step = 0) {  // the world's step when its run ended
     msg::SensorStep s;
     s.agent_id(kId);
+    s.step(at_step);
     s.end_of_run(true);
     for (int i = 0; i < 3; ++i) sensors->write(&s);
   }
@@ -221,7 +222,7 @@ TEST(DdsSimLink, ARunAlreadyGoingOnTheDomainIsNotThisAgentsRun) {
   RunningLink agent(options_on(domain.id()));
   ASSERT_TRUE(eventually([&] { return running.sensors_matched(); }, 10));
   running.send(40);
-  running.end();
+  running.end(41);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   EXPECT_EQ(agent.link.steps_done(), 0) << "the agent stepped for a run already going";
   EXPECT_FALSE(ready_within(agent.outcome, 0.5)) << "another run's end ended this agent";
@@ -229,6 +230,39 @@ TEST(DdsSimLink, ARunAlreadyGoingOnTheDomainIsNotThisAgentsRun) {
   ASSERT_TRUE(eventually([&] { return own.sensors_matched(); }, 10));
   ASSERT_TRUE(own.step(0));
   own.end();
+  ASSERT_TRUE(ready_within(agent.outcome, 10));
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 1);
+}
+
+// A world stopped in its join ends its run at step 0: its agents, having heard no step, leave.
+TEST(DdsSimLink, AWorldThatEndsBeforeItsFirstStepEndsTheAgentToo) {
+  TestDomain domain;
+  ScriptedWorld world(domain.id());
+  RunningLink agent(options_on(domain.id()));
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  // Best effort, and the agent's end of the match may come a little later: said until heard.
+  bool left = false;
+  for (int i = 0; i < 100 && !left; ++i) {
+    world.end();
+    left = ready_within(agent.outcome, 0.1);
+  }
+  ASSERT_TRUE(left) << "the agent waited for a world after its world ended";
+  EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
+  EXPECT_EQ(agent.link.steps_done(), 0);
+}
+
+// Free-running (hardware in the loop), a lost step 0 is never re-sent: the agent takes the first
+// world it hears, whatever the step.
+TEST(DdsSimLink, FreeRunningItTakesTheFirstWorldItHearsWhateverTheStep) {
+  TestDomain domain;
+  ScriptedWorld world(domain.id());
+  auto o = options_on(domain.id());
+  o.free_running = true;
+  RunningLink agent(o);
+  ASSERT_TRUE(eventually([&] { return world.sensors_matched(); }, 10));
+  ASSERT_TRUE(world.step(3));
+  world.end(4);
   ASSERT_TRUE(ready_within(agent.outcome, 10));
   EXPECT_EQ(agent.outcome.get(), LinkOutcome::Finished);
   EXPECT_EQ(agent.link.steps_done(), 1);

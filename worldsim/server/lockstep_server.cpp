@@ -332,6 +332,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       auto* worlds = participant.topic<msg::RunProgressPubSubType>(dds::topics::kWorlds);
       presence_writer = participant.writer(worlds, dds::stream_writer_qos());
       presence_reader = participant.reader(worlds, dds::stream_reader_qos());
+      presence_since = Clock::now();
     } catch (const std::exception& e) {
       log->warn("another world simulator on this domain will not be detected: {} (DDS permissions made before "
                 "{} existed? make them again with deploy/security/make_security.sh)", e.what(), dds::topics::kWorlds);
@@ -367,12 +368,15 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     return true;
   }
 
+  // Also a second: another world's presence may be discovered after the agents' READY (a running
+  // run's agents have said it, transient local), and this world must not step before it could be.
   void wait_out_other_worlds(const std::atomic<bool>& stop) {
     for (;;) {
       const int others = other_worlds();
       {
         std::lock_guard lock(mutex);
-        if (stop || !fatal_error.empty() || others == 0 || other_world_stays_locked(others)) return;
+        const bool settled = !presence_reader || seconds_since(presence_since) >= kPresenceSettleS;
+        if (stop || !fatal_error.empty() || (others == 0 && settled) || other_world_stays_locked(others)) return;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
@@ -455,6 +459,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (over_link(id)) return link->send_end(id);
     sensor_sample = msg::SensorStep{};
     sensor_sample.agent_id(id);
+    sensor_sample.step(run->world().step());  // 0: the run never began (agents then leave too)
     sensor_sample.end_of_run(true);
     try {
       sensor_writers[static_cast<std::size_t>(id)]->write(&sensor_sample);
@@ -480,6 +485,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   fdds::DataWriter* presence_writer = nullptr;
   fdds::DataReader* presence_reader = nullptr;
   std::optional<Clock::time_point> other_world_since;  // seen on the domain since, before the first step
+  Clock::time_point presence_since;
+  static constexpr double kPresenceSettleS = 1.0;
   msg::SensorStep sensor_sample;
 
   std::mutex mutex;

@@ -220,8 +220,13 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   // This run's world is the one whose step 0 this agent hears first: a run already going on the
   // domain is another's (its world steps other agents with this id), and a second world there
   // refuses to start, but what it sends before it sees this one must not reach this run either.
+  // An end of run carries the world's step: at 0, before any step, it is a world that stopped in
+  // its join, and the agent leaves with it.
   bool from_other_world_locked(const fdds::InstanceHandle_t& writer, std::int64_t step, bool end_of_run) {
-    if (!world_writer && step == 0 && !end_of_run) world_writer = writer;
+    if (!world_writer && (step == 0 || options.free_running)) {
+      if (!end_of_run) world_writer = writer;
+      else if (steps == 0) return false;
+    }
     if (world_writer && *world_writer == writer) return false;
     if (!other_world_reported) {
       log->warn("steps from another world simulator on DDS domain {} ignored (its step {}): not this agent's run",

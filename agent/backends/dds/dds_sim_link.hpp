@@ -28,6 +28,9 @@ struct SimLinkOptions {
   // lockstep.transport local: step over the world's local link when the world is on this
   // machine (and network namespace), else over DDS.
   bool local_link = false;
+  // lockstep.free_running: the world never re-sends a step, so a lost step 0 must not keep the
+  // agent out of its run: it takes the first world it hears, whatever the step.
+  bool free_running = false;
 };
 
 // WorldLost: the world's participant was dropped (its process is gone); WorldSilent: it is

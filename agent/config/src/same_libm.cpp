@@ -1,5 +1,6 @@
 #include "swarmsweep/config/same_libm.hpp"
 
+#include <sys/auxv.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -34,9 +35,13 @@ std::string without_fma(const std::string& tunables) {
 
 void use_the_libm_every_cpu_has(char** argv) {
 #if defined(__x86_64__) && defined(__GLIBC__)
+  // Setuid or with file capabilities, glibc drops the tunable from the new image's environment:
+  // each image would re-execute again, for ever. The guard stops a second try in any case.
+  constexpr const char* kTried = "SWARMSWEEP_GENERIC_LIBM_TRIED";
+  if (::getauxval(AT_SECURE) || std::getenv(kTried)) return;
   const char* given = std::getenv("GLIBC_TUNABLES");
   const std::string wanted = without_fma(given ? given : "");
-  if (wanted.empty()) return;  // in effect already (this is the re-executed process)
+  if (wanted.empty()) return;  // in effect already
   const char* preload = std::getenv("LD_PRELOAD");
   if (preload && std::strstr(preload, "vgpreload")) return;  // valgrind: the new image would run outside it
   std::error_code error;
@@ -47,11 +52,13 @@ void use_the_libm_every_cpu_has(char** argv) {
     return;
   }
   ::setenv("GLIBC_TUNABLES", wanted.c_str(), 1);
+  ::setenv(kTried, "1", 1);
   ::execv("/proc/self/exe", argv);
   std::cerr << "warning: cannot re-execute with the libm of CPUs without FMA (" << std::strerror(errno)
             << "): results may differ from theirs in the last bit\n";
   if (given) ::setenv("GLIBC_TUNABLES", given, 1);
   else ::unsetenv("GLIBC_TUNABLES");
+  ::unsetenv(kTried);
 #else
   (void)argv;
 #endif

@@ -9,7 +9,8 @@ namespace swarmsweep::config {
 // Call first thing in main. Re-executes this process once (same pid, same arguments) with
 // GLIBC_TUNABLES telling glibc not to use FMA (appended to a glibc.cpu.hwcaps of the user's), so
 // that a companion computer without FMA computes what this one does. It does nothing where libm
-// has no such choice (not x86-64 glibc) or under valgrind (the new image would run outside it).
+// has no such choice (not x86-64 glibc), under valgrind (the new image would run outside it), or
+// setuid or with file capabilities (glibc then ignores the tunable).
 // Started through the dynamic loader, or if the re-execution fails, it warns and goes on.
 void use_the_libm_every_cpu_has(char** argv);
 
