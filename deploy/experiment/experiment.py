@@ -50,23 +50,32 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
-def check_command_line(args):
-    """What can be checked before the set-up has installed YAML: the values given on the command line."""
-    if args.plan.exists() and not args.plan.is_file():
+def refuse_a_plan_that_is_no_file(args):
+    if args.plan.exists() and not args.plan.is_file():  # a FIFO's read would block for ever
         raise UsageError(f"plan {args.plan}: not a regular file")
-    if not args.plan.is_file():
-        raise UsageError(f"cannot read the plan {args.plan}")
+
+
+def command_line_values(args):
+    """The plan keys given on the command line."""
     given = {"scenario": args.scenario, "runs": args.runs, "first_seed": args.first_seed, "backend": args.backend,
-             "jobs": args.jobs, "run_timeout_s": args.run_timeout_s, "dds_first_domain": args.dds_first_domain}
+             "jobs": args.jobs, "run_timeout_s": args.run_timeout_s, "dds_first_domain": args.dds_first_domain,
+             "out": args.out}
     if args.approaches is not None:
         given["approaches"] = [a.strip() for a in args.approaches.split(",") if a.strip()]
-    validate({k: v for k, v in given.items() if v is not None})
+    return {k: v for k, v in given.items() if v is not None}
+
+
+def check_command_line(args):
+    """What can be checked before the set-up has installed YAML: the values given on the command line."""
+    refuse_a_plan_that_is_no_file(args)
+    if not args.plan.is_file():
+        raise UsageError(f"cannot read the plan {args.plan}")
+    validate(command_line_values(args))
 
 
 def load_plan(args):
     import yaml  # Debian's, installed by the set-up (--check-only runs before it)
-    if args.plan.exists() and not args.plan.is_file():  # a FIFO's read would block for ever
-        raise UsageError(f"plan {args.plan}: not a regular file")
+    refuse_a_plan_that_is_no_file(args)
     try:
         with open(args.plan) as f:
             plan = yaml.safe_load(f) or {}
@@ -89,12 +98,7 @@ def load_plan(args):
         plan["scenario"] = base / plan["scenario"]
     if plan.get("out") is not None:
         plan["out"] = ROOT / plan["out"]
-    overrides = {"scenario": args.scenario, "runs": args.runs, "first_seed": args.first_seed, "backend": args.backend,
-                 "jobs": args.jobs, "run_timeout_s": args.run_timeout_s, "dds_first_domain": args.dds_first_domain,
-                 "out": args.out}
-    plan.update({k: v for k, v in overrides.items() if v is not None})
-    if args.approaches is not None:
-        plan["approaches"] = [a.strip() for a in args.approaches.split(",") if a.strip()]
+    plan.update(command_line_values(args))
     return validate(plan)
 
 
