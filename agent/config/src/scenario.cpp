@@ -400,8 +400,7 @@ Scenario from_node(const YAML::Node& root) {
   return s;
 }
 
-// Sizes that would not fit in memory or time: refused here, naming the key, rather than failing
-// later as an allocation error or a run that never ends.
+// The arena's bounding box.
 struct Box {
   double x0, x1, y0, y1;
 };
@@ -430,6 +429,8 @@ void refuse_a_start_outside_the_arena(const Scenario& s) {
   }
 }
 
+// Sizes that would not fit in memory or time: refused here, naming the key, rather than failing
+// later as an allocation error or a run that never ends.
 void refuse_sizes_beyond_memory_or_time(const Scenario& s) {
   const auto amount = [](double v) {  // whole numbers as such, huge ones as 1.6e+15
     std::ostringstream text;
