@@ -39,10 +39,14 @@ swarmsweep_test(local_link_tests SOURCES ${local_link_sources} LIBS swarmsweep_l
 file(GLOB link_sources CONFIGURE_DEPENDS link/*.cpp)
 swarmsweep_test(link_tests SOURCES ${link_sources} LIBS swarmsweep_dds_link swarmsweep_local_link_server)
 
-# An impostor for the security scenarios (not installed: a test tool).
+file(GLOB server_sources CONFIGURE_DEPENDS server/*.cpp)
+swarmsweep_test(server_tests SOURCES ${server_sources} LIBS swarmsweep_agent_processes)
+
+# Same libm results on every x86-64 CPU (test tool, not installed).
 add_executable(libm_probe tools/libm_probe.cpp)
 target_link_libraries(libm_probe PRIVATE swarmsweep_config)
 add_test(NAME libm.same_on_every_cpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/libm_same.sh $<TARGET_FILE:libm_probe>)
+# An impostor for the security scenarios (not installed: a test tool).
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
 

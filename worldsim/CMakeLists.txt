@@ -29,9 +29,12 @@ target_compile_definitions(swarmsweep_report PRIVATE
 add_library(swarmsweep_local_link_server STATIC server/local_link_server.cpp)
 target_include_directories(swarmsweep_local_link_server PUBLIC server)
 target_link_libraries(swarmsweep_local_link_server PUBLIC swarmsweep_local_link spdlog::spdlog)
+# Which processes speak for each agent id (plain C++, for its tests).
+add_library(swarmsweep_agent_processes STATIC server/agent_processes.cpp)
+target_include_directories(swarmsweep_agent_processes PUBLIC server)
 add_executable(worldsim server/lockstep_server.cpp server/hil_bridge.cpp server/view_publisher.cpp server/worldsim_main.cpp)
 target_link_libraries(worldsim PRIVATE swarmsweep_world swarmsweep_record swarmsweep_result_wire
-  swarmsweep_local_link_server CLI11::CLI11)
+  swarmsweep_local_link_server swarmsweep_agent_processes CLI11::CLI11)
 
 # The same world and controllers stepped in one process, no DDS.
 add_library(swarmsweep_inproc STATIC inproc/inprocess_runner.cpp)

@@ -1,5 +1,6 @@
 #include "lockstep_server.hpp"
 
+#include "agent_processes.hpp"
 #include "hil_bridge.hpp"
 #include "local_link_server.hpp"
 #include "swarmsweep/dds/convert.hpp"
@@ -31,12 +32,20 @@ using eprosima::fastrtps::types::ReturnCode_t;
 
 namespace {
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+AgentProcesses::WriterId writer_of(const fdds::SampleInfo& info) {
+  const auto& guid = info.sample_identity.writer_guid();
+  AgentProcesses::WriterId w{};
+  std::copy(std::begin(guid.guidPrefix.value), std::end(guid.guidPrefix.value), w.begin());
+  std::copy(std::begin(guid.entityId.value), std::end(guid.entityId.value), w.begin() + 12);
+  return w;
+}
 }  // namespace
 
 struct LockstepServer::Impl : fdds::DataReaderListener {
   Impl(const config::Scenario& s, std::shared_ptr<spdlog::logger> l)
       : scenario(s), log(std::move(l)), link(open_link(s, log)), participant(s.lockstep.domain, "swarmsweep-world", s.lockstep.world_lease_s, dds::kWorldParticipantId),
-        answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)) {
+        answered(static_cast<std::size_t>(s.agents), 0), commands(static_cast<std::size_t>(s.agents)), processes(s.agents) {
     const int n = s.agents;
     if (!s.hil.vehicles.empty()) hil.emplace(participant, s, log);
     const auto sensor_qos = dds::lockstep_writer_qos();
@@ -111,11 +120,24 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
       body();
     } catch (const std::exception& e) {
       std::lock_guard lock(mutex);
-      if (fatal_error.empty()) fatal_error = e.what();
-      stepping = false;
-      done = true;
-      cv.notify_all();
+      end_run_locked(e.what());
     }
+  }
+
+  void end_run_locked(const std::string& error) {
+    if (fatal_error.empty()) fatal_error = error;
+    stepping = false;
+    done = true;
+    cv.notify_all();
+  }
+
+  // An answer for an agent whose UAV flies, from another writer than its first answer's: two
+  // processes fly one UAV, and the run ends (true).
+  bool second_answerer_locked(int id, const AgentProcesses::WriterId& writer) {
+    if (!expected.count(id)) return false;
+    const auto error = processes.answered_by(id, writer);
+    if (error) end_run_locked(*error);
+    return error.has_value();
   }
 
   // A sample on agent `topic_id`'s topic that names another agent is forged (or a bug): dropped.
@@ -135,9 +157,9 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     std::lock_guard lock(mutex);
     auto* reader = command_readers[static_cast<std::size_t>(id)];
     while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
-      if (!info.valid_data || forged_locked(id, wire.agent_id(), "commands") || !awaited_locked(id, wire.step())) {
-        continue;
-      }
+      if (!info.valid_data || forged_locked(id, wire.agent_id(), "commands")) continue;
+      if (second_answerer_locked(id, writer_of(info))) return;
+      if (!awaited_locked(id, wire.step())) continue;
       commands[static_cast<std::size_t>(id)] = dds::from_wire(wire);
       answered_locked(id);
     }
@@ -147,7 +169,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // The local link's receive thread: one answer.
   void take_link_answer(int id, const protocol::Command& command) {
     std::lock_guard lock(mutex);
-    if (forged_locked(id, command.agent_id, "answers over the local link") || !awaited_locked(id, command.step)) return;
+    if (forged_locked(id, command.agent_id, "answers over the local link")) return;
+    if (second_answerer_locked(id, AgentProcesses::kLocalLink) || !awaited_locked(id, command.step)) return;
     commands[static_cast<std::size_t>(id)] = command;
     answered_locked(id);
     if (stepping && !scenario.free_running() && answered_count >= expected.size()) complete_step_locked();
@@ -278,19 +301,23 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // the listener, so the samples are taken before `mutex` is locked (the constructor calls this
   // too, and the opposite order deadlocked a world at start-up). Never call a reader with `mutex` held.
   void take_status(int id) {
-    std::vector<msg::AgentStatus> received;
+    std::vector<std::pair<msg::AgentStatus, AgentProcesses::WriterId>> received;
     msg::AgentStatus status;
     fdds::SampleInfo info;
     auto* reader = status_readers[static_cast<std::size_t>(id)];
     while (reader->take_next_sample(&status, &info) == ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) received.push_back(status);
+      if (info.valid_data) received.emplace_back(status, writer_of(info));
     }
     std::lock_guard lock(mutex);
-    for (const auto& status : received) {
+    for (const auto& [status, writer] : received) {
       if (forged_locked(id, status.agent_id(), "status reports")) continue;
       if (status.approach() != scenario.approach) {
         log->error("agent {} runs '{}' but this run is '{}': ignored", id, status.approach(), scenario.approach);
         continue;
+      }
+      if (status.state() == msg::AGENT_READY &&
+          processes.said_ready(id, writer, "pid " + std::to_string(status.pid()) + " on " + status.host(), Clock::now())) {
+        log->warn("another process (pid {} on {}) says it is agent {} too", status.pid(), status.host(), id);
       }
       if (status.state() == msg::AGENT_READY && !ready.count(id)) {
         ready.insert(id);
@@ -364,7 +391,26 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     if (fatal_error.empty()) {
       fatal_error = "another world simulator is running on DDS domain " + std::to_string(scenario.lockstep.domain) +
                     ": give this run a domain of its own (lockstep.domain, --domain)";
+      refused_for_another_world = true;
     }
+    return true;
+  }
+
+  // Before the first step: true once two processes have said they are one agent for a liveliness
+  // lease and a second (a killed agent restarted with its id falls silent within a lease), with
+  // fatal_error set. Until then the join waits.
+  bool duplicate_stays_locked(const std::optional<std::string>& duplicate) {
+    if (!duplicate) {
+      duplicate_since.reset();
+      return false;
+    }
+    const double patience_s = scenario.lockstep.liveliness_lease_s + 1;
+    if (!duplicate_since) {
+      duplicate_since = Clock::now();
+      log->warn("{}: waiting up to {:g} s for one of them to go", duplicate->substr(0, duplicate->find(':')), patience_s);
+    }
+    if (seconds_since(*duplicate_since) <= patience_s) return false;
+    end_run_locked(*duplicate);
     return true;
   }
 
@@ -485,6 +531,7 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   fdds::DataWriter* presence_writer = nullptr;
   fdds::DataReader* presence_reader = nullptr;
   std::optional<Clock::time_point> other_world_since;  // seen on the domain since, before the first step
+  bool refused_for_another_world = false;  // then the agents heard are not this run's: no end is sent to them
   Clock::time_point presence_since;
   static constexpr double kPresenceSettleS = 1.0;
   msg::SensorStep sensor_sample;
@@ -509,6 +556,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::set<int> ready;
   std::map<int, std::string> lost;  // and why: the agent is removed at its next unanswered step
   std::set<int> forgeries_reported;
+  AgentProcesses processes;
+  std::optional<Clock::time_point> duplicate_since;  // two processes said they are one agent, before the first step
   bool acked = false;
   std::string fatal_error;  // from a callback: ends the run
 };
@@ -551,14 +600,16 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   auto last_report = join_start;
   for (;;) {
     std::size_t joined = 0;
+    std::optional<std::string> duplicate;
     const int others = m.other_worlds();
     {
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
       for (int id = 0; id < s.agents; ++id) joined += m.joined_locked(id);
-      if (m.other_world_stays_locked(others) || !m.fatal_error.empty()) break;
+      duplicate = m.processes.live_duplicate(s.lockstep.liveliness_lease_s, Clock::now());
+      if (m.other_world_stays_locked(others) || m.duplicate_stays_locked(duplicate) || !m.fatal_error.empty()) break;
     }
-    if (joined == n || stop) break;
+    if ((joined == n && !duplicate) || stop) break;
     if (seconds_since(join_start) > s.lockstep.join_timeout_s) {
       m.log->warn("join timeout ({} s): {} of {} agents joined; the others are declared failed",
                   s.lockstep.join_timeout_s, joined, n);
@@ -582,8 +633,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
   }
   timing_.joined = m.run->world().live_count();
   for (int id = 0; id < s.agents; ++id) timing_.over_local_link += m.run->world().uavs()[static_cast<std::size_t>(id)].alive && m.over_link(id);
-  // Refused before the first step (another world on the domain): its agents are not this run's.
-  const bool refused = !m.fatal_error.empty();
+  const bool refused = !m.fatal_error.empty();  // before the first step
   if (!refused) m.log->info("lockstep starts with {} agents ({} over the local link)", timing_.joined, timing_.over_local_link);
   m.lockstep_start = Clock::now();
   m.last_answer.assign(n, m.lockstep_start);
@@ -612,7 +662,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
 
   // Best effort: say it a few times; agents also leave on their own when the world goes quiet.
   // Real vehicles' agents land on the final progress report.
-  for (int repeat = 0; repeat < 3 && !refused; ++repeat) {
+  for (int repeat = 0; repeat < 3 && !m.refused_for_another_world; ++repeat) {
     for (int id = 0; id < s.agents; ++id) {
       if (!m.real(id)) m.publish_end(id);
     }

@@ -116,7 +116,9 @@ std::string summary_line(const nlohmann::json& m) {
   };
   return fmt::format("{} seed {}: {} CCT {} s ({} steps, {} paper steps), TCU {}, LCU {}, failed agents {}",
                      m["approach"].get<std::string>(), m["seed"].get<std::uint64_t>(),
-                     m["completed"].get<bool>() ? "complete," : "INCOMPLETE (time limit),",
+                     m["completed"].get<bool>() ? "complete,"
+                     : m.contains("ended_early")  ? "INCOMPLETE (ended early),"
+                                                  : "INCOMPLETE (time limit),",
                      number(m["cct_s"], "{:.1f}"), number(m["cct_steps"], "{:.0f}"),
                      number(m["cct_paper_steps"], "{:.0f}"), number(m["tcu"], "{:.3f}"),
                      number(m["lcu"], "{:.3f}"), m["failed_agents"].size());
