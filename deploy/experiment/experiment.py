@@ -196,6 +196,8 @@ def run_all(plan, revision, specs):
             spec = futures[future]
             with lock:
                 done += 1
+                if done == max(0, len(todo) - plan["jobs"]) + 1:
+                    preload_figures()  # no run waits now: a core comes free for matplotlib's import
                 elapsed = time.monotonic() - start
                 eta = elapsed / done * (len(todo) - done)
                 try:
@@ -218,6 +220,16 @@ def run_all(plan, revision, specs):
         sys.exit(130)
     pool.shutdown(wait=True)
     return failures
+
+
+def preload_figures():
+    """Imports matplotlib (half a second) beside the last runs; summarise()'s import then waits for it."""
+    def load():
+        try:
+            import figures  # noqa: F401
+        except Exception:  # summarise() imports it again and reports what is wrong
+            pass
+    threading.Thread(target=load, daemon=True).start()
 
 
 SUMMARY_FILES = ["summary.csv", "summary.md", "coverage_over_time.png", "violins.png", "heatmaps.png"]

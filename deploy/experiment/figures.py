@@ -99,7 +99,11 @@ def heatmaps(folders_by_approach, path):
     vmax = max(float(v.max()) for _, _, v in means.values()) or 1.0
     cols = min(3, len(means))
     rows = math.ceil(len(means) / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(4.2 * cols + 1, 4 * rows), squeeze=False, constrained_layout=True)
+    width, height = 4.2 * cols + 1, 4 * rows
+    fig, axes = plt.subplots(rows, cols, figsize=(width, height), squeeze=False)
+    # Margins in inches: constrained_layout measured every tick label, half of this figure's time.
+    fig.subplots_adjust(left=0.6 / width, right=1 - 1.1 / width, bottom=0.5 / height, top=1 - 0.35 / height,
+                        wspace=0.28, hspace=0.3)
     image = None
     for k, (ax, a) in enumerate(zip(axes.flat, means)):
         xs, ys, v = means[a]
@@ -115,7 +119,7 @@ def heatmaps(folders_by_approach, path):
             ax.set_ylabel("y (m)")
     for ax in list(axes.flat)[len(means):]:
         ax.axis("off")
-    fig.colorbar(image, ax=axes, shrink=0.8, label="visits")
+    fig.colorbar(image, cax=fig.add_axes([1 - 0.85 / width, 0.15, 0.18 / width, 0.7]), label="visits")
     fig.savefig(path, dpi=110)
     plt.close(fig)
 
