@@ -222,14 +222,19 @@ def run_all(plan, revision, specs):
     return failures
 
 
+_preloader = None
+
+
 def preload_figures():
-    """Imports matplotlib (half a second) beside the last runs; summarise()'s import then waits for it."""
+    """Imports matplotlib (half a second) beside the last runs; summarise() waits for it."""
     def load():
         try:
             import figures  # noqa: F401
         except Exception:  # summarise() imports it again and reports what is wrong
             pass
-    threading.Thread(target=load, daemon=True).start()
+    global _preloader
+    _preloader = threading.Thread(target=load, daemon=True)
+    _preloader.start()
 
 
 SUMMARY_FILES = ["summary.csv", "summary.md", "coverage_over_time.png", "violins.png", "heatmaps.png"]
@@ -248,6 +253,8 @@ def summarise(plan, specs):
     summary.write_csv(rows, out / "summary.csv")
     table = summary.markdown_table(rows)
     (out / "summary.md").write_text(table)
+    if _preloader:
+        _preloader.join()  # before draw_all forks its figure processes
     import figures  # matplotlib, installed by the set-up
     figures.draw_all(records, folders, out)
     print("\n" + table)

@@ -19,33 +19,46 @@ bool AgentProcesses::said_ready(int id, const WriterId& writer, const std::strin
   if (id < 0 || static_cast<std::size_t>(id) >= ready_.size()) return false;
   who_[prefix_of(writer)] = who;
   auto& seen = ready_[static_cast<std::size_t>(id)];
-  const auto it = std::find_if(seen.begin(), seen.end(), [&](const Ready& r) { return r.writer == writer; });
-  if (it != seen.end()) {
-    it->last = now;
-    return false;
-  }
-  seen.push_back({writer, now});
-  return seen.size() > 1;
+  auto it = std::find_if(seen.begin(), seen.end(), [&](const Heard& h) { return h.writer == writer; });
+  const bool another = it == seen.end() && !seen.empty();
+  if (it == seen.end()) it = seen.insert(seen.end(), {writer, now, 0});
+  it->last = now;
+  ++it->times;
+  return another;
 }
 
 std::optional<std::string> AgentProcesses::live_duplicate(double window_s, Clock::time_point now) const {
   const auto window = std::chrono::duration<double>(window_s);
   for (std::size_t id = 0; id < ready_.size(); ++id) {
     std::vector<const WriterId*> live;
-    for (const auto& r : ready_[id]) {
-      if (now - r.last <= window) live.push_back(&r.writer);
+    for (const auto& h : ready_[id]) {
+      if (h.times >= 2 && now - h.last <= window) live.push_back(&h.writer);
     }
     if (live.size() > 1) return two(static_cast<int>(id), *live[0], *live[1]);
   }
   return std::nullopt;
 }
 
-std::optional<std::string> AgentProcesses::answered_by(int id, const WriterId& writer) {
-  if (id < 0 || static_cast<std::size_t>(id) >= answerer_.size()) return std::nullopt;
-  auto& first = answerer_[static_cast<std::size_t>(id)];
-  if (!first) first = writer;
-  if (*first == writer) return std::nullopt;
-  return two(id, *first, writer);
+AgentProcesses::Answer AgentProcesses::answered_by(int id, const WriterId& writer, Clock::time_point now,
+                                                   double quiet_s) {
+  if (id < 0 || static_cast<std::size_t>(id) >= answerer_.size()) return Answer::Known;
+  auto& current = answerer_[static_cast<std::size_t>(id)];
+  if (!current) {
+    current = Heard{writer, now, 1};
+    return Answer::First;
+  }
+  if (current->writer == writer) {
+    current->last = now;
+    return Answer::Known;
+  }
+  if (now - current->last <= std::chrono::duration<double>(quiet_s)) return Answer::WhileAnswering;
+  current = Heard{writer, now, 1};
+  return Answer::AfterSilence;
+}
+
+std::string AgentProcesses::two_answering(int id, const WriterId& writer) const {
+  const auto& current = answerer_.at(static_cast<std::size_t>(id));
+  return two(id, current ? current->writer : writer, writer);
 }
 
 std::string AgentProcesses::process(const WriterId& writer) const {

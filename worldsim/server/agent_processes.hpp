@@ -24,23 +24,33 @@ class AgentProcesses {
   // A READY from `writer`, whose process is `who` ("pid 12 on host"). True when another process
   // has said it is this agent before: worth a warning (it may also be a restarted agent).
   bool said_ready(int id, const WriterId& writer, const std::string& who, Clock::time_point now);
-  // Two processes or more that each said READY for `id` within `window` of `now` (agents repeat
-  // READY every second until the world steps; a killed one falls silent): the error, or nothing.
+  // Two processes that each said READY for one id twice or more, the last time within `window_s`
+  // of `now`: the error naming them, or nothing. Agents repeat READY every second until the world
+  // steps, and a killed one falls silent. A writer heard once may be a replay: the status topic
+  // keeps its last READY for late readers, also that of an agent of a run already stepping.
   std::optional<std::string> live_duplicate(double window_s, Clock::time_point now) const;
-  // An answer to one of `id`'s steps from `writer`: the error when another writer has answered
-  // for it before, else nothing (the first answer names the agent's writer).
-  std::optional<std::string> answered_by(int id, const WriterId& writer);
+
+  enum class Answer {
+    Known,           // from the writer that answers for this agent
+    First,           // the first answer: its writer now answers for this agent
+    AfterSilence,    // another writer, after the agent's had been silent over `quiet_s` (a restart)
+    WhileAnswering,  // another writer while the agent's answers: two processes (see two_answering)
+  };
+  Answer answered_by(int id, const WriterId& writer, Clock::time_point now, double quiet_s);
+  // After WhileAnswering: the error naming the agent's writer's process and `writer`'s.
+  std::string two_answering(int id, const WriterId& writer) const;
 
  private:
   std::string process(const WriterId& writer) const;
   std::string two(int id, const WriterId& a, const WriterId& b) const;
 
-  struct Ready {
+  struct Heard {
     WriterId writer;
     Clock::time_point last;
+    int times = 0;
   };
-  std::vector<std::vector<Ready>> ready_;  // per agent, each process's status writer
-  std::vector<std::optional<WriterId>> answerer_;
+  std::vector<std::vector<Heard>> ready_;         // per agent, each process's status writer
+  std::vector<std::optional<Heard>> answerer_;    // per agent, the writer of its answers
   std::map<std::array<std::uint8_t, 12>, std::string> who_;  // participant prefix -> "pid P on H"
 };
 

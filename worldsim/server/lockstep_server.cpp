@@ -131,13 +131,22 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     cv.notify_all();
   }
 
-  // An answer for an agent whose UAV flies, from another writer than its first answer's: two
-  // processes fly one UAV, and the run ends (true).
+  // An answer for an agent whose UAV flies, from another writer than the one answering for it:
+  // two processes fly one UAV, and the run ends (true). After a silence it is a restarted agent
+  // (free-running, a late agent takes the run whatever the step).
   bool second_answerer_locked(int id, const AgentProcesses::WriterId& writer) {
     if (!expected.count(id)) return false;
-    const auto error = processes.answered_by(id, writer);
-    if (error) end_run_locked(*error);
-    return error.has_value();
+    switch (processes.answered_by(id, writer, Clock::now(), kRestartQuietS)) {
+      case AgentProcesses::Answer::WhileAnswering:
+        end_run_locked(processes.two_answering(id, writer));
+        return true;
+      case AgentProcesses::Answer::AfterSilence:
+        log->warn("agent {} answers from another process, its last one silent over {:g} s: taken as restarted", id,
+                  kRestartQuietS);
+        return false;
+      default:
+        return false;
+    }
   }
 
   // A sample on agent `topic_id`'s topic that names another agent is forged (or a bug): dropped.
@@ -396,15 +405,15 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
     return true;
   }
 
-  // Before the first step: true once two processes have said they are one agent for a liveliness
-  // lease and a second (a killed agent restarted with its id falls silent within a lease), with
+  // Before the first step: true once two processes have kept saying they are one agent for
+  // kReadyWindowS and a second (a killed agent restarted with its id falls silent), with
   // fatal_error set. Until then the join waits.
   bool duplicate_stays_locked(const std::optional<std::string>& duplicate) {
     if (!duplicate) {
       duplicate_since.reset();
       return false;
     }
-    const double patience_s = scenario.lockstep.liveliness_lease_s + 1;
+    const double patience_s = kReadyWindowS + 1;
     if (!duplicate_since) {
       duplicate_since = Clock::now();
       log->warn("{}: waiting up to {:g} s for one of them to go", duplicate->substr(0, duplicate->find(':')), patience_s);
@@ -558,6 +567,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   std::set<int> forgeries_reported;
   AgentProcesses processes;
   std::optional<Clock::time_point> duplicate_since;  // two processes said they are one agent, before the first step
+  static constexpr double kReadyWindowS = 3.0;   // agents repeat READY every second until the world steps
+  static constexpr double kRestartQuietS = 1.0;  // an agent's answers this far apart: another process took over
   bool acked = false;
   std::string fatal_error;  // from a callback: ends the run
 };
@@ -606,7 +617,8 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
       std::unique_lock lock(m.mutex);
       m.cv.wait_for(lock, std::chrono::milliseconds(50));
       for (int id = 0; id < s.agents; ++id) joined += m.joined_locked(id);
-      duplicate = m.processes.live_duplicate(s.lockstep.liveliness_lease_s, Clock::now());
+      // With another world on the domain, its agents' READY reaches this world too: that world decides.
+      if (others == 0) duplicate = m.processes.live_duplicate(Impl::kReadyWindowS, Clock::now());
       if (m.other_world_stays_locked(others) || m.duplicate_stays_locked(duplicate) || !m.fatal_error.empty()) break;
     }
     if ((joined == n && !duplicate) || stop) break;
@@ -653,6 +665,7 @@ world::RunRecord LockstepServer::run(const std::function<void(const LockstepProg
     m.supervise_locked();
   }
   timing_.error = m.fatal_error;
+  timing_.interrupted = m.stop_requested && !m.run->finished();
   timing_.wall_s = seconds_since(m.lockstep_start);
   timing_.steps_per_s = m.run->world().step() / std::max(timing_.wall_s, 1e-9);
   timing_.resends = m.resends;

@@ -33,6 +33,7 @@ struct LockstepTiming {
   std::size_t over_local_link = 0;  // of them, stepped over the local link (lockstep.transport local)
   std::int64_t resends = 0;  // steps re-sent to an agent that had not answered
   std::string error;         // why the lockstep ended early, if a DDS callback failed
+  bool interrupted = false;  // stopped (Ctrl-C) before the run's end
 };
 
 class LockstepServer {

@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
                          {"resends", t.resends}, {"backend", "dds"}, {"over_local_link", t.over_local_link}};
     if (const auto hil = server.hil_report(); !hil.is_null()) metrics["hil"] = hil;
     if (!t.error.empty()) metrics["ended_early"] = t.error;  // the metrics are of the steps before it
-    else if (g_stop) metrics["ended_early"] = "interrupted";
+    else if (t.interrupted) metrics["ended_early"] = "interrupted";
     log->info("{}", report::summary_line(metrics));
     log->info("lockstep: {} steps in {:.2f} s = {:.0f} steps/s ({} re-sends)", record.steps, t.wall_s,
               t.steps_per_s, t.resends);
