@@ -64,6 +64,7 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       real_(uavs_.size(), 0),
       measured_(uavs_.size()),
       from_(uavs_.size()),
+      before_(uavs_.size()),
       outboxes_(uavs_.size()),
       inboxes_(uavs_.size()),
       bundles_(uavs_.size()),
@@ -139,11 +140,15 @@ void World::advance(const std::vector<const protocol::Command*>& commands) {
   sense();
 }
 
+// In three passes over the UAVs, each in id order (so every sum and every first visit comes in
+// the same order as one pass would give): a pass of independent UAVs lets the CPU overlap their
+// square roots and divisions, where one long pass per UAV waited on each in turn.
 void World::substep(double dt, double fraction) {
-  for (std::size_t i = 0; i < uavs_.size(); ++i) {
+  const std::size_t n = uavs_.size();
+  for (std::size_t i = 0; i < n; ++i) {
     auto& u = uavs_[i];
     if (!u.alive) continue;
-    const Eigen::Vector2d before = u.position.head<2>();
+    before_[i] = u.position.head<2>();
     if (real_[i]) {
       const auto& m = measured_[i];
       u.position = from_[i] + fraction * (m.position - from_[i]);
@@ -153,19 +158,26 @@ void World::substep(double dt, double fraction) {
     } else {
       integrate(u, actuation_[i].setpoint, step_limits_, headings_[i]);
     }
-    const Eigen::Vector2d after = u.position.head<2>();
-    stats_.distance_flown_m += (after - before).norm();
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!uavs_[i].alive) continue;
+    const Eigen::Vector2d after = uavs_[i].position.head<2>();
+    stats_.distance_flown_m += (after - before_[i]).norm();
     if (!arena_.contains(after)) {
       stats_.outside_uav_s += dt;
       stats_.max_outside_m = std::max(stats_.max_outside_m, distance_outside(arena_, after));
     }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!uavs_[i].alive) continue;
     const bool valid = sampling_valid(i);
     if (valid) {
+      const Eigen::Vector2d after = uavs_[i].position.head<2>();
       const CellIndex cell = grid_.cell_of(after);
       if (!was_valid_[i]) {
         if (grid_.visit(cell)) count_visit(cell, i);
       } else if (!(cells_[i] == cell)) {  // a sub-step mostly stays in its cell, entering none
-        grid_.visit_path(before, after, [this, i](const CellIndex& c) { count_visit(c, i); });
+        grid_.visit_path(before_[i], after, [this, i](const CellIndex& c) { count_visit(c, i); });
       }
       cells_[i] = cell;
     }

@@ -109,6 +109,7 @@ class World {
   bool any_real_ = false;
   std::vector<UavState> measured_;       // real vehicles: where the step ends
   std::vector<Eigen::Vector3d> from_;    // real vehicles: where the step began
+  std::vector<Eigen::Vector2d> before_;  // where each UAV began the sub-step
   std::vector<std::vector<protocol::Broadcast>> outboxes_;
   std::vector<std::vector<protocol::ReceivedMessage>> inboxes_;
   std::vector<protocol::SensorBundle> bundles_;
