@@ -159,15 +159,18 @@ void World::substep(double dt, double fraction) {
       integrate(u, actuation_[i].setpoint, step_limits_, headings_[i]);
     }
   }
+  // Summed in a local, in the same order: through the member, each sum waited on the last one's store.
+  double flown = stats_.distance_flown_m;
   for (std::size_t i = 0; i < n; ++i) {
     if (!uavs_[i].alive) continue;
     const Eigen::Vector2d after = uavs_[i].position.head<2>();
-    stats_.distance_flown_m += (after - before_[i]).norm();
+    flown += (after - before_[i]).norm();
     if (!arena_.contains(after)) {
       stats_.outside_uav_s += dt;
       stats_.max_outside_m = std::max(stats_.max_outside_m, distance_outside(arena_, after));
     }
   }
+  stats_.distance_flown_m = flown;
   for (std::size_t i = 0; i < n; ++i) {
     if (!uavs_[i].alive) continue;
     const bool valid = sampling_valid(i);
@@ -179,7 +182,10 @@ void World::substep(double dt, double fraction) {
       } else if (!(cells_[i] == cell)) {  // a sub-step mostly stays in its cell, entering none
         grid_.visit_path(before_[i], after, [this, i](const CellIndex& c) { count_visit(c, i); });
       }
-      cells_[i] = cell;
+      // Field by field: the cell is two 4-byte halves on the stack, and one 8-byte copy of them
+      // waited for both stores to land (a failed store-to-load forwarding, a quarter of RB's sub-step).
+      cells_[i].ix = cell.ix;
+      cells_[i].iy = cell.iy;
     }
     was_valid_[i] = valid;
   }
