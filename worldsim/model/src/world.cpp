@@ -22,20 +22,15 @@ bool finite(const protocol::Command& c) {
   return std::isfinite(c.body_vx) && std::isfinite(c.body_vy) && std::isfinite(c.yaw_rate) &&
          std::isfinite(c.altitude);
 }
-// A new step's bundle, its lists emptied but their storage kept (no allocation per UAV per step).
-// The inbox is swapped with the delivered one just after.
+// A new step's bundle: every field as in a fresh one, its lists emptied but their storage kept (no
+// allocation per UAV per step). Copying a fresh bundle's empty lists clears them and keeps their
+// storage; building the fresh bundle each time zeroed 216 bytes with `rep stos`, a sixth of RB's
+// sensing. The inbox keeps its messages: it is swapped with the delivered one just after, and
+// deliver() overwrites their storage in place.
 void reset_keeping_capacity(protocol::SensorBundle& b) {
-  auto edges = std::move(b.edges);
-  auto obstacles = std::move(b.obstacles);
-  auto neighbours = std::move(b.neighbours);
+  static const protocol::SensorBundle kFresh{};
   auto inbox = std::move(b.inbox);
-  b = protocol::SensorBundle{};
-  edges.clear();
-  obstacles.clear();
-  neighbours.clear();
-  b.edges = std::move(edges);
-  b.obstacles = std::move(obstacles);
-  b.neighbours = std::move(neighbours);
+  b = kFresh;
   b.inbox = std::move(inbox);
 }
 
