@@ -20,11 +20,11 @@ SpatialGrid::SpatialGrid(double cell_m) : base_cell_m_(cell_m), cell_m_(cell_m) 
 
 // Clamped first, then truncated: the same as the floor clamped, without libm's floor.
 int SpatialGrid::column(double x) const {
-  return static_cast<int>(std::clamp((x - origin_.x()) / cell_m_, 0.0, static_cast<double>(nx_ - 1)));
+  return static_cast<int>(std::clamp((x - origin_.x()) * per_cell_m_, 0.0, static_cast<double>(nx_ - 1)));
 }
 
 int SpatialGrid::row(double y) const {
-  return static_cast<int>(std::clamp((y - origin_.y()) / cell_m_, 0.0, static_cast<double>(ny_ - 1)));
+  return static_cast<int>(std::clamp((y - origin_.y()) * per_cell_m_, 0.0, static_cast<double>(ny_ - 1)));
 }
 
 void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
@@ -44,6 +44,7 @@ void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
   cell_m_ = std::max({cell_m_, extent.x() / max_cells, extent.y() / max_cells});
   nx_ = static_cast<int>(std::floor(extent.x() / cell_m_)) + 1;
   ny_ = static_cast<int>(std::floor(extent.y() / cell_m_)) + 1;
+  per_cell_m_ = 1 / cell_m_;
   const std::size_t cells = static_cast<std::size_t>(nx_) * static_cast<std::size_t>(ny_);
   start_.assign(cells + 1, 0);
   cell_of_.assign(uavs.size(), -1);
@@ -56,10 +57,10 @@ void SpatialGrid::rebuild(const std::vector<UavState>& uavs) {
   for (std::size_t c = 0; c < cells; ++c) start_[c + 1] += start_[c];
   ids_.resize(live);
   live_.resize(live);
-  std::vector<std::size_t> fill(start_.begin(), start_.end() - 1);
+  fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t i = 0, k = 0; i < uavs.size(); ++i) {
     if (cell_of_[i] < 0) continue;
-    ids_[fill[static_cast<std::size_t>(cell_of_[i])]++] = i;  // ascending within a cell
+    ids_[fill_[static_cast<std::size_t>(cell_of_[i])]++] = i;  // ascending within a cell
     live_[k++] = i;
   }
 }

@@ -32,12 +32,16 @@ class SpatialGrid {
 
   double base_cell_m_;
   double cell_m_;
+  // Cells are found by multiplying by this, not dividing by cell_m_: any monotone map used alike
+  // for the UAVs and the query box keeps every UAV within r among the candidates.
+  double per_cell_m_ = 1;
   Eigen::Vector2d origin_{0, 0};
   int nx_ = 0, ny_ = 0;
   std::vector<std::size_t> start_;  // cell c holds ids_[start_[c] .. start_[c + 1])
   std::vector<std::size_t> ids_;
   std::vector<int> cell_of_;        // per UAV, -1 if not live
   std::vector<std::size_t> live_;   // the live UAVs, ascending
+  std::vector<std::size_t> fill_;   // rebuild(): the next free slot of each cell
 };
 
 }  // namespace swarmsweep::world
