@@ -92,5 +92,37 @@ TEST(SonsMessage, DecodeRejectsATruncatedPayload) {
   }
 }
 
+// A node reads most messages' header alone: it must say what the whole decode says, and refuse
+// exactly what it refuses.
+TEST(SonsMessage, TheHeaderAgreesWithTheWholeDecode) {
+  auto with_edges = full_message();
+  with_edges.assignments.resize(3);
+  with_edges.edges = {{1.25, {0, 1}}, {-0.5, {1, 0}}};
+  with_edges.flags |= SonsMessage::Contested;
+  for (const auto& m : {full_message(), with_edges, SonsMessage{}}) {
+    const auto bytes = m.encode();
+    for (std::size_t n = 0; n <= bytes.size(); ++n) {
+      const hal::Payload cut(bytes.begin(), bytes.begin() + static_cast<long>(n));
+      const auto header = SonsMessage::decode_header(cut);
+      const auto whole = SonsMessage::decode(cut);
+      ASSERT_EQ(header.has_value(), whole.has_value()) << "first " << n << " of " << bytes.size() << " bytes";
+      if (!whole) continue;
+      EXPECT_EQ(header->node, whole->node);
+      EXPECT_EQ(header->parent, whole->parent);
+      EXPECT_EQ(header->sons_rank, whole->sons_rank);
+      EXPECT_EQ(header->brain, whole->brain);
+      EXPECT_EQ(header->vx, whole->vx);
+      EXPECT_EQ(header->vy, whole->vy);
+      EXPECT_EQ(header->yaw_rate, whole->yaw_rate);
+      EXPECT_EQ(header->flags, whole->flags);
+      EXPECT_EQ(header->subtree_count, whole->subtree_count);
+      EXPECT_EQ(header->assignments, whole->assignments.size());
+      EXPECT_EQ(header->edges, whole->edges.size());
+    }
+  }
+  EXPECT_EQ(SonsMessage::decode_header(with_edges.encode())->edges, 2);
+  EXPECT_EQ(SonsMessage::decode_header(with_edges.encode())->assignments, 3);
+}
+
 }  // namespace
 }  // namespace swarmsweep

@@ -58,43 +58,63 @@ std::optional<SonsMessage> SonsMessage::decode(const hal::Payload& in) {
   return m;
 }
 
-static_assert(SonsMessage::kFixedBytes == sizeof(SonsMessage::kKind) + sizeof(SonsMessage::node) +
-                                             sizeof(SonsMessage::parent) + sizeof(SonsMessage::sons_rank) +
-                                             sizeof(SonsMessage::brain) + 3 * sizeof(float) + 2 + 1);
+static_assert(SonsMessage::kFixedBytes == sizeof(SonsMessage::kKind) + sizeof(SonsMessage::Header::node) +
+                                             sizeof(SonsMessage::Header::parent) + sizeof(SonsMessage::Header::sons_rank) +
+                                             sizeof(SonsMessage::Header::brain) + 3 * sizeof(float) + 2 + 1);
 
-bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
-  m.assignments.clear();
-  m.edges.clear();
-  // The fixed part's length is checked once, then read field by field (every node decodes every
-  // neighbour's message every step).
-  std::size_t at = 0;
+std::optional<SonsMessage::Header> SonsMessage::decode_header(const hal::Payload& in) {
+  // The fixed part's length is checked once, then read field by field.
+  if (in.size() < kFixedBytes || in[0] != kKind) return std::nullopt;
+  Header h;
+  std::size_t at = 1;
   const auto read = [&](auto& value) {
     std::memcpy(&value, in.data() + at, sizeof value);
     at += sizeof value;
   };
-  std::uint8_t kind = 0, n = 0;
-  if (in.size() < kFixedBytes || in[0] != kKind) return false;
-  read(kind);
-  read(m.node);
-  read(m.parent);
-  read(m.sons_rank);
-  read(m.brain);
-  read(m.vx);
-  read(m.vy);
-  read(m.yaw_rate);
-  read(m.flags);
-  read(m.subtree_count);
-  read(n);
-  const std::size_t e = (m.flags & kEdgeCountMask) >> kEdgeCountShift;
-  m.flags &= ~kEdgeCountMask;
-  if (e > kMaxEdges || in.size() < kFixedBytes + n * kAssignmentBytes + e * kEdgeBytes) return false;
-  for (std::uint8_t i = 0; i < n; ++i) {
+  read(h.node);
+  read(h.parent);
+  read(h.sons_rank);
+  read(h.brain);
+  read(h.vx);
+  read(h.vy);
+  read(h.yaw_rate);
+  read(h.flags);
+  read(h.subtree_count);
+  read(h.assignments);
+  h.edges = static_cast<std::uint8_t>((h.flags & kEdgeCountMask) >> kEdgeCountShift);
+  h.flags &= ~kEdgeCountMask;
+  if (h.edges > kMaxEdges || in.size() < kFixedBytes + h.assignments * kAssignmentBytes + h.edges * kEdgeBytes) {
+    return std::nullopt;
+  }
+  return h;
+}
+
+bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
+  m.assignments.clear();
+  m.edges.clear();
+  const auto h = decode_header(in);
+  if (!h) return false;
+  m.node = h->node;
+  m.parent = h->parent;
+  m.sons_rank = h->sons_rank;
+  m.brain = h->brain;
+  m.vx = h->vx;
+  m.vy = h->vy;
+  m.yaw_rate = h->yaw_rate;
+  m.flags = h->flags;
+  m.subtree_count = h->subtree_count;
+  std::size_t at = kFixedBytes;
+  const auto read = [&](auto& value) {
+    std::memcpy(&value, in.data() + at, sizeof value);
+    at += sizeof value;
+  };
+  for (std::uint8_t i = 0; i < h->assignments; ++i) {
     std::pair<std::int16_t, std::int8_t> a;
     read(a.first);
     read(a.second);
     m.assignments.push_back(a);
   }
-  for (std::size_t i = 0; i < e; ++i) {
+  for (std::size_t i = 0; i < h->edges; ++i) {
     std::int16_t cm = 0;
     std::uint16_t turn = 0;
     read(cm);

@@ -74,10 +74,14 @@ void SonsNode::listen() {
   higher_member_ = -1;
   contested_ = false;
   member_edges_.clear();
+  // Most messages need only their header; the lists are decoded where they are read.
   for (const auto& m : radio_->received()) {
-    if (!SonsMessage::decode(m.payload, heard_message_)) continue;
-    const SonsMessage* msg = &heard_message_;
-    if (!msg->edges.empty() && is_brain() && msg->brain == brain_) gather_edges(m.sender, *msg);
+    const auto header = SonsMessage::decode_header(m.payload);
+    if (!header) continue;
+    const SonsMessage::Header* msg = &*header;
+    if (msg->edges > 0 && is_brain() && msg->brain == brain_ && SonsMessage::decode(m.payload, heard_message_)) {
+      gather_edges(m.sender, heard_message_);
+    }
     if (msg->brain != brain_ && msg->brain != me && outranks(msg->sons_rank, msg->brain)) {
       higher_heard_step_ = now;
       contested_ = true;
@@ -97,7 +101,9 @@ void SonsNode::listen() {
       brain_ = msg->brain;
       go_ = msg->flags & SonsMessage::Go;
       paused_ = msg->flags & SonsMessage::Paused;
-      for (const auto& [child, node] : msg->assignments) {
+      if (msg->assignments > 0) SonsMessage::decode(m.payload, heard_message_);
+      else heard_message_.assignments.clear();
+      for (const auto& [child, node] : heard_message_.assignments) {
         if (child != me) continue;
         if (node == SonsMessage::kReleased) become_brain("released by its parent");
         else if (node < formation_.size()) node_ = node;  // a node outside our formation is not ours

@@ -45,6 +45,21 @@ struct SonsMessage {
     return std::min(kMaxAssignments, (kMaxBytes - kFixedBytes - kEdgeBytes * edge_count) / kAssignmentBytes);
   }
 
+  // The fixed part and the counts of the lists after it: all a node needs of most messages it hears.
+  struct Header {
+    std::int8_t node = -1;
+    std::int16_t parent = -1;
+    std::uint32_t sons_rank = 0;
+    std::int16_t brain = -1;
+    float vx = 0, vy = 0, yaw_rate = 0;
+    std::uint8_t flags = 0;  // without the edge count
+    std::uint8_t subtree_count = 1;
+    std::uint8_t assignments = 0, edges = 0;
+  };
+  // The header of a well-formed SoNS message (the lengths of its lists checked as decode() does),
+  // or nothing. By value: every node reads every neighbour's header every step.
+  static std::optional<Header> decode_header(const hal::Payload& payload);
+
   hal::Payload encode() const;
   // The same bytes into `out`, keeping its storage (a node broadcasts every step).
   void encode(hal::Payload& out) const;
