@@ -62,33 +62,6 @@ static_assert(SonsMessage::kFixedBytes == sizeof(SonsMessage::kKind) + sizeof(So
                                              sizeof(SonsMessage::Header::parent) + sizeof(SonsMessage::Header::sons_rank) +
                                              sizeof(SonsMessage::Header::brain) + 3 * sizeof(float) + 2 + 1);
 
-std::optional<SonsMessage::Header> SonsMessage::decode_header(const hal::Payload& in) {
-  // The fixed part's length is checked once, then read field by field.
-  if (in.size() < kFixedBytes || in[0] != kKind) return std::nullopt;
-  Header h;
-  std::size_t at = 1;
-  const auto read = [&](auto& value) {
-    std::memcpy(&value, in.data() + at, sizeof value);
-    at += sizeof value;
-  };
-  read(h.node);
-  read(h.parent);
-  read(h.sons_rank);
-  read(h.brain);
-  read(h.vx);
-  read(h.vy);
-  read(h.yaw_rate);
-  read(h.flags);
-  read(h.subtree_count);
-  read(h.assignments);
-  h.edges = static_cast<std::uint8_t>((h.flags & kEdgeCountMask) >> kEdgeCountShift);
-  h.flags &= ~kEdgeCountMask;
-  if (h.edges > kMaxEdges || in.size() < kFixedBytes + h.assignments * kAssignmentBytes + h.edges * kEdgeBytes) {
-    return std::nullopt;
-  }
-  return h;
-}
-
 bool SonsMessage::decode(const hal::Payload& in, SonsMessage& m) {
   m.assignments.clear();
   m.edges.clear();

@@ -31,12 +31,11 @@ class IdMap {
   const_iterator find(int id) const { return v_.begin() + static_cast<std::ptrdiff_t>(index_of(id)); }
   std::size_t count(int id) const { return find(id) != end(); }
 
+  // The guess inline, the rest out of line: a call here made its caller keep its values on the
+  // stack around it, every message of every step.
   std::pair<iterator, bool> try_emplace(int id) {
-    const std::size_t at = index_of(id);
-    if (at != v_.size()) return {v_.begin() + static_cast<std::ptrdiff_t>(at), false};
-    const auto it = v_.emplace(lower(id), id, T{});
-    next_ = static_cast<std::size_t>(it - v_.begin()) + 1;
-    return {it, true};
+    if (next_ < v_.size() && v_[next_].first == id) return {v_.begin() + static_cast<std::ptrdiff_t>(next_++), false};
+    return try_emplace_searching(id);
   }
   T& operator[](int id) { return try_emplace(id).first->second; }
 
@@ -49,6 +48,13 @@ class IdMap {
   }
 
  private:
+  [[gnu::noinline]] std::pair<iterator, bool> try_emplace_searching(int id) {
+    const std::size_t at = index_of(id);
+    if (at != v_.size()) return {v_.begin() + static_cast<std::ptrdiff_t>(at), false};
+    const auto it = v_.emplace(lower(id), id, T{});
+    next_ = static_cast<std::size_t>(it - v_.begin()) + 1;
+    return {it, true};
+  }
   // The index of `id`, or size() if it is not here.
   std::size_t index_of(int id) const {
     if (next_ < v_.size() && v_[next_].first == id) return next_++;

@@ -7,6 +7,7 @@
 #include <algorithm>
 
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -57,7 +58,8 @@ struct SonsMessage {
     std::uint8_t assignments = 0, edges = 0;
   };
   // The header of a well-formed SoNS message (the lengths of its lists checked as decode() does),
-  // or nothing. By value: every node reads every neighbour's header every step.
+  // or nothing. Inline and by value, so that its fields stay in registers: every node reads every
+  // neighbour's header every step, and a header read back from memory field by field stalled.
   static std::optional<Header> decode_header(const hal::Payload& payload);
 
   hal::Payload encode() const;
@@ -67,5 +69,32 @@ struct SonsMessage {
   // Decodes into `out`, keeping its assignments' storage; false (out unspecified) if not a SoNS message.
   static bool decode(const hal::Payload& payload, SonsMessage& out);
 };
+
+inline std::optional<SonsMessage::Header> SonsMessage::decode_header(const hal::Payload& in) {
+  // The fixed part's length is checked once, then read field by field.
+  if (in.size() < kFixedBytes || in[0] != kKind) return std::nullopt;
+  Header h;
+  std::size_t at = 1;
+  const auto read = [&](auto& value) {
+    std::memcpy(&value, in.data() + at, sizeof value);
+    at += sizeof value;
+  };
+  read(h.node);
+  read(h.parent);
+  read(h.sons_rank);
+  read(h.brain);
+  read(h.vx);
+  read(h.vy);
+  read(h.yaw_rate);
+  read(h.flags);
+  read(h.subtree_count);
+  read(h.assignments);
+  h.edges = static_cast<std::uint8_t>((h.flags & kEdgeCountMask) >> kEdgeCountShift);
+  h.flags &= ~kEdgeCountMask;
+  if (h.edges > kMaxEdges || in.size() < kFixedBytes + h.assignments * kAssignmentBytes + h.edges * kEdgeBytes) {
+    return std::nullopt;
+  }
+  return h;
+}
 
 }  // namespace swarmsweep::controllers
