@@ -92,8 +92,9 @@ TEST(SonsMessage, DecodeRejectsATruncatedPayload) {
   }
 }
 
-// A node reads most messages' header alone: it must say what the whole decode says, and refuse
-// exactly what it refuses.
+// A node reads most messages' header alone. decode() is built on it, so this checks mostly that
+// the counts it announces are the lists decode() fills, also for every truncation; the wire format
+// itself is checked by hand-laid bytes below.
 TEST(SonsMessage, TheHeaderAgreesWithTheWholeDecode) {
   auto with_edges = full_message();
   with_edges.assignments.resize(3);
@@ -122,6 +123,50 @@ TEST(SonsMessage, TheHeaderAgreesWithTheWholeDecode) {
   }
   EXPECT_EQ(SonsMessage::decode_header(with_edges.encode())->edges, 2);
   EXPECT_EQ(SonsMessage::decode_header(with_edges.encode())->assignments, 3);
+}
+
+// The header against bytes laid out by hand (the wire format, not the encoder): fields, the edge
+// count in the flags' bits 5-6, and what is refused.
+TEST(SonsMessage, TheHeaderReadsTheWireFormat) {
+  hal::Payload bytes = {0x53,                    // kind
+                        0xFB,                    // node -5
+                        0x34, 0x12,              // parent 0x1234
+                        0x78, 0x56, 0x34, 0x12,  // sons_rank 0x12345678
+                        0x02, 0x00,              // brain 2
+                        0x00, 0x00, 0x80, 0x3F,  // vx 1.0f
+                        0x00, 0x00, 0x00, 0xBF,  // vy -0.5f
+                        0x00, 0x00, 0x00, 0x00,  // yaw_rate 0
+                        0x31,                    // flags: Go | Contested, one edge (1 << 5)
+                        0x07,                    // subtree_count
+                        0x01,                    // one assignment
+                        0x09, 0x00, 0x02,        // child 9 -> node 2
+                        0x64, 0x00, 0x00, 0x40}; // an edge: 1 m, a quarter turn
+  const auto h = SonsMessage::decode_header(bytes);
+  ASSERT_TRUE(h);
+  EXPECT_EQ(h->node, -5);
+  EXPECT_EQ(h->parent, 0x1234);
+  EXPECT_EQ(h->sons_rank, 0x12345678u);
+  EXPECT_EQ(h->brain, 2);
+  EXPECT_EQ(h->vx, 1.0f);
+  EXPECT_EQ(h->vy, -0.5f);
+  EXPECT_EQ(h->flags, SonsMessage::Go | SonsMessage::Contested);
+  EXPECT_EQ(h->subtree_count, 7);
+  EXPECT_EQ(h->assignments, 1);
+  EXPECT_EQ(h->edges, 1);
+
+  auto wrong_kind = bytes;
+  wrong_kind[0] = 0x54;
+  EXPECT_FALSE(SonsMessage::decode_header(wrong_kind));
+  auto three_edges = bytes;  // the two count bits say 3: more than kMaxEdges
+  three_edges[22] = 0x60 | 0x01;
+  three_edges.resize(48, 0);
+  EXPECT_FALSE(SonsMessage::decode_header(three_edges));
+  auto too_many_assignments = bytes;  // 9 assignments announced, room for fewer
+  too_many_assignments[24] = 9;
+  EXPECT_FALSE(SonsMessage::decode_header(too_many_assignments));
+  auto edge_cut = bytes;  // the announced edge's last byte missing
+  edge_cut.pop_back();
+  EXPECT_FALSE(SonsMessage::decode_header(edge_cut));
 }
 
 }  // namespace
