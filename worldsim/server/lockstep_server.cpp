@@ -324,13 +324,13 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
         log->error("agent {} runs '{}' but this run is '{}': ignored", id, status.approach(), scenario.approach);
         continue;
       }
-      if (status.state() == msg::AGENT_READY &&
-          processes.said_ready(id, writer, "pid " + std::to_string(status.pid()) + " on " + status.host(), Clock::now())) {
-        log->warn("another process (pid {} on {}) says it is agent {} too", status.pid(), status.host(), id);
+      const std::string who = "pid " + std::to_string(status.pid()) + " on " + status.host();
+      if (status.state() == msg::AGENT_READY && processes.said_ready(id, writer, who, Clock::now())) {
+        log->warn("another process ({}) says it is agent {} too", who, id);
       }
       if (status.state() == msg::AGENT_READY && !ready.count(id)) {
         ready.insert(id);
-        log->info("agent {} ready (pid {} on {}, backend {})", id, status.pid(), status.host(), status.backend());
+        log->info("agent {} ready ({}, backend {})", id, who, status.backend());
       } else if (status.state() == msg::AGENT_FAILED) {
         lost.emplace(id, "liveliness lost");
         log->warn("agent {} reports failure: {}", id, status.message());
@@ -387,16 +387,8 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // Before the first step: true once another world has been on the domain for a participant
   // lease and a second (a killed one stays matched until its lease runs out), with fatal_error set.
   bool other_world_stays_locked(int others) {
-    if (others == 0) {
-      other_world_since.reset();
-      return false;
-    }
-    if (!other_world_since) {
-      other_world_since = Clock::now();
-      log->warn("another world simulator is on DDS domain {}: waiting up to {:g} s for it to go",
-                scenario.lockstep.domain, scenario.lockstep.world_lease_s + 1);
-    }
-    if (seconds_since(*other_world_since) <= scenario.lockstep.world_lease_s + 1) return false;
+    const std::string what = "another world simulator is on DDS domain " + std::to_string(scenario.lockstep.domain);
+    if (!lasted(other_world_since, others > 0, scenario.lockstep.world_lease_s + 1, what, "it")) return false;
     if (fatal_error.empty()) {
       fatal_error = "another world simulator is running on DDS domain " + std::to_string(scenario.lockstep.domain) +
                     ": give this run a domain of its own (lockstep.domain, --domain)";
@@ -409,18 +401,25 @@ struct LockstepServer::Impl : fdds::DataReaderListener {
   // kReadyWindowS and a second (a killed agent restarted with its id falls silent), with
   // fatal_error set. Until then the join waits.
   bool duplicate_stays_locked(const std::optional<std::string>& duplicate) {
-    if (!duplicate) {
-      duplicate_since.reset();
-      return false;
-    }
-    const double patience_s = kReadyWindowS + 1;
-    if (!duplicate_since) {
-      duplicate_since = Clock::now();
-      log->warn("{}: waiting up to {:g} s for one of them to go", duplicate->substr(0, duplicate->find(':')), patience_s);
-    }
-    if (seconds_since(*duplicate_since) <= patience_s) return false;
+    const std::string what = duplicate ? duplicate->substr(0, duplicate->find(':')) : "";
+    if (!lasted(duplicate_since, duplicate.has_value(), kReadyWindowS + 1, what, "one of them")) return false;
     end_run_locked(*duplicate);
     return true;
+  }
+
+  // A condition before the first step that is fatal once it has lasted over `patience_s`: `since`
+  // is when it began (reset once it is gone), and its beginning is said once.
+  bool lasted(std::optional<Clock::time_point>& since, bool present, double patience_s, const std::string& what,
+              const char* whom) {
+    if (!present) {
+      since.reset();
+      return false;
+    }
+    if (!since) {
+      since = Clock::now();
+      log->warn("{}: waiting up to {:g} s for {} to go", what, patience_s, whom);
+    }
+    return seconds_since(*since) > patience_s;
   }
 
   // Also a second: another world's presence may be discovered after the agents' READY (a running
