@@ -23,4 +23,6 @@ fi
 echo "test.sh: SITL flight stacks: ArduCopter ${ARDUPILOT_SITL:-none}, PX4 ${PX4_SITL_DIR:-none} (none: those tests are skipped)"
 bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
 cd "${root}/build"
-ctest --output-on-failure --timeout 600 -j "$(nproc)" "${args[@]}" "$@"
+# One slot per core for the CPU-bound tests, plus three for the wall-clock scenarios, which mostly
+# wait (tests/CMakeLists.txt: a heavy scenario takes two slots and runs alone among the heavy).
+ctest --output-on-failure --timeout 600 -j "$(($(nproc) + 3))" "${args[@]}" "$@"

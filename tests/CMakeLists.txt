@@ -50,47 +50,51 @@ add_test(NAME libm.same_on_every_cpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/su
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
 
-# Whole-system scenarios with real processes over DDS on this machine (label: integration). They
-# run one at a time (RUN_SERIAL), except those that wait on the wall clock: flights of real flight
-# stacks and of the fake autopilot, which use a few percent of a core for a minute or three. Those
-# run beside each other and beside the unit tests (swarmsweep_wall_clock_test), each on a DDS
-# domain of its own; the fake autopilot's tests, which pick ports at random from 14600-14999,
-# never run two at once.
+# Whole-system scenarios with real processes over DDS on this machine (label: integration). Those
+# that keep the CPU busy (lockstep runs of many agent processes, the experiment runner, the fault
+# campaign) run one at a time: they share the lock cpu_heavy and count as 2 of ctest's -j slots.
+# Those that wait on the wall clock, flights of real flight stacks and of the fake autopilot, use a
+# few percent of a core for a minute or three (4 of them at once: 0.5 core). They run beside the
+# heavy ones, beside each other and beside the unit tests (swarmsweep_wall_clock_test), longest
+# first (COST), so that they are done before the heavy chain is. Every scenario has a DDS domain of
+# its own; the fake autopilot's tests, which pick ports at random from 14600-14999, never run two
+# at once.
+# Heavy scenarios cost more than any other so that, when one ends, the next takes its two slots
+# before the one-slot tests do.
+set(cpu_heavy RESOURCE_LOCK cpu_heavy PROCESSORS 2 COST 10000)
 function(swarmsweep_wall_clock_test test)
-  cmake_parse_arguments(ARG "" "LOCK" "LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LOCK;COST" "LABELS" ${ARGN})
   set(labels integration wall_clock ${ARG_LABELS})
-  set_tests_properties(${test} PROPERTIES LABELS "${labels}" RUN_SERIAL FALSE)
-  if(ARG_LOCK)
-    set_tests_properties(${test} PROPERTIES RESOURCE_LOCK ${ARG_LOCK})
-  endif()
+  set_tests_properties(${test} PROPERTIES LABELS "${labels}" RUN_SERIAL FALSE PROCESSORS 1
+                       RESOURCE_LOCK "${ARG_LOCK}" COST "${ARG_COST}")
 endfunction()
 
 file(GLOB integration_scripts CONFIGURE_DEPENDS integration/test_*.sh)
 foreach(script ${integration_scripts})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
-  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 endforeach()
 # Bad input opens no DDS and runs nothing: it can run beside anything.
-set_tests_properties(integration.test_bad_input PROPERTIES RUN_SERIAL FALSE TIMEOUT 120)
+set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROCESSORS 1 COST 0 TIMEOUT 120)
 foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
-  swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports)
+  swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()
 # Beyond the paper's swarm: 50 agent processes equal the in-process run; 100 join and run (label
 # scale, to leave out with -LE scale).
 add_test(NAME integration.scale.equal.50 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} equal 50 177)
 add_test(NAME integration.scale.join.100 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} join 100 178)
 set_tests_properties(integration.scale.equal.50 integration.scale.join.100 PROPERTIES
-                     LABELS "integration;scale" TIMEOUT 400 RUN_SERIAL TRUE)
+                     LABELS "integration;scale" TIMEOUT 400 ${cpu_heavy})
 # 200 agents over emulated hosts with a discovery server: long, skipped unless SWARMSWEEP_LONG_TESTS=1.
 add_test(NAME integration.scale.hosts.200 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale_hosts.sh ${CMAKE_BINARY_DIR} 200)
-set_tests_properties(integration.scale.hosts.200 PROPERTIES LABELS "integration;scale;long" TIMEOUT 600 RUN_SERIAL TRUE
+set_tests_properties(integration.scale.hosts.200 PROPERTIES LABELS "integration;scale;long" TIMEOUT 600 ${cpu_heavy}
                      SKIP_RETURN_CODE 77)
 set(domain 160)
 foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw sons-arw)
   add_test(NAME integration.dds_matches_inprocess.${approach}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_matches_inprocess.sh ${CMAKE_BINARY_DIR} ${approach} 11 ${domain})
-  set_tests_properties(integration.dds_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(integration.dds_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
   math(EXPR domain "${domain} + 1")
 endforeach()
 # The same over the local link (lockstep.transport local): RB, and SoNS-RW for the radio inbox.
@@ -98,25 +102,25 @@ set(domain 180)
 foreach(approach rb sons-rw)
   add_test(NAME integration.local_link_matches_inprocess.${approach}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_matches_inprocess.sh ${CMAKE_BINARY_DIR} ${approach} 11 ${domain} local)
-  set_tests_properties(integration.local_link_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(integration.local_link_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
   math(EXPR domain "${domain} + 1")
 endforeach()
 set(domain 167)
 foreach(victim 1 0)
   add_test(NAME integration.sons_self_healing.${victim}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sons_self_healing.sh ${CMAKE_BINARY_DIR} ${victim} ${domain})
-  set_tests_properties(integration.sons_self_healing.${victim} PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(integration.sons_self_healing.${victim} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
   math(EXPR domain "${domain} + 1")
 endforeach()
 # sons-arw (beyond the paper) with its supervisor S2 killed.
 add_test(NAME integration.sons_self_healing.arw.1
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sons_self_healing.sh ${CMAKE_BINARY_DIR} 1 179 sons-arw)
-set_tests_properties(integration.sons_self_healing.arw.1 PROPERTIES LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+set_tests_properties(integration.sons_self_healing.arw.1 PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 foreach(profile px4 ardupilot)
   add_test(NAME integration.mavlink_backend.${profile}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/mavlink_backend.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
   set_tests_properties(integration.mavlink_backend.${profile} PROPERTIES TIMEOUT 180)
-  swarmsweep_wall_clock_test(integration.mavlink_backend.${profile} LOCK mavlink_fake_ports)
+  swarmsweep_wall_clock_test(integration.mavlink_backend.${profile} LOCK mavlink_fake_ports COST 30)
   math(EXPR domain "${domain} + 1")
 endforeach()
 # Real flight stacks (ArduCopter SITL, PX4 SITL with SIH; deploy/sitl.sh finds them): skipped,
@@ -126,7 +130,7 @@ foreach(profile ardupilot px4)
   add_test(NAME integration.sitl_${profile}
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_flight.sh ${CMAKE_BINARY_DIR} ${profile} ${domain})
   set_tests_properties(integration.sitl_${profile} PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
-  swarmsweep_wall_clock_test(integration.sitl_${profile} LABELS sitl)
+  swarmsweep_wall_clock_test(integration.sitl_${profile} LABELS sitl COST 60)
   math(EXPR domain "${domain} + 1")
 endforeach()
 # Hardware in the loop: ArduCopter SITL vehicles among simulated UAVs (deploy/hil.sh); skipped
@@ -136,21 +140,21 @@ add_test(NAME integration.hil_sons COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/inte
 add_test(NAME integration.sitl_faults COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/sitl_faults.sh ${CMAKE_BINARY_DIR} 191)
 set_tests_properties(integration.hil_rb integration.hil_sons PROPERTIES TIMEOUT 480 SKIP_RETURN_CODE 77)
 set_tests_properties(integration.sitl_faults PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
-swarmsweep_wall_clock_test(integration.hil_rb LABELS sitl hil)
-swarmsweep_wall_clock_test(integration.hil_sons LABELS sitl hil)
-swarmsweep_wall_clock_test(integration.sitl_faults LABELS sitl)
+swarmsweep_wall_clock_test(integration.hil_rb LABELS sitl hil COST 120)
+swarmsweep_wall_clock_test(integration.hil_sons LABELS sitl hil COST 180)
+swarmsweep_wall_clock_test(integration.sitl_faults LABELS sitl COST 140)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
 foreach(module test_summary test_figures test_experiment_run test_runner_wait test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)
   add_test(NAME experiment.${module} COMMAND /usr/bin/python3 -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
   set_tests_properties(experiment.${module} PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
-                       TIMEOUT 300 RUN_SERIAL TRUE)
+                       TIMEOUT 300 ${cpu_heavy})
 endforeach()
 add_test(NAME integration.experiment_backends_match COMMAND /usr/bin/python3 -m unittest -v test_backends_match
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
 set_tests_properties(integration.experiment_backends_match PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
-                     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+                     LABELS integration TIMEOUT 300 ${cpu_heavy})
 
 file(GLOB mavlink_sources CONFIGURE_DEPENDS mavlink/*.cpp)
 swarmsweep_test(mavlink_tests SOURCES ${mavlink_sources} LIBS swarmsweep_mavlink util)
@@ -189,7 +193,7 @@ swarmsweep_test(vehicle_tests SOURCES ${vehicle_sources} LIBS swarmsweep_vehicle
 add_test(NAME integration.web_view COMMAND /usr/bin/python3 -m unittest -v test_web_view
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/web)
 set_tests_properties(integration.web_view PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
-                     LABELS integration TIMEOUT 300 RUN_SERIAL TRUE)
+                     LABELS integration TIMEOUT 300 ${cpu_heavy})
 
 # Fault campaigns (tests/faults/): lockstep runs over DDS, each with one injected fault (agents
 # SIGKILLed or SIGSTOPped, the SoNS brain killed, the monitor restarted, a host's link cut, the
@@ -199,12 +203,12 @@ set_tests_properties(integration.web_view PROPERTIES ENVIRONMENT SWARMSWEEP_BUIL
 add_test(NAME faults.campaign_short
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/campaign.sh ${CMAKE_BINARY_DIR} --runs 6
                  --kinds kill,stop,brain,monitor,world --out ${CMAKE_BINARY_DIR}/test-output/faults.campaign_short)
-set_tests_properties(faults.campaign_short PROPERTIES LABELS "integration;faults" RUN_SERIAL TRUE TIMEOUT 600)
+set_tests_properties(faults.campaign_short PROPERTIES LABELS "integration;faults" ${cpu_heavy} TIMEOUT 600)
 add_test(NAME faults.campaign
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/campaign.sh ${CMAKE_BINARY_DIR} --runs 30 --long
                  --out ${CMAKE_BINARY_DIR}/test-output/faults.campaign)
-set_tests_properties(faults.campaign PROPERTIES LABELS faults RUN_SERIAL TRUE TIMEOUT 1800 SKIP_RETURN_CODE 77)
+set_tests_properties(faults.campaign PROPERTIES LABELS faults ${cpu_heavy} TIMEOUT 1800 SKIP_RETURN_CODE 77)
 add_test(NAME faults.kill_loop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_loop.sh ${CMAKE_BINARY_DIR} --runs 20 --long
                  --out ${CMAKE_BINARY_DIR}/test-output/faults.kill_loop)
-set_tests_properties(faults.kill_loop PROPERTIES LABELS faults RUN_SERIAL TRUE TIMEOUT 2400 SKIP_RETURN_CODE 77)
+set_tests_properties(faults.kill_loop PROPERTIES LABELS faults ${cpu_heavy} TIMEOUT 2400 SKIP_RETURN_CODE 77)

@@ -20,7 +20,7 @@ class BackendsMatch(unittest.TestCase):
         tmp = Path(tempfile.mkdtemp(prefix="experiment-backends-"))
         try:
             common = ["--approaches", "rb", "--runs", "2", "--jobs", "2"]
-            dds = run_experiment(tmp / "dds", *common, "--backend", "dds", "--dds-first-domain", "170")
+            dds = run_experiment(tmp / "dds", *common, "--backend", "dds", "--dds-first-domain", "172")
             self.assertEqual(dds.returncode, 0, dds.stdout + dds.stderr)
             inproc = run_experiment(tmp / "inprocess", *common)
             self.assertEqual(inproc.returncode, 0, inproc.stdout + inproc.stderr)

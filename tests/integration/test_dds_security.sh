@@ -12,7 +12,7 @@ root="$(cd "${here}/../.." && pwd)"
 sec="${OUT}/security"
 "${root}/deploy/security/make_security.sh" "${sec}" --agents 8 > "${OUT}/make.out" || fail "make_security.sh failed"
 config="${root}/tests/experiment/short_arena.yaml"
-DOMAIN="$(free_domain)"
+DOMAIN=184  # fixed: it runs beside the wall-clock scenarios, whose domains are fixed too
 RUN_DIR="${OUT}/secure"
 mkdir -p "${RUN_DIR}/logs"
 printf '%s\nlockstep:\n  transport: local\n' "$(cat "${config}")" > "${OUT}/secure.yaml"
