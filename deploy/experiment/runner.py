@@ -100,6 +100,9 @@ class Runner:
         shutil.rmtree(partial, ignore_errors=True)
         partial.mkdir(parents=True)
         env = dict(os.environ, BUILD_DIR=str(self.build))
+        # Our binaries re-execute themselves with this unless it is set (agent/config/src/same_libm.cpp):
+        # set here, each run starts once instead of twice (3-4 ms a run).
+        env.setdefault("GLIBC_TUNABLES", "glibc.cpu.hwcaps=-FMA,-FMA4")
         start = time.monotonic()
         with open(partial / "run.log", "w") as log:
             with self.lock:

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
 namespace swarmsweep::world {
 namespace {
 
@@ -81,6 +85,47 @@ TEST(Neighbours, RelativeYawIsWrapped) {
   const auto n = observe_neighbours({uav_at(0, 0, 1.5, 170), uav_at(1, 0, 1.5, -170)}, 0, 10);
   ASSERT_EQ(n.size(), 1u);
   EXPECT_NEAR(n[0].yaw, hal::deg2rad(20), 1e-12);
+}
+
+// The world hands the sensors its candidates in any order (last step's neighbours first): the
+// lists must come out the same, nearest first and ties by id, above the caps too.
+TEST(Sensing, TheListsDoNotDependOnTheOrderOfTheCandidates) {
+  std::vector<UavState> uavs{uav_at(0, 0, 1.5)};
+  for (int ring = 1; ring <= 4; ++ring) {  // four at each distance (ties), in the obstacle band
+    const double r = 0.5 * ring;
+    for (const auto& [x, y] : {std::pair{r, 0.0}, {-r, 0.0}, {0.0, r}, {0.0, -r}}) uavs.push_back(uav_at(x, y, 1.5));
+  }
+  hal::Random rng(5);
+  for (int i = 0; i < 70; ++i) {  // beyond the rings: more than either cap (24 obstacles, 48 neighbours)
+    const double r = rng.uniform(2.05, 2.45), a = rng.uniform(-M_PI, M_PI);
+    uavs.push_back(uav_at(r * std::cos(a), r * std::sin(a), rng.uniform(1.2, 1.8), rng.uniform(-180, 180),
+                          !rng.bernoulli(0.1)));
+  }
+  std::vector<std::size_t> order(uavs.size());
+  std::iota(order.begin(), order.end(), 0);
+  const hal::Rotation to_me(-uavs[0].yaw);
+  std::vector<protocol::Vec3> want_obstacles, obstacles;
+  std::vector<protocol::NeighbourObservation> want_neighbours, neighbours;
+  detect_obstacles(uavs, 0, 2.5, 0.5, order, to_me, want_obstacles);
+  observe_neighbours(uavs, 0, 10, order, to_me, want_neighbours);
+  ASSERT_EQ(want_obstacles.size(), 24u);
+  ASSERT_EQ(want_neighbours.size(), 48u);
+  EXPECT_EQ(want_neighbours[0].id, 1);  // 0.5 m: ids 1-4, in id order
+  EXPECT_EQ(want_neighbours[3].id, 4);
+  for (int trial = 0; trial < 8; ++trial) {
+    if (trial == 0) std::reverse(order.begin(), order.end());
+    else if (trial == 1) {  // nearest first, as the world gives last step's neighbours
+      std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return (uavs[a].position - uavs[0].position).norm() < (uavs[b].position - uavs[0].position).norm();
+      });
+    } else {
+      for (std::size_t k = order.size() - 1; k > 0; --k) std::swap(order[k], order[rng.next() % (k + 1)]);
+    }
+    detect_obstacles(uavs, 0, 2.5, 0.5, order, to_me, obstacles);
+    observe_neighbours(uavs, 0, 10, order, to_me, neighbours);
+    ASSERT_EQ(obstacles, want_obstacles) << "trial " << trial;
+    ASSERT_EQ(neighbours, want_neighbours) << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -93,8 +93,7 @@ void SonsNode::listen() {
       }
     }
     Heard& h = heard_[m.sender];
-    h = {msg->node, msg->parent, msg->brain, msg->sons_rank, msg->flags, msg->subtree_count,
-         {msg->vx, msg->vy}, msg->yaw_rate, now};
+    h = {msg->node, msg->brain, msg->sons_rank, msg->flags, {msg->vx, msg->vy}, msg->yaw_rate, now};
     if (m.sender == parent_) {
       parent_heard_ = now;
       sons_rank_ = msg->sons_rank;

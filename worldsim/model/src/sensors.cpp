@@ -44,7 +44,8 @@ struct Found {
 };
 
 // The `cap` nearest, nearest first, ties by id: the order a stable sort by distance of an
-// id-ordered list gives, whatever order `found` came in.
+// id-ordered list gives, whatever order `found` came in. By insertion: the world lists last step's
+// neighbours first, nearest first, so the list mostly comes sorted (a few dozen entries).
 void keep_nearest(std::vector<Found>& found, std::size_t cap) {
   const auto nearer = [](const Found& x, const Found& y) {
     return x.distance < y.distance || (x.distance == y.distance && x.id < y.id);
@@ -53,7 +54,12 @@ void keep_nearest(std::vector<Found>& found, std::size_t cap) {
     std::nth_element(found.begin(), found.begin() + static_cast<std::ptrdiff_t>(cap), found.end(), nearer);
     found.resize(cap);
   }
-  std::sort(found.begin(), found.end(), nearer);
+  for (std::size_t k = 1; k < found.size(); ++k) {
+    const Found f = found[k];
+    std::size_t at = k;
+    for (; at > 0 && nearer(f, found[at - 1]); --at) found[at] = found[at - 1];
+    found[at] = f;
+  }
 }
 
 }  // namespace

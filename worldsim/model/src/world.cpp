@@ -65,7 +65,9 @@ World::World(const config::WorldParams& params, double period_s, std::vector<Uav
       bundles_(uavs_.size()),
       visits_(uavs_.size(), 0),
       near_(std::max(params.obstacle_range_m, 1.0)),
-      camera_tan_half_fov_(tan_half_fov(params.camera_fov_deg)) {
+      camera_tan_half_fov_(tan_half_fov(params.camera_fov_deg)),
+      last_neighbours_(uavs_.size()),
+      mark_(uavs_.size(), 0) {
   for (std::size_t i = 0; i < uavs_.size(); ++i) actuation_[i].setpoint.altitude = uavs_[i].position.z();
   // A UAV that starts valid counts its current cell (sampling is off until its first command).
   near_.rebuild(uavs_);
@@ -205,6 +207,28 @@ void World::update_stats() {
   }
 }
 
+// The candidates in a new order: those that were neighbours at the last step first, in that step's
+// order (nearest first), then the others as the grid gave them. UAVs move little in a step, so the
+// sensors' sort mostly finds its list in order already. What it returns does not depend on the
+// order it is given (distance, then id: a total order).
+void World::last_neighbours_first(std::size_t self) {
+  if (++stamp_ == 0) {  // wrapped: no mark may equal a stamp still to come
+    std::fill(mark_.begin(), mark_.end(), 0);
+    stamp_ = 1;
+  }
+  for (const std::size_t j : candidates_) mark_[j] = stamp_;
+  reordered_.clear();
+  for (const std::uint32_t j : last_neighbours_[self]) {
+    if (mark_[j] != stamp_) continue;
+    reordered_.push_back(j);
+    mark_[j] = 0;
+  }
+  for (const std::size_t j : candidates_) {
+    if (mark_[j] == stamp_) reordered_.push_back(j);
+  }
+  candidates_.swap(reordered_);
+}
+
 void World::sense() {
   for (std::size_t i = 0; i < uavs_.size(); ++i) {
     auto& b = bundles_[i];
@@ -229,8 +253,14 @@ void World::sense() {
     // Unsorted: obstacles and neighbours are ordered by distance, then id, whatever the input order.
     const double sensed_m = neighbours_on_ ? std::max(p_.obstacle_range_m, p_.relpos_range_m) : p_.obstacle_range_m;
     near_.candidates(u.position.head<2>(), sensed_m, candidates_, false);
+    if (neighbours_on_) last_neighbours_first(i);
     detect_obstacles(uavs_, i, p_.obstacle_range_m, p_.obstacle_altitude_band_m, candidates_, to_me, b.obstacles);
-    if (neighbours_on_) observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, to_me, b.neighbours);
+    if (neighbours_on_) {
+      observe_neighbours(uavs_, i, p_.relpos_range_m, candidates_, to_me, b.neighbours);
+      auto& last = last_neighbours_[i];
+      last.clear();
+      for (const auto& n : b.neighbours) last.push_back(static_cast<std::uint32_t>(n.id));
+    }
     b.inbox.swap(inboxes_[i]);  // deliver() overwrites the old messages in place next step
     if (pheromone_on_) {
       const auto probe = [&](double angle_deg) {

@@ -66,10 +66,12 @@ class SonsNode {
   const std::vector<hal::BoundaryDetection>& member_edges() const { return member_edges_; }
 
  private:
+  // What a node keeps of each neighbour's last message: only what its rules read (a field stored
+  // and never read cost a store-forwarding stall per message, the byte beside it read back with it).
   struct Heard {
-    int node = -1, parent = -1, brain = -1;
+    int node = -1, brain = -1;
     std::uint32_t sons_rank = 0;
-    std::uint8_t flags = 0, subtree_count = 1;
+    std::uint8_t flags = 0;
     Eigen::Vector2d velocity{0, 0};
     double yaw_rate = 0;
     std::int64_t step = -1;

@@ -121,6 +121,13 @@ class World {
                                          // obstacle range, the query every UAV makes every step
   double camera_tan_half_fov_;
   std::vector<std::size_t> candidates_;  // scratch for near_ queries
+  // Each UAV's neighbours of the last step, nearest first, so that sensing sorts a nearly sorted list.
+  std::vector<std::vector<std::uint32_t>> last_neighbours_;
+  std::vector<std::uint32_t> mark_;       // scratch of last_neighbours_first: stamp_ = a candidate not yet listed
+  std::uint32_t stamp_ = 0;
+  std::vector<std::size_t> reordered_;    // scratch of last_neighbours_first
+
+  void last_neighbours_first(std::size_t self);
 };
 
 }  // namespace swarmsweep::world
