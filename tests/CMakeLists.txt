@@ -11,7 +11,7 @@ function(swarmsweep_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES PROCESSORS 2)  # 2 slots: see cpu_heavy below
 endfunction()
 
 file(GLOB world_sources CONFIGURE_DEPENDS world/*.cpp)
@@ -46,13 +46,16 @@ swarmsweep_test(server_tests SOURCES ${server_sources} LIBS swarmsweep_agent_pro
 add_executable(libm_probe tools/libm_probe.cpp)
 target_link_libraries(libm_probe PRIVATE swarmsweep_config)
 add_test(NAME libm.same_on_every_cpu COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/support/libm_same.sh $<TARGET_FILE:libm_probe>)
+set_tests_properties(libm.same_on_every_cpu PROPERTIES PROCESSORS 2)
 # An impostor for the security scenarios (not installed: a test tool).
 add_executable(command_injector tools/command_injector.cpp)
 target_link_libraries(command_injector PRIVATE swarmsweep_idl swarmsweep_config CLI11::CLI11)
 
 # Whole-system scenarios with real processes over DDS on this machine (label: integration). Those
 # that keep the CPU busy (lockstep runs of many agent processes, the experiment runner, the fault
-# campaign) run one at a time: they share the lock cpu_heavy and count as 2 of ctest's -j slots.
+# campaign) run one at a time: they share the lock cpu_heavy and count as 2 of ctest's -j slots
+# (deploy/test.sh: cores + 3), as the unit tests and the fuzzer do, so that beside a heavy one at
+# most one other CPU-bound test runs and the slots left are the wall-clock flights'.
 # Those that wait on the wall clock, flights of real flight stacks and of the fake autopilot, use a
 # few percent of a core for a minute or three (4 of them at once: 0.5 core). They run beside the
 # heavy ones, beside each other and beside the unit tests (swarmsweep_wall_clock_test), longest
@@ -76,7 +79,7 @@ foreach(script ${integration_scripts})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 endforeach()
 # Bad input opens no DDS and runs nothing: it can run beside anything.
-set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROCESSORS 1 COST 0 TIMEOUT 120)
+set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
 foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
   swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()
@@ -178,7 +181,7 @@ if(SWARMSWEEP_CLANGXX)
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
                    ${fuzz_bin} -max_total_time=30 -seed=1 -max_len=600 -print_final_stats=1
                    ${fuzz_corpus} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus)
-  set_tests_properties(fuzz.mavlink_parser PROPERTIES TIMEOUT 120)
+  set_tests_properties(fuzz.mavlink_parser PROPERTIES TIMEOUT 120 PROCESSORS 2)
 else()
   message(WARNING "clang++ not found: the MAVLink fuzz target is not built (deploy/setup.sh installs clang)")
 endif()
