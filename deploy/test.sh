@@ -23,6 +23,7 @@ fi
 echo "test.sh: SITL flight stacks: ArduCopter ${ARDUPILOT_SITL:-none}, PX4 ${PX4_SITL_DIR:-none} (none: those tests are skipped)"
 bash "${root}/deploy/lib/shm_clean.sh" --quiet || true  # Fast DDS files left in /dev/shm by killed processes
 cd "${root}/build"
-# One slot per core for the CPU-bound tests, plus three for the wall-clock scenarios, which mostly
-# wait (tests/CMakeLists.txt: a heavy scenario takes two slots and runs alone among the heavy).
+# Every CPU-bound test takes two slots and the heavy scenarios run one at a time (tests/CMakeLists.txt),
+# so on 2 cores the 5 slots hold a heavy scenario beside one unit test and one wall-clock flight, or
+# beside three flights, which mostly wait.
 ctest --output-on-failure --timeout 600 -j "$(($(nproc) + 3))" "${args[@]}" "$@"
