@@ -125,8 +125,13 @@ class BadInput(unittest.TestCase):
 class TimedOut(unittest.TestCase):
     def test_a_run_past_its_time_limit_is_stopped_and_reported(self):
         with tempfile.TemporaryDirectory() as d:
-            # No run can start, let alone finish, within a millisecond.
-            r = run_experiment(Path(d) / "out", "--scenario", str(SHORT), "--approaches", "rb", "--runs", "2",
+            # Ten hours of flight in a 400 m arena take a second or more, so no run can be over before
+            # the runner first looks at it, however late a loaded machine lets it look. (A run of the
+            # short arena, quicker than that delay under load, once came back complete.)
+            scenario = Path(d) / "long.yaml"
+            scenario.write_text("agents: 8\nworld:\n  arena:\n    size_m: 400\n  max_time_s: 36000\n  start:\n"
+                                "    area: {x_min: -6, x_max: 6, y_min: -200, y_max: -198}\n")
+            r = run_experiment(Path(d) / "out", "--scenario", str(scenario), "--approaches", "rb", "--runs", "2",
                                "--run-timeout-s", "0.001")
             self.assertEqual(r.returncode, 1, r.stdout + r.stderr)
             self.assertIn("2 runs failed", r.stderr)
