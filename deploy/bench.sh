@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark: lockstep steps per second with one agent process per UAV over DDS, against the OS
-# floor (plain pipes, measured in the same run), and the in-process runner, at several swarm sizes.
+# floors measured in the same run (plain pipes; loopback UDP datagrams of the lockstep's own sizes,
+# the floor of DDS's transport), and the in-process runner, at several swarm sizes.
 # The arena and start strip grow with the swarm (deploy/lib/scaled_scenario.py). Prints a table,
 # writes the figures as JSON and a log-log PNG. Never fails on a slow machine.
 # Usage: deploy/bench.sh [--agents 25,50,100,200] [--inprocess 25,100,1000,4000] [--repeat 3]
@@ -18,7 +19,7 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "${root}/deploy/lib/launch.sh"
 py=/usr/bin/python3  # Debian's, which has Debian's matplotlib (a python3 earlier on PATH may not)
 agents="25" inprocess="25,100,1000" repeat=3 steps=2000 json="" png="" setup=yes transports="dds,local"
-usage() { sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; }
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
@@ -56,6 +57,12 @@ trap 'echo; echo "bench.sh: interrupted"; exit 130' INT TERM
 figures="${json%.json}.jsonl"  # every measurement as it is made, kept even if the report fails
 : > "${figures}"
 sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz control
+# A step's datagrams over DDS: the samples' serialised bytes plus 132 of RTPS (header, timestamp,
+# data submessage; strace of a 25-agent run on 2026-12-22: 8056 and 448 bytes).
+if [ -n "${agents}" ]; then
+  read -r sensor_bytes command_bytes <<<"$("$(bin_of worldsim)" --print step-bytes)"
+  step_datagram=$((sensor_bytes + 132)) answer_datagram=$((command_bytes + 132))
+fi
 record() { echo "$1" >> "${figures}"; }
 
 # peak_rss_kb PID...: the largest VmHWM among these processes (0 if all are gone). One awk for
@@ -120,6 +127,13 @@ for n in "${dds_sizes[@]}"; do
     floor=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" --json)
     record "{\"kind\": \"pipe_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${floor}}"
     echo "bench.sh: ${n} processes over pipes (the floor), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s"
+    # The same lockstep over loopback datagrams of the sizes Fast DDS sends: what the DDS steps'
+    # transport costs without the middleware. A failure here costs the figure, not the benchmark.
+    if udp=$("$(bin_of pipe_floor)" --transport udp --agents "${n}" --steps "${steps}" \
+      --down-bytes "${step_datagram}" --up-bytes "${answer_datagram}" --json); then
+      record "{\"kind\": \"udp_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${udp}}"
+      echo "bench.sh: ${n} processes over loopback UDP (DDS's transport), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${udp}") steps/s"
+    fi
     for transport in "${transport_list[@]}"; do dds_run "${n}" "${r}" "${transport}"; done
   done
 done

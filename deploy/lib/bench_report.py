@@ -45,10 +45,12 @@ def machine() -> dict:
 
 
 def summarise(rows: list[dict]) -> dict:
-    floors_of, runs_of, inproc = {}, {}, []
+    floors_of, udp_floors_of, runs_of, inproc = {}, {}, {}, []
     for r in rows:
         if r["kind"] == "pipe_floor":
             floors_of.setdefault(r["agents"], []).append(r)
+        elif r["kind"] == "udp_floor":
+            udp_floors_of.setdefault(r["agents"], []).append(r)
         elif r["kind"] == "dds":
             # Rows from before lockstep.transport existed were all over DDS.
             runs_of.setdefault((r["agents"], r.get("transport", "dds")), []).append(r)
@@ -60,6 +62,9 @@ def summarise(rows: list[dict]) -> dict:
         ok = [r for r in runs if r["exit"] == 0 and r["joined"] == n]
         rates = [r["steps_per_s"] for r in ok]
         floor = statistics.median(f["result"]["steps_per_s"] for f in floors) if floors else 0
+        # Benchmarks from before the UDP floor was measured have none.
+        udp = udp_floors_of.get(n, [])
+        udp_floor = statistics.median(f["result"]["steps_per_s"] for f in udp) if udp else 0
         joins = [seconds(r["lockstep_start"]) - seconds(r["world_start"]) for r in ok if r["lockstep_start"]]
         rate = statistics.median(rates) if rates else 0
         sizes.append({
@@ -67,6 +72,9 @@ def summarise(rows: list[dict]) -> dict:
             "over_local_link": [r.get("over_local_link", 0) for r in runs],
             "dds_steps_per_s": rate, "dds_steps_per_s_runs": [r["steps_per_s"] for r in runs],
             "pipe_floor_steps_per_s": floor, "ratio_to_floor": rate / floor if floor else 0,
+            # The UDP floor bounds the steps that cross UDP, not the local link's pipes.
+            "udp_floor_steps_per_s": udp_floor,
+            "ratio_to_udp_floor": rate / udp_floor if udp_floor and transport == "dds" else None,
             "join_s": statistics.median(joins) if joins else None,
             "world_rss_mb": max((r["world_rss_kb"] for r in runs), default=0) / 1024,
             "agent_rss_mb": max((r["agent_rss_kb"] for r in runs), default=0) / 1024,
@@ -89,12 +97,15 @@ def print_table(s: dict) -> None:
     m = s["machine"]
     print(f"bench on {m['cpu']} ({m['cores']} cores), kernel {m['kernel']}, revision {m['git_revision']}")
     if s["dds"]:
-        print(f"{'agents':>7} {'transport':>9} {'steps/s':>8} {'pipe floor':>11} {'ratio':>6} {'join s':>7} "
+        print(f"{'agents':>7} {'transport':>9} {'steps/s':>8} {'pipe floor':>11} {'ratio':>6} {'UDP floor':>10} "
+              f"{'ratio':>6} {'join s':>7} "
               f"{'world MB':>9} {'agent MB':>9} {'agent PSS':>9} {'all PSS':>8} {'runs ok':>8}")
         for d in s["dds"]:
             join = f"{d['join_s']:.1f}" if d["join_s"] is not None else "-"
+            udp_ratio = f"{d['ratio_to_udp_floor']:.0%}" if d["ratio_to_udp_floor"] is not None else "-"
             print(f"{d['agents']:>7} {d['transport']:>9} {d['dds_steps_per_s']:>8.0f} {d['pipe_floor_steps_per_s']:>11.0f} "
-                  f"{d['ratio_to_floor']:>6.0%} {join:>7} {d['world_rss_mb']:>9.1f} {d['agent_rss_mb']:>9.1f} "
+                  f"{d['ratio_to_floor']:>6.0%} {d['udp_floor_steps_per_s']:>10.0f} {udp_ratio:>6} "
+                  f"{join:>7} {d['world_rss_mb']:>9.1f} {d['agent_rss_mb']:>9.1f} "
                   f"{d['agent_pss_mb']:>9.1f} {d['swarm_pss_mb']:>8.0f} {d['runs_all_joined']:>4}/{d['runs']}")
     if s["inprocess"]:
         print(f"{'UAVs':>7} {'in-process':>22} {'steps/s':>10} {'RSS MB':>7}")
@@ -109,6 +120,10 @@ def plot(s: dict, png: Path) -> None:
     if floor:
         n = sorted(floor)
         ax.plot(n, [floor[k] for k in n], "k--o", label="pipe floor (OS, same run)")
+    udp = {d["agents"]: d["udp_floor_steps_per_s"] for d in s["dds"] if d["udp_floor_steps_per_s"]}
+    if udp:
+        n = sorted(udp)
+        ax.plot(n, [udp[k] for k in n], ":", color="0.4", marker="v", label="UDP floor (DDS's transport, same run)")
     labels = {"dds": ("C0-o", "lockstep, steps over DDS"), "local": ("C1-^", "lockstep, steps over the local link")}
     for transport, (style, label) in labels.items():
         mine = [d for d in s["dds"] if d["transport"] == transport]

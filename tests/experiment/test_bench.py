@@ -63,6 +63,38 @@ class PipeFloor(unittest.TestCase):
         out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--agents", "0"], capture_output=True, text=True)
         self.assertNotEqual(out.returncode, 0)
 
+    def test_it_times_a_lockstep_of_loopback_datagrams_of_given_sizes(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--transport", "udp", "--agents", "3", "--steps", "200",
+                              "--down-bytes", "8056", "--up-bytes", "448", "--json"],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        r = json.loads(out.stdout)
+        self.assertEqual((r["transport"], r["agents"], r["steps"], r["down_bytes"], r["up_bytes"]), ("udp", 3, 200, 8056, 448))
+        self.assertGreater(r["steps_per_s"], 0)
+
+    def test_pipes_carry_steps_larger_than_a_pipe_writes_at_once(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--agents", "2", "--steps", "50",
+                              "--down-bytes", "65000", "--up-bytes", "65000", "--json"],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        self.assertEqual(json.loads(out.stdout)["transport"], "pipes")
+
+    def test_an_unknown_transport_is_refused_in_one_line(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--transport", "tcp"], capture_output=True, text=True)
+        self.assertEqual(out.returncode, 2)
+        self.assertEqual(len(out.stderr.strip().splitlines()), 1, out.stderr)
+
+
+class StepBytes(unittest.TestCase):
+    def test_the_world_prints_the_serialised_sizes_of_a_step_and_its_answer(self):
+        out = subprocess.run([str(BUILD / "worldsim" / "worldsim"), "--print", "step-bytes"],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 0, out.stderr)
+        sensor, command = (int(v) for v in out.stdout.split())
+        # A step carries the neighbours, radio and camera of a UAV; its answer a setpoint and a broadcast.
+        self.assertGreater(sensor, command)
+        self.assertGreater(command, 0)
+
 
 def report(rows):
     """Runs bench_report.py on these measurements: its summary, its stdout, the PNG's size."""
@@ -81,6 +113,7 @@ class Report(unittest.TestCase):
         rows = [
             {"kind": "pipe_floor", "agents": 25, "run": 1, "result": {"steps_per_s": 3000.0}},
             {"kind": "pipe_floor", "agents": 25, "run": 2, "result": {"steps_per_s": 2000.0}},
+            {"kind": "udp_floor", "agents": 25, "run": 1, "result": {"steps_per_s": 1500.0}},
             {"kind": "dds", "agents": 25, "run": 1, "exit": 0, "steps_per_s": 600, "joined": 25,
              "world_start": "10:00:00.000", "lockstep_start": "10:00:02.500", "world_rss_kb": 20480, "agent_rss_kb": 10240,
              "agent_pss_kb": 4096, "swarm_pss_kb": 25 * 4096 + 12288},
@@ -98,6 +131,8 @@ class Report(unittest.TestCase):
         self.assertEqual(dds["dds_steps_per_s"], 600)
         self.assertEqual(dds["pipe_floor_steps_per_s"], 2500)
         self.assertAlmostEqual(dds["ratio_to_floor"], 0.24)
+        self.assertEqual(dds["udp_floor_steps_per_s"], 1500)
+        self.assertAlmostEqual(dds["ratio_to_udp_floor"], 0.4)
         self.assertAlmostEqual(dds["join_s"], 2.5)
         self.assertEqual((dds["agent_rss_mb"], dds["agent_pss_mb"], dds["swarm_pss_mb"]), (10.0, 4.0, 112.0))
         plain, recording = s["inprocess"]  # one entry per size, approach and recording: the runs' median
@@ -118,6 +153,9 @@ class Report(unittest.TestCase):
         self.assertEqual(sorted(by), ["dds", "local"])
         self.assertAlmostEqual(by["dds"]["ratio_to_floor"], 0.1)
         self.assertAlmostEqual(by["local"]["ratio_to_floor"], 0.6)
+        self.assertEqual(by["dds"]["udp_floor_steps_per_s"], 0)  # rows from before the UDP floor
+        self.assertIsNone(by["dds"]["ratio_to_udp_floor"])
+        self.assertIsNone(by["local"]["ratio_to_udp_floor"])  # its steps never cross UDP
         self.assertEqual(by["local"]["over_local_link"], [2])
         self.assertEqual(by["local"]["swarm_pss_mb"], 0)  # rows without PSS, from before it was sampled
         self.assertEqual(len([line for line in stdout.splitlines() if line.split()[:1] == ["2"]]), 2, stdout)

@@ -6,6 +6,7 @@
 #include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
+#include "swarmsweepPubSubTypes.h"
 
 #include <iostream>
 
@@ -26,8 +27,10 @@ int main(int argc, char** argv) {
     bool free_run = false;
     app.add_flag("--free-run", free_run, "step on the wall clock at the control rate (not reproducible)");
     std::string print_key;
-    app.add_option("--print", print_key, "check the scenario, print one of its values and exit")
-        ->check(CLI::IsMember({"agents", "approach", "seed", "domain"}));
+    app.add_option("--print", print_key,
+                   "check the scenario, print one of its values and exit; step-bytes: the serialised sizes of a "
+                   "step's sensor sample and of its answer")
+        ->check(CLI::IsMember({"agents", "approach", "seed", "domain", "step-bytes"}));
     if (const auto code = config::parse_command_line(app, argc, argv, "worldsim")) return *code;
     auto scenario = options.load();
     if (free_run) scenario.lockstep.free_running = true;
@@ -42,6 +45,9 @@ int main(int argc, char** argv) {
       if (print_key == "approach") std::cout << scenario.approach << '\n';
       if (print_key == "seed") std::cout << scenario.seed << '\n';
       if (print_key == "domain") std::cout << scenario.lockstep.domain << '\n';
+      if (print_key == "step-bytes") {
+        std::cout << msg::SensorStepPubSubType().m_typeSize << ' ' << msg::CommandStepPubSubType().m_typeSize << '\n';
+      }
       return 0;
     }
     swarmsweep::dds::load_profiles(process.dds_profile);
