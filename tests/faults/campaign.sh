@@ -162,10 +162,12 @@ wait_gone() {
 # pick_domain N: DOMAIN = a DDS domain of domain_base..232 that no one on this machine uses, tried
 # from domain_base + N on: the unit tests' lock on it (tests/support/test_domain.hpp: an exclusive
 # flock of /tmp/swarmsweep-test-domain-D.lock) is taken and held in DOMAIN_LOCK_FD for the run, and
-# its discovery ports (7400 + 250 D multicast, 7410 + 250 D) are bound by no socket.
+# its discovery ports (7400 + 250 D multicast, 7410 + 250 D, and the run's discovery server's
+# 11811 + D, see deploy/lib/launch.sh) are bound by no socket.
 DOMAIN_LOCK_FD=""
 domain_ports_bound() {
-  ss -Hlun "( sport = :$((7400 + 250 * $1)) or sport = :$((7410 + 250 * $1)) )" 2>/dev/null | grep -q .
+  ss -Hlun "( sport = :$((7400 + 250 * $1)) or sport = :$((7410 + 250 * $1)) or sport = :$((11811 + $1)) )" 2>/dev/null |
+    grep -q .
 }
 pick_domain() {
   local i d lock fd span=$((233 - domain_base)) waited=0
