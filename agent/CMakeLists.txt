@@ -28,7 +28,7 @@ swarmsweep_forbid_includes(TARGET swarmsweep_controllers DIRS ${CMAKE_CURRENT_SO
   REASON "controllers may include only the HAL, Eigen, spdlog and the standard library")
 
 # Scenario configuration (YAML) shared by every executable.
-add_library(swarmsweep_config STATIC config/src/scenario.cpp config/src/yaml_reader.cpp config/src/app.cpp
+add_library(swarmsweep_config STATIC config/src/scenario.cpp config/src/yaml_reader.cpp config/src/app.cpp config/src/file_check.cpp
             config/src/same_libm.cpp)
 target_include_directories(swarmsweep_config PUBLIC config/include)
 target_link_libraries(swarmsweep_config PUBLIC swarmsweep_controllers yaml-cpp CLI11::CLI11 spdlog::spdlog)

@@ -73,7 +73,7 @@ TEST(Scenario, UnreadableFileIsNamed) {
     load_scenario("/nonexistent/scenario.yaml");
     FAIL() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_STREQ(e.what(), "config: cannot read '/nonexistent/scenario.yaml'");
+    EXPECT_STREQ(e.what(), "config: no such file: '/nonexistent/scenario.yaml'");
   }
 }
 

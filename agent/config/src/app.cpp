@@ -1,5 +1,7 @@
 #include "swarmsweep/config/app.hpp"
 
+#include "swarmsweep/config/file_check.hpp"
+
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_sinks.h>
 #include <spdlog/spdlog.h>
@@ -161,13 +163,7 @@ CLI::Validator whole_number_in(long long lo, long long hi) {
 
 CLI::Validator regular_file() {
   return CLI::Validator(
-      [](std::string& path) -> std::string {
-        std::error_code error;
-        const auto type = std::filesystem::status(path, error).type();
-        if (type == std::filesystem::file_type::regular) return "";
-        if (type == std::filesystem::file_type::not_found || error) return "no such file: '" + path + "'";
-        return "'" + path + "' is not a regular file";
-      },
+      [](std::string& path) { return regular_file_problem(path); },
       "FILE", "regular file");
 }
 

@@ -1,10 +1,10 @@
 #include "swarmsweep/config/scenario.hpp"
 
+#include "swarmsweep/config/file_check.hpp"
 #include "swarmsweep/config/yaml_reader.hpp"
 
 #include <algorithm>
 #include <cmath>
-#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -503,13 +503,7 @@ Scenario parse_scenario(const std::string& yaml_text) {
 
 Scenario load_scenario(const std::string& path) {
   if (path.empty()) return Scenario{};
-  std::error_code error;
-  using std::filesystem::file_type;
-  const auto type = std::filesystem::status(path, error).type();
-  if (type == file_type::fifo || type == file_type::socket || type == file_type::block ||
-      type == file_type::character || type == file_type::directory) {  // a FIFO would block the read for ever
-    throw ConfigError("config: '" + path + "' is not a regular file");
-  }
+  if (const std::string problem = regular_file_problem(path); !problem.empty()) throw ConfigError("config: " + problem);
   std::ifstream in(path);
   if (!in) throw ConfigError("config: cannot read '" + path + "'");
   std::stringstream text;
