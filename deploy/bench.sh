@@ -59,9 +59,12 @@ figures="${json%.json}.jsonl"  # every measurement as it is made, kept even if t
 sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz control
 # A step's datagrams over DDS: the samples' serialised bytes plus 132 of RTPS (header, timestamp,
 # data submessage; strace of a 25-agent run on 2026-12-22: 8056 and 448 bytes).
-if [ -n "${agents}" ]; then
-  read -r sensor_bytes command_bytes <<<"$("$(bin_of worldsim)" --print step-bytes)"
+step_datagram="" answer_datagram=""
+if [ -n "${agents}" ] && sizes=$("$(bin_of worldsim)" --print step-bytes) &&
+  read -r sensor_bytes command_bytes <<<"${sizes}" && [[ "${sensor_bytes}${command_bytes}" =~ ^[0-9]+$ ]]; then
   step_datagram=$((sensor_bytes + 132)) answer_datagram=$((command_bytes + 132))
+elif [ -n "${agents}" ]; then
+  echo "bench.sh: worldsim --print step-bytes gave no sizes: no UDP floor in this run" >&2
 fi
 record() { echo "$1" >> "${figures}"; }
 
@@ -129,7 +132,7 @@ for n in "${dds_sizes[@]}"; do
     echo "bench.sh: ${n} processes over pipes (the floor), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s"
     # The same lockstep over loopback datagrams of the sizes Fast DDS sends: what the DDS steps'
     # transport costs without the middleware. A failure here costs the figure, not the benchmark.
-    if udp=$("$(bin_of pipe_floor)" --transport udp --agents "${n}" --steps "${steps}" \
+    if [ -n "${step_datagram}" ] && udp=$("$(bin_of pipe_floor)" --transport udp --agents "${n}" --steps "${steps}" \
       --down-bytes "${step_datagram}" --up-bytes "${answer_datagram}" --json); then
       record "{\"kind\": \"udp_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${udp}}"
       echo "bench.sh: ${n} processes over loopback UDP (DDS's transport), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${udp}") steps/s"
