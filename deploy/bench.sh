@@ -61,7 +61,7 @@ sim_s=$(awk -v s="${steps}" 'BEGIN { print s / 10 }')  # the paper's 10 Hz contr
 # data submessage; strace of a 25-agent run on 2026-12-22: 8056 and 448 bytes).
 step_datagram="" answer_datagram=""
 if [ -n "${agents}" ] && sizes=$("$(bin_of worldsim)" --print step-bytes) &&
-  read -r sensor_bytes command_bytes <<<"${sizes}" && [[ "${sensor_bytes}${command_bytes}" =~ ^[0-9]+$ ]]; then
+  read -r sensor_bytes command_bytes <<<"${sizes}" && [[ "${sensor_bytes}" =~ ^[0-9]+$ && "${command_bytes}" =~ ^[0-9]+$ ]]; then
   step_datagram=$((sensor_bytes + 132)) answer_datagram=$((command_bytes + 132))
 elif [ -n "${agents}" ]; then
   echo "bench.sh: worldsim --print step-bytes gave no sizes: no UDP floor in this run" >&2

@@ -79,6 +79,18 @@ class PipeFloor(unittest.TestCase):
         self.assertEqual(out.returncode, 0, out.stderr)
         self.assertEqual(json.loads(out.stdout)["transport"], "pipes")
 
+    def test_a_receive_buffer_too_small_for_a_step_is_refused_in_one_line_before_it_runs(self):
+        # 10000 answers of 65000 bytes need about 660 MB of socket buffer; the kernel grants twice
+        # net.core.rmem_max at most, and no one raises that so far.
+        rmem_max = int(Path("/proc/sys/net/core/rmem_max").read_text())
+        if 2 * rmem_max >= 10000 * (65536 + 512):
+            self.skipTest(f"net.core.rmem_max is {rmem_max}")
+        out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--transport", "udp", "--agents", "10000",
+                              "--up-bytes", "65000", "--steps", "1"], capture_output=True, text=True, timeout=60)
+        self.assertEqual(out.returncode, 1, out.stdout)
+        self.assertEqual(len(out.stderr.strip().splitlines()), 1, out.stderr)
+        self.assertIn("raise net.core.rmem_max", out.stderr)
+
     def test_an_unknown_transport_is_refused_in_one_line(self):
         out = subprocess.run([str(BUILD / "worldsim" / "pipe_floor"), "--transport", "tcp"], capture_output=True, text=True)
         self.assertEqual(out.returncode, 2)

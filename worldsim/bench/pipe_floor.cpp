@@ -19,6 +19,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cstdio>
 #include <functional>
@@ -61,10 +63,12 @@ bool read_all(int fd, char* data, std::size_t n) {
 // Forks a child that runs `body` and exits; the child dies with the parent, so an error exit or a
 // kill of the parent never leaves echoing processes behind.
 pid_t fork_child(int index, const std::function<void()>& body) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("cannot fork process " + std::to_string(index) + " (too many processes?)");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(0);  // the parent died before the line above
     body();
     _exit(0);
   }
@@ -116,13 +120,9 @@ double run_pipes(const Options& o) {
   return wall;
 }
 
-int loopback_socket(sockaddr_in& address, int receive_buffer) {
+int loopback_socket(sockaddr_in& address) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) throw std::runtime_error("cannot open a UDP socket (too many open files?)");
-  if (receive_buffer > 0) setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-  // A datagram lost on loopback (a full receive buffer) would leave the lockstep waiting for ever.
-  const timeval patience{5, 0};
-  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
   address = {};
   address.sin_family = AF_INET;
   address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -134,15 +134,39 @@ int loopback_socket(sockaddr_in& address, int receive_buffer) {
   return fd;
 }
 
+// The parent's socket holds every answer of a step at once. The kernel charges a datagram the
+// slab its bytes and headers were given (the next power of two) plus the socket buffer's own
+// bookkeeping, and caps the request at net.core.rmem_max: too small a buffer is refused up front.
+int receive_buffer_bytes(int fd, const Options& o) {
+  const long long per_answer = static_cast<long long>(std::bit_ceil(static_cast<unsigned>(o.up_bytes) + 512u)) + 512;
+  const long long needed = o.agents * per_answer;
+  const int request = static_cast<int>(std::min<long long>(2 * needed, 1LL << 30));
+  setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &request, sizeof request);
+  int granted = 0;
+  socklen_t length = sizeof granted;
+  getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &granted, &length);
+  if (granted < needed) {
+    throw std::runtime_error("the kernel gives the parent's socket " + std::to_string(granted) + " bytes of buffer, too few for " +
+                             std::to_string(o.agents) + " answers of " + std::to_string(o.up_bytes) +
+                             " bytes: raise net.core.rmem_max");
+  }
+  return granted;
+}
+
 double run_udp(const Options& o) {
   sockaddr_in parent_address;
-  // Room for every answer of a step at once, as the kernel counts it (about 1 KB more a datagram).
-  const int parent_fd = loopback_socket(parent_address, o.agents * (o.up_bytes + 1024));
+  const int parent_fd = loopback_socket(parent_address);
+  const int buffer = receive_buffer_bytes(parent_fd, o);
+  // A lost datagram or a dead child would leave the lockstep waiting for ever. The children wait
+  // without a limit: they die with the parent.
+  const timeval patience{5, 0};
+  setsockopt(parent_fd, SOL_SOCKET, SO_RCVTIMEO, &patience, sizeof patience);
   std::vector<sockaddr_in> child_addresses(static_cast<std::size_t>(o.agents));
   Children children;
   for (int i = 0; i < o.agents; ++i) {
-    const int fd = loopback_socket(child_addresses[static_cast<std::size_t>(i)], 0);
+    const int fd = loopback_socket(child_addresses[static_cast<std::size_t>(i)]);
     children.pids.push_back(fork_child(i, [&] {
+      close(parent_fd);
       std::vector<char> in(static_cast<std::size_t>(o.down_bytes) + 1), out(static_cast<std::size_t>(o.up_bytes), 1);
       // An empty datagram ends the run.
       while (recv(fd, in.data(), in.size(), 0) > 0) {
@@ -164,8 +188,8 @@ double run_udp(const Options& o) {
     send_all(out.size());
     for (int i = 0; i < o.agents; ++i) {
       if (recv(parent_fd, in.data(), in.size(), 0) < 0) {
-        throw std::runtime_error("an answer was lost on loopback (no datagram for 5 s at step " + std::to_string(s) +
-                                 "): the socket's receive buffer is too small for " + std::to_string(o.agents) + " answers");
+        throw std::runtime_error("no answer for 5 s at step " + std::to_string(s) + ": a datagram was lost or a process died (" +
+                                 std::to_string(buffer) + " bytes of receive buffer for " + std::to_string(o.agents) + " answers)");
       }
     }
   }
