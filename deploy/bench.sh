@@ -125,18 +125,22 @@ dds_run() {  # dds_run N RUN TRANSPORT
   record "{\"kind\": \"dds\", \"transport\": \"${transport}\", \"agents\": ${n}, \"run\": ${r}, \"exit\": ${status}, \"steps_per_s\": ${rate:-0}, \"joined\": ${joined:-0}, \"over_local_link\": ${linked:-0}, \"world_start\": \"${start_t}\", \"lockstep_start\": \"${go_t}\", \"world_rss_kb\": ${world_rss}, \"agent_rss_kb\": ${agent_rss}, \"agent_pss_kb\": ${agent_pss}, \"swarm_pss_kb\": ${swarm_pss}}"
   echo "bench.sh: ${n} agent processes, ${transport}, run ${r}/${repeat}: ${line#*lockstep: }, ${joined} joined, ${linked:-0} over the local link"
 }
+# measure_floor N RUN KIND WHAT ARGS...: one pipe_floor run of N processes with ARGS, recorded as
+# KIND and printed; fails if pipe_floor does.
+measure_floor() {
+  local n="$1" r="$2" kind="$3" what="$4" result
+  shift 4
+  result=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" "$@" --json) || return 1
+  record "{\"kind\": \"${kind}\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${result}}"
+  echo "bench.sh: ${n} processes over ${what}, run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${result}") steps/s"
+}
 for n in "${dds_sizes[@]}"; do
   for ((r = 1; r <= repeat; r++)); do
-    floor=$("$(bin_of pipe_floor)" --agents "${n}" --steps "${steps}" --json)
-    record "{\"kind\": \"pipe_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${floor}}"
-    echo "bench.sh: ${n} processes over pipes (the floor), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${floor}") steps/s"
+    measure_floor "${n}" "${r}" pipe_floor "pipes (the floor)"
     # The same lockstep over loopback datagrams of the sizes Fast DDS sends: what the DDS steps'
     # transport costs without the middleware. A failure here costs the figure, not the benchmark.
-    if [ -n "${step_datagram}" ] && udp=$("$(bin_of pipe_floor)" --transport udp --agents "${n}" --steps "${steps}" \
-      --down-bytes "${step_datagram}" --up-bytes "${answer_datagram}" --json); then
-      record "{\"kind\": \"udp_floor\", \"agents\": ${n}, \"run\": ${r}, \"result\": ${udp}}"
-      echo "bench.sh: ${n} processes over loopback UDP (DDS's transport), run ${r}/${repeat}: $(sed -E 's/.*"steps_per_s": ([0-9.]+).*/\1/' <<<"${udp}") steps/s"
-    fi
+    [ -z "${step_datagram}" ] || measure_floor "${n}" "${r}" udp_floor "loopback UDP (DDS's transport)" --transport udp \
+      --down-bytes "${step_datagram}" --up-bytes "${answer_datagram}" || true
     for transport in "${transport_list[@]}"; do dds_run "${n}" "${r}" "${transport}"; done
   done
 done

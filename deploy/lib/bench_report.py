@@ -44,6 +44,11 @@ def machine() -> dict:
             "date": datetime.now().isoformat(timespec="seconds")}
 
 
+def median_rate(floor_runs: list[dict]) -> float:
+    """The median steps/s of a floor's runs, 0 if it has none."""
+    return statistics.median(f["result"]["steps_per_s"] for f in floor_runs) if floor_runs else 0
+
+
 def summarise(rows: list[dict]) -> dict:
     floors_of, udp_floors_of, runs_of, inproc = {}, {}, {}, []
     for r in rows:
@@ -61,10 +66,8 @@ def summarise(rows: list[dict]) -> dict:
         runs, floors = runs_of[(n, transport)], floors_of.get(n, [])
         ok = [r for r in runs if r["exit"] == 0 and r["joined"] == n]
         rates = [r["steps_per_s"] for r in ok]
-        floor = statistics.median(f["result"]["steps_per_s"] for f in floors) if floors else 0
-        # Benchmarks from before the UDP floor was measured have none.
-        udp = udp_floors_of.get(n, [])
-        udp_floor = statistics.median(f["result"]["steps_per_s"] for f in udp) if udp else 0
+        floor = median_rate(floors)
+        udp_floor = median_rate(udp_floors_of.get(n, []))  # none in benchmarks from before it was measured
         joins = [seconds(r["lockstep_start"]) - seconds(r["world_start"]) for r in ok if r["lockstep_start"]]
         rate = statistics.median(rates) if rates else 0
         sizes.append({
