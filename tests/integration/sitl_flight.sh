@@ -3,8 +3,9 @@
 # An RB agent on the MAVLink backend flies a real flight stack (PROFILE ardupilot: ArduCopter SITL
 # over tcp://; px4: PX4 SITL with SIH over udp://), started with it, with scripted perception:
 #  - it waits until the autopilot is ready, takes control and takes off, with no refused arm;
-#  - it flies at least 30 s in GUIDED / OFFBOARD at 1.5 +- 0.2 m (PX4 SIH: 0.8 m, median 0.25 m),
-#    never faster than 1.05 m/s;
+#  - it flies at least 30 s in GUIDED / OFFBOARD at 1.5 +- 0.2 m (PX4 SIH: 0.8 m, median 0.25 m);
+#  - the autopilot's own setpoint is never faster than 1 m/s, and the vehicle's estimate of its
+#    speed never above 1.05 m/s (PX4 SIH: 1.10 m/s);
 #  - it turns at a scripted boundary detection;
 #  - on Ctrl-C it lands and disarms, then exits 130.
 # Everything about the flight is judged on the autopilot's own telemetry, read by a ground station
@@ -81,12 +82,19 @@ alt_err = [abs(s["alt"] - ground - 1.5) for s in flight]
 # PX4 SIH does not hold its own altitude estimate to +-0.2 m (its vertical velocity and position
 # estimates disagree by up to 0.4 m/s in flight) and converges slowly to the commanded speed
 # (README, "Real flight stacks"): its bounds are wider, and the median is bounded too.
-alt_tol, alt_median_tol, speed_min = (0.2, 0.1, 0.9) if profile == "ardupilot" else (0.8, 0.25, 0.75)
+# PX4 SIH's velocity loop also reaches 1 m/s slowly, from below, over 10-20 s, and its estimate
+# then wanders a few per cent above it, more on a loaded machine (1.053 m/s in one CI run, while
+# its setpoint stayed at 1.000): its bound on the flown speed is wider. The agent's part, never
+# asking for more than 1 m/s, is judged on the setpoint the autopilot reports it is following.
+alt_tol, alt_median_tol, speed_min, speed_max = (0.2, 0.1, 0.9, 1.05) if profile == "ardupilot" else (0.8, 0.25, 0.75, 1.10)
 speeds = [s["speed"] for s in flight]
+targets = [s["target_speed"] for s in flight if s.get("target_speed") is not None]
 check(max(alt_err) <= alt_tol and statistics.median(alt_err) <= alt_median_tol,
       f"altitude within 1.5 +- {alt_tol} m throughout, median error at most {alt_median_tol} m "
       f"(worst {max(alt_err):.3f} m, median {statistics.median(alt_err):.3f} m)")
-check(max(speeds) <= 1.05, f"never faster than 1.05 m/s horizontally (top {max(speeds):.3f} m/s)")
+check(len(targets) > 250 and max(targets) <= 1.0 + 1e-4,
+      f"the autopilot's setpoint never faster than 1 m/s horizontally ({len(targets)} samples, top {max(targets, default=float('nan')):.4f} m/s)")
+check(max(speeds) <= speed_max, f"never faster than {speed_max:.2f} m/s horizontally (top {max(speeds):.3f} m/s)")
 t_edge = t_command + 12  # the perception publisher started about when the controller took command
 yaw_before = [s["yaw"] for s in flight if s["wall"] < t_edge - 1]
 yaw_after = [s["yaw"] for s in flight if s["wall"] > t_edge + 5]
@@ -107,7 +115,7 @@ q = lambda xs, f: sorted(xs)[min(len(xs) - 1, int(f * len(xs)))]
 print(f"measure {profile}: found {t_found - started:.1f} s, ready {t_ready - started:.1f} s, armed {t_armed - started:.1f} s, "
       f"in command {t_command - started:.1f} s after start; landed and disarmed {t_disarmed - t_stop if t_disarmed else float('nan'):.1f} s after Ctrl-C")
 print(f"measure {profile}: altitude error median {statistics.median(alt_err):.3f} m, 95th pct {q(alt_err, 0.95):.3f} m, worst {max(alt_err):.3f} m; "
-      f"horizontal speed on straight legs median {statistics.median(straight):.3f} m/s ({min(straight):.3f}-{max(straight):.3f}), top {max(speeds):.3f} m/s; "
+      f"horizontal speed on straight legs median {statistics.median(straight):.3f} m/s ({min(straight):.3f}-{max(straight):.3f}), top {max(speeds):.3f} m/s, setpoint top {max(targets):.4f} m/s; "
       f"sampling-valid (|alt-1.5|<=0.1, speed<=1.01) {100 * sum(1 for e, s in zip(alt_err, flight) if e <= 0.1 and s['speed'] <= 1.01) / len(flight):.0f} % of the flight")
 sys.exit(1 if problems else 0)
 PY

@@ -10,8 +10,9 @@
 //   --commands FILE  lines appended to FILE are carried out: "mode MAIN [SUB]" (DO_SET_MODE with
 //                    custom main / sub mode), "param NAME VALUE" (PARAM_SET, float)
 //   --speedup-until-boot-s S  ArduPilot: once the autopilot's boot time reaches S s, set SIM_SPEEDUP 1
-// Log rows: {"kind":"state","wall","boot_s","mode","armed","alt","x","y","vx","vy","speed","yaw","landed","range","alt_rel"} at
-// 10 Hz once telemetry flows, and {"kind":"event","wall","event":...} for statustext, mode,
+// Log rows: {"kind":"state","wall","boot_s","mode","armed","alt","x","y","vx","vy","speed","yaw","landed","range","alt_rel",
+// "target_speed"} at 10 Hz once telemetry flows (target_speed: the horizontal velocity of the autopilot's
+// own setpoint, POSITION_TARGET_LOCAL_NED, null until it streams one), and {"kind":"event","wall","event":...} for statustext, mode,
 // armed/disarmed, ack, param and link events.
 const dgram = require('dgram');
 const fs = require('fs');
@@ -44,7 +45,7 @@ let sendBytes = () => {};
 function send(msg) { sendBytes(proto.serialize(msg, seq++ & 255)); }
 
 const v = { sysid: null, compid: null, mode: null, armed: null, boot_s: null, alt: null, x: null, y: null, vx: 0, vy: 0, yaw: 0, landed: null,
-            range: null, alt_rel: null };
+            range: null, alt_rel: null, target_speed: null };
 let slowed = false;
 
 function command(id, params) {
@@ -60,7 +61,7 @@ function setParam(name, value) {
   event('param_set', { name, value });
 }
 function askStreams() {
-  for (const [id, hz] of [[32, 20], [30, 10], [245, 5], [1, 1], [132, 10], [141, 10]]) command(511, [id, 1e6 / hz]);
+  for (const [id, hz] of [[32, 20], [30, 10], [245, 5], [1, 1], [132, 10], [141, 10], [85, 20]]) command(511, [id, 1e6 / hz]);
 }
 
 function take(p) {
@@ -84,6 +85,7 @@ function take(p) {
     case 245: v.landed = m.landedState; break;
     case 132: if (m.orientation === 25) v.range = m.currentDistance / 100; break;
     case 141: v.alt_rel = m.altitudeRelative; break;
+    case 85: v.target_speed = Math.hypot(m.vx, m.vy); break;
     case 77: if (m.targetSystem === 255 || m.targetSystem === 0) event('ack', { command: m.command, result: m.result }); break;
     case 253: event('statustext', { severity: m.severity, text: String(m.text).replace(/\0.*$/, '') }); break;
     case 22: event('param', { name: String(m.paramId).replace(/\0.*$/, ''), value: m.paramValue }); break;
@@ -128,7 +130,8 @@ setInterval(() => {
 setInterval(() => {
   if (v.alt === null) return;
   write({ kind: 'state', boot_s: v.boot_s, mode: v.mode, armed: v.armed, alt: v.alt, x: v.x, y: v.y, vx: v.vx, vy: v.vy,
-          speed: Math.hypot(v.vx, v.vy), yaw: v.yaw, landed: v.landed, range: v.range, alt_rel: v.alt_rel });
+          speed: Math.hypot(v.vx, v.vy), yaw: v.yaw, landed: v.landed, range: v.range, alt_rel: v.alt_rel,
+          target_speed: v.target_speed });
 }, 100);
 
 if (args['--commands']) {
