@@ -25,9 +25,16 @@ struct LiveView::Impl : fdds::DataReaderListener {
   Impl(dds::Participant& p, EventHub& h) : hub(h) {
     auto reliable = dds::stream_reader_qos();
     reliable.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    header = p.reader(p.topic<msg::ViewHeaderPubSubType>(dds::topics::kViewHeader), dds::state_reader_qos(1), this);
-    state = p.reader(p.topic<msg::ViewStatePubSubType>(dds::topics::kViewState), dds::stream_reader_qos(), this);
-    heatmap = p.reader(p.topic<msg::ViewHeatmapPubSubType>(dds::topics::kViewHeatmap), reliable, this);
+    // Listeners once the three are set: a sample that arrives while a reader is being created is
+    // told to the listener before create_datareader returns, when `take` could not tell which
+    // reader it came from, and the header comes only once.
+    header = p.reader(p.topic<msg::ViewHeaderPubSubType>(dds::topics::kViewHeader), dds::state_reader_qos(1));
+    state = p.reader(p.topic<msg::ViewStatePubSubType>(dds::topics::kViewState), dds::stream_reader_qos());
+    heatmap = p.reader(p.topic<msg::ViewHeatmapPubSubType>(dds::topics::kViewHeatmap), reliable);
+    for (auto* r : {header, state, heatmap}) {
+      r->set_listener(this);
+      on_data_available(r);  // what came before the listener
+    }
   }
 
   // Anything thrown here would end the process (Fast DDS's thread): a bad sample is dropped.

@@ -225,18 +225,16 @@ fdds::Topic* Participant::topic(const std::string& name, const std::string& type
   return t;
 }
 
-fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                                      fdds::DataWriterListener* listener) {
-  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos, listener);
+fdds::DataWriter* Participant::writer(fdds::Topic* topic, const fdds::DataWriterQos& qos) {
+  fdds::DataWriter* w = publisher_->create_datawriter(topic, qos);
   if (!w) throw std::runtime_error("cannot create a DDS writer on '" + topic->get_name() + "'");
   return w;
 }
 
 void Participant::delete_writer(fdds::DataWriter* writer) { publisher_->delete_datawriter(writer); }
 
-fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
-                                      fdds::DataReaderListener* listener) {
-  fdds::DataReader* r = subscriber_->create_datareader(topic, qos, listener);
+fdds::DataReader* Participant::reader(fdds::Topic* topic, const fdds::DataReaderQos& qos) {
+  fdds::DataReader* r = subscriber_->create_datareader(topic, qos);
   if (!r) throw std::runtime_error("cannot create a DDS reader on '" + topic->get_name() + "'");
   return r;
 }

@@ -235,6 +235,35 @@ TEST(DdsSimLink, ARunAlreadyGoingOnTheDomainIsNotThisAgentsRun) {
   EXPECT_EQ(agent.link.steps_done(), 1);
 }
 
+// A run already going sends steps the moment an agent's reader matches. Fast DDS told the
+// listener of them before create_datareader returned, and an agent started beside a running
+// world crashed on its reader's null pointer (5 % of late agents under load). Here the world
+// writes without pause while agents are made and unmade, on this process's own intra-process
+// path, where the first steps reach the reader during its creation.
+TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
+  TestDomain domain;
+  ScriptedWorld running(domain.id());
+  std::atomic<bool> done{false};
+  std::thread world([&] {
+    msg::SensorStep s;
+    s.agent_id(kId);
+    for (std::int64_t k = 40; !done; ++k) {
+      s.step(k);
+      running.sensors->write(&s);
+    }
+  });
+  int heard_other_run = 0;
+  for (int i = 0; i < 100; ++i) {
+    DdsSimLink link(options_on(domain.id()), [](const protocol::SensorBundle& b) { return protocol::Command{b.agent_id, b.step}; },
+                    quiet_log());
+    std::this_thread::sleep_for(std::chrono::milliseconds(i % 3 * 10));
+    heard_other_run += link.steps_done() == 0;
+  }
+  done = true;
+  world.join();
+  EXPECT_EQ(heard_other_run, 100) << "an agent stepped for a run already going";
+}
+
 // A world stopped in its join ends its run at step 0: its agents, having heard no step, leave.
 TEST(DdsSimLink, AWorldThatEndsBeforeItsFirstStepEndsTheAgentToo) {
   TestDomain domain;

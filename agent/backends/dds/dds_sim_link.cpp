@@ -37,8 +37,20 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     command_writer = participant.writer(participant.topic<msg::CommandStepPubSubType>(dds::topics::commands(o.id)), writer_qos);
     status_writer = participant.writer(participant.topic<msg::AgentStatusPubSubType>(dds::topics::agent_status(o.id)),
                                        dds::state_writer_qos());
+    // The listener only once sensor_reader is set: a world already stepping agents with this id
+    // sends steps the moment the reader matches, and Fast DDS called on_data_available from its
+    // receive thread while create_datareader had not yet returned (a segfault, seen under load).
     sensor_reader = participant.reader(participant.topic<msg::SensorStepPubSubType>(dds::topics::sensors(o.id)),
-                                       dds::lockstep_reader_qos(1), this);
+                                       dds::lockstep_reader_qos(1));
+    sensor_reader->set_listener(this);
+    // What came before the listener: a match (never the mutex while asking the reader), a step.
+    fdds::SubscriptionMatchedStatus matched;
+    sensor_reader->get_subscription_matched_status(matched);
+    if (matched.current_count > 0) {
+      std::lock_guard lock(mutex);
+      world_seen = true;
+    }
+    on_data_available(sensor_reader);
   }
 
   ~Impl() override {
@@ -262,7 +274,6 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   SimLinkOptions options;
   StepFunction step_fn;
   std::shared_ptr<spdlog::logger> log;
-  dds::Participant participant;
   fdds::DataWriter* command_writer = nullptr;
   fdds::DataWriter* status_writer = nullptr;
   fdds::DataReader* sensor_reader = nullptr;
@@ -288,6 +299,9 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
   bool outcome_error = false;
   std::string error_message;
   Clock::time_point last_heard = Clock::now();
+  // Last, so destroyed first: deleting its reader waits out a callback in progress, which uses
+  // the members above.
+  dds::Participant participant;
 };
 
 DdsSimLink::DdsSimLink(const SimLinkOptions& options, StepFunction step, std::shared_ptr<spdlog::logger> log)

@@ -84,10 +84,10 @@ class Participant {
     return topic(name, type_name);
   }
 
-  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos,
-                           fdds::DataWriterListener* listener = nullptr);
-  fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos,
-                           fdds::DataReaderListener* listener = nullptr);
+  fdds::DataWriter* writer(fdds::Topic* topic, const fdds::DataWriterQos& qos);
+  // No listener here: Fast DDS may call one before create_datareader returns, before the caller
+  // has the reader's pointer. Set it with set_listener once the pointer is stored.
+  fdds::DataReader* reader(fdds::Topic* topic, const fdds::DataReaderQos& qos);
   void delete_writer(fdds::DataWriter* writer);
   fdds::DomainParticipant* get() { return participant_; }
 
