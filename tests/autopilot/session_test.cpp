@@ -207,6 +207,28 @@ TEST_F(SessionTest, WithoutAHeartbeatItFailsAfterConnectTimeout) {
   EXPECT_TRUE(commands().empty()) << "commanded an autopilot it never heard";
 }
 
+// The control loop calls receive_until(next step); when it runs late, `next` has passed already.
+TEST_F(SessionTest, ALateLoopStillTakesWhatArrivedBeforeItsTick) {
+  start(options(px4_profile()));
+  mavlink::Heartbeat hb;
+  hb.type = 2;
+  hb.autopilot = 12;
+  wire_->to_session.push_back(autopilot_.encode(hb));
+  wire_->to_session.push_back(autopilot_.encode(mavlink::Attitude{}));
+  const auto before = SteadyClock::now();
+  session_->receive_until(before - 1s);
+  EXPECT_TRUE(wire_->to_session.empty()) << "frames left unread by a late loop";
+  ASSERT_TRUE(session_->telemetry().heartbeat.at.has_value()) << "a late loop would take its own stall for a lost heartbeat";
+  EXPECT_GE(*session_->telemetry().heartbeat.at, before);
+}
+
+TEST_F(SessionTest, ReceiveUntilReturnsNoSoonerThanItsTimePoint) {
+  start(options(px4_profile()));
+  const auto until = SteadyClock::now() + 60ms;
+  session_->receive_until(until);
+  EXPECT_GE(SteadyClock::now(), until);
+}
+
 TEST_F(SessionTest, ItSendsItsOwnHeartbeatOnceASecond) {
   start(options(px4_profile()));
   begin_time_line();

@@ -102,10 +102,7 @@ int run_vehicle(const VehicleRunOptions& options, const std::atomic<bool>& stop,
       session.request_stop();
     }
     next += period;
-    for (auto now = autopilot::SteadyClock::now(); now < next; now = autopilot::SteadyClock::now()) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - now);
-      session.receive(std::clamp(left, std::chrono::milliseconds(0), std::chrono::milliseconds(20)));
-    }
+    session.receive_until(next);
     const auto now = autopilot::SteadyClock::now();
     if (now - next > 5 * period) {
       log->warn("control loop {:.0f} ms late: skipping ahead", std::chrono::duration<double, std::milli>(now - next).count());

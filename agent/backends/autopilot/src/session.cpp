@@ -91,6 +91,16 @@ void Session::receive(std::chrono::milliseconds wait) {
   }
 }
 
+void Session::receive_until(SteadyClock::time_point until) {
+  using std::chrono::milliseconds;
+  auto now = SteadyClock::now();
+  do {
+    const auto left = std::chrono::duration_cast<milliseconds>(until - now);
+    receive(std::clamp(left, milliseconds(0), milliseconds(20)));
+    now = SteadyClock::now();
+  } while (now < until);
+}
+
 double Session::altitude(SteadyClock::time_point now) const {
   return altitude_above_ground(telemetry_, now, o_.telemetry_max_age_s, ground_z_).value_or(NAN);
 }

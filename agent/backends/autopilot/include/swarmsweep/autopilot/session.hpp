@@ -70,6 +70,10 @@ class Session {
 
   // Reads what the autopilot sent, waiting up to `wait` for the first bytes.
   void receive(std::chrono::milliseconds wait);
+  // Reads what the autopilot sends until `until`, and at least once even when `until` has passed:
+  // a control loop that runs late must still see the heartbeats that arrived meanwhile, or its own
+  // stall would look like a silent autopilot.
+  void receive_until(SteadyClock::time_point until);
   // One control step: advances the state machine and sends this step's messages. `command` is
   // the controller's output when it ran this step (only while Flying).
   Phase tick(const protocol::Command* command, SteadyClock::time_point now = SteadyClock::now());
