@@ -83,6 +83,10 @@ set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROC
 foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
   swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()
+# The fake autopilot's own checks, against a client of node-mavlink (ports from the kernel).
+add_test(NAME fake_autopilot.selftest COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/fake_autopilot/selftest.js)
+set_tests_properties(fake_autopilot.selftest PROPERTIES TIMEOUT 240)
+swarmsweep_wall_clock_test(fake_autopilot.selftest COST 60)
 # Beyond the paper's swarm: 50 agent processes equal the in-process run; 100 join and run (label
 # scale, to leave out with -LE scale).
 add_test(NAME integration.scale.equal.50 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/scale.sh ${CMAKE_BINARY_DIR} equal 50 177)

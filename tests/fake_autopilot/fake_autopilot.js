@@ -210,6 +210,7 @@ const st = {
   vx: 0, vy: 0, vz: 0, yawRate: 0,          // actual (NED), what telemetry reports
   cmd: { vx: 0, vy: 0, vz: 0, yawRate: 0 }, // last commanded velocity (NED, clamped)
   setpoints: 0,
+  heartbeatMode: null,                      // the custom mode of the last heartbeat sent
   setpointTimes: [],                        // arrival times within the last second
   lastSetpoint: -Infinity,
   apmSetpointStale: false,
@@ -343,6 +344,11 @@ function sendHeartbeat() {
   hb.systemStatus = st.armed ? 4 : 3; // ACTIVE / STANDBY
   hb.mavlinkVersion = 3;
   tx(hb);
+  // The first heartbeat that shows a new mode: what a client learns the mode from.
+  if (linkUp() && !st.silent && hb.customMode !== st.heartbeatMode) {
+    st.heartbeatMode = hb.customMode;
+    event('heartbeat_mode', { to: modeName(), setpoints: st.setpoints });
+  }
 }
 
 // ---------------------------------------------------------------- STATUSTEXT

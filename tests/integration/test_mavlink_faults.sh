@@ -133,11 +133,16 @@ expect_exit 130 10 "after a takeover"
 import json, sys
 rows = [json.loads(l) for l in open(sys.argv[1])]
 t_over = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "takeover")
-counts = [r["setpoints"] for r in rows if r["kind"] == "state" and r["t"] > t_over + 0.5]
+# The agent learns of the takeover from the next heartbeat (1 Hz, as PX4's and ArduPilot's), up to
+# a second later: the setpoints it sent until then are not late. From that heartbeat on, 0.5 s
+# covers the ones in flight.
+t_told = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "heartbeat_mode" and r["t"] >= t_over)
+counts = [r["setpoints"] for r in rows if r["kind"] == "state" and r["t"] > t_told + 0.5]
 # The takeover's own mode change is logged just before its takeover event: only later ones count.
 modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["t"] > t_over]
 last_mode = [r["mode"] for r in rows if r["kind"] == "state"][-1]
-print(f"setpoints received after the takeover: {counts[-1] - counts[0]} over {len(counts) / 10:.1f} s; "
+print(f"the takeover's heartbeat {t_told - t_over:.2f} s after it; setpoints received from 0.5 s after that heartbeat: "
+      f"{counts[-1] - counts[0]} over {len(counts) / 10:.1f} s; "
       f"mode changes after: {modes}; last mode {last_mode}")
 sys.exit(0 if counts and counts[-1] == counts[0] and not modes and last_mode == "LOITER" else 1)
 PY
