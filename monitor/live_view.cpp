@@ -33,7 +33,12 @@ struct LiveView::Impl : fdds::DataReaderListener {
     heatmap = p.reader(p.topic<msg::ViewHeatmapPubSubType>(dds::topics::kViewHeatmap), reliable);
     for (auto* r : {header, state, heatmap}) {
       r->set_listener(this);
-      on_data_available(r);  // what came before the listener
+      // What came before the listener, without `mutex`: a callback holds the reader's lock while
+      // it waits for `mutex`, so taking with `mutex` held could deadlock.
+      try {
+        take(r);
+      } catch (const std::exception&) {
+      }
     }
   }
 

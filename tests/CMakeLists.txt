@@ -85,7 +85,7 @@ foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  
 endforeach()
 # The fake autopilot's own checks, against a client of node-mavlink (ports from the kernel).
 add_test(NAME fake_autopilot.selftest COMMAND node ${CMAKE_CURRENT_SOURCE_DIR}/fake_autopilot/selftest.js)
-set_tests_properties(fake_autopilot.selftest PROPERTIES TIMEOUT 240)
+set_tests_properties(fake_autopilot.selftest PROPERTIES TIMEOUT 240 ENVIRONMENT FAKE_SELFTEST_DEADLINE_S=200)
 swarmsweep_wall_clock_test(fake_autopilot.selftest COST 60)
 # Beyond the paper's swarm: 50 agent processes equal the in-process run; 100 join and run (label
 # scale, to leave out with -LE scale).

@@ -788,7 +788,9 @@ async function prearmFailScenario() {
 }
 
 async function main() {
-  const deadline = setTimeout(() => fail('self-test took longer than 60 s'), 60000);
+  // 42 s alone; ctest, beside the heavy scenarios, gives it longer (FAKE_SELFTEST_DEADLINE_S).
+  const deadlineS = Number(process.env.FAKE_SELFTEST_DEADLINE_S || 60);
+  const deadline = setTimeout(() => fail(`self-test took longer than ${deadlineS} s`), deadlineS * 1000);
   deadline.unref();
   await cliChecks();
   await px4Scenario();

@@ -88,12 +88,14 @@ alt_err = [abs(s["alt"] - ground - 1.5) for s in flight]
 # asking for more than 1 m/s, is judged on the setpoint the autopilot reports it is following.
 alt_tol, alt_median_tol, speed_min, speed_max = (0.2, 0.1, 0.9, 1.05) if profile == "ardupilot" else (0.8, 0.25, 0.75, 1.10)
 speeds = [s["speed"] for s in flight]
-targets = [s["target_speed"] for s in flight if s.get("target_speed") is not None]
+targets = [s["target_speed"] for s in flight if isinstance(s.get("target_speed"), (float, int))]
 check(max(alt_err) <= alt_tol and statistics.median(alt_err) <= alt_median_tol,
       f"altitude within 1.5 +- {alt_tol} m throughout, median error at most {alt_median_tol} m "
       f"(worst {max(alt_err):.3f} m, median {statistics.median(alt_err):.3f} m)")
-check(len(targets) > 250 and max(targets) <= 1.0 + 1e-4,
-      f"the autopilot's setpoint never faster than 1 m/s horizontally ({len(targets)} samples, top {max(targets, default=float('nan')):.4f} m/s)")
+bad_targets = [s for s in flight if s.get("target_speed") == "nan"]
+check(len(targets) > 250 and not bad_targets and max(targets) <= 1.0 + 1e-4,
+      f"the autopilot's setpoint never faster than 1 m/s horizontally ({len(targets)} fresh samples of "
+      f"POSITION_TARGET_LOCAL_NED, {len(bad_targets)} not finite, top {max(targets, default=float('nan')):.4f} m/s)")
 check(max(speeds) <= speed_max, f"never faster than {speed_max:.2f} m/s horizontally (top {max(speeds):.3f} m/s)")
 t_edge = t_command + 12  # the perception publisher started about when the controller took command
 yaw_before = [s["yaw"] for s in flight if s["wall"] < t_edge - 1]
@@ -115,7 +117,7 @@ q = lambda xs, f: sorted(xs)[min(len(xs) - 1, int(f * len(xs)))]
 print(f"measure {profile}: found {t_found - started:.1f} s, ready {t_ready - started:.1f} s, armed {t_armed - started:.1f} s, "
       f"in command {t_command - started:.1f} s after start; landed and disarmed {t_disarmed - t_stop if t_disarmed else float('nan'):.1f} s after Ctrl-C")
 print(f"measure {profile}: altitude error median {statistics.median(alt_err):.3f} m, 95th pct {q(alt_err, 0.95):.3f} m, worst {max(alt_err):.3f} m; "
-      f"horizontal speed on straight legs median {statistics.median(straight):.3f} m/s ({min(straight):.3f}-{max(straight):.3f}), top {max(speeds):.3f} m/s, setpoint top {max(targets):.4f} m/s; "
+      f"horizontal speed on straight legs median {statistics.median(straight):.3f} m/s ({min(straight):.3f}-{max(straight):.3f}), top {max(speeds):.3f} m/s, setpoint top {max(targets, default=float('nan')):.4f} m/s; "
       f"sampling-valid (|alt-1.5|<=0.1, speed<=1.01) {100 * sum(1 for e, s in zip(alt_err, flight) if e <= 0.1 and s['speed'] <= 1.01) / len(flight):.0f} % of the flight")
 sys.exit(1 if problems else 0)
 PY

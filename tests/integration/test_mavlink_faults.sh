@@ -136,7 +136,10 @@ t_over = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "ta
 # The agent learns of the takeover from the next heartbeat (1 Hz, as PX4's and ArduPilot's), up to
 # a second later: the setpoints it sent until then are not late. From that heartbeat on, 0.5 s
 # covers the ones in flight.
-t_told = next(r["t"] for r in rows if r["kind"] == "event" and r["event"] == "heartbeat_mode" and r["t"] >= t_over)
+t_told = next((r["t"] for r in rows if r["kind"] == "event" and r["event"] == "heartbeat_mode" and r["t"] >= t_over), None)
+if t_told is None:
+    print("no heartbeat of the fake autopilot showed the takeover's mode")
+    sys.exit(1)
 counts = [r["setpoints"] for r in rows if r["kind"] == "state" and r["t"] > t_told + 0.5]
 # The takeover's own mode change is logged just before its takeover event: only later ones count.
 modes = [r["to"] for r in rows if r["kind"] == "event" and r["event"] == "mode" and r["t"] > t_over]

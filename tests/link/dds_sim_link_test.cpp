@@ -239,7 +239,9 @@ TEST(DdsSimLink, ARunAlreadyGoingOnTheDomainIsNotThisAgentsRun) {
 // listener of them before create_datareader returned, and an agent started beside a running
 // world crashed on its reader's null pointer (5 % of late agents under load). Here the world
 // writes without pause while agents are made and unmade, on this process's own intra-process
-// path, where the first steps reach the reader during its creation.
+// path, where the first steps reach the reader during its creation. (The match that can come
+// before the listener is covered by the DdsSimLinkLocal tests: without it, a local-link agent
+// never says READY, and one of them failed in 3 runs.)
 TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
   TestDomain domain;
   ScriptedWorld running(domain.id());
@@ -250,18 +252,19 @@ TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
     for (std::int64_t k = 40; !done; ++k) {
       s.step(k);
       running.sensors->write(&s);
+      std::this_thread::yield();
     }
   });
-  int heard_other_run = 0;
+  int stepped_for_that_run = 0;
   for (int i = 0; i < 100; ++i) {
     DdsSimLink link(options_on(domain.id()), [](const protocol::SensorBundle& b) { return protocol::Command{b.agent_id, b.step}; },
                     quiet_log());
     std::this_thread::sleep_for(std::chrono::milliseconds(i % 3 * 10));
-    heard_other_run += link.steps_done() == 0;
+    stepped_for_that_run += link.steps_done() > 0;
   }
   done = true;
   world.join();
-  EXPECT_EQ(heard_other_run, 100) << "an agent stepped for a run already going";
+  EXPECT_EQ(stepped_for_that_run, 0) << "agents stepped for a run already going";
 }
 
 // A world stopped in its join ends its run at step 0: its agents, having heard no step, leave.

@@ -12,7 +12,7 @@
 //   --speedup-until-boot-s S  ArduPilot: once the autopilot's boot time reaches S s, set SIM_SPEEDUP 1
 // Log rows: {"kind":"state","wall","boot_s","mode","armed","alt","x","y","vx","vy","speed","yaw","landed","range","alt_rel",
 // "target_speed"} at 10 Hz once telemetry flows (target_speed: the horizontal velocity of the autopilot's
-// own setpoint, POSITION_TARGET_LOCAL_NED, null until it streams one), and {"kind":"event","wall","event":...} for statustext, mode,
+// own setpoint, POSITION_TARGET_LOCAL_NED; null when none came in the last second, "nan" if not finite), and {"kind":"event","wall","event":...} for statustext, mode,
 // armed/disarmed, ack, param and link events.
 const dgram = require('dgram');
 const fs = require('fs');
@@ -45,7 +45,7 @@ let sendBytes = () => {};
 function send(msg) { sendBytes(proto.serialize(msg, seq++ & 255)); }
 
 const v = { sysid: null, compid: null, mode: null, armed: null, boot_s: null, alt: null, x: null, y: null, vx: 0, vy: 0, yaw: 0, landed: null,
-            range: null, alt_rel: null, target_speed: null };
+            range: null, alt_rel: null, target_speed: null, target_at: null };
 let slowed = false;
 
 function command(id, params) {
@@ -85,7 +85,7 @@ function take(p) {
     case 245: v.landed = m.landedState; break;
     case 132: if (m.orientation === 25) v.range = m.currentDistance / 100; break;
     case 141: v.alt_rel = m.altitudeRelative; break;
-    case 85: v.target_speed = Math.hypot(m.vx, m.vy); break;
+    case 85: v.target_speed = Math.hypot(m.vx, m.vy); v.target_at = Date.now(); break;
     case 77: if (m.targetSystem === 255 || m.targetSystem === 0) event('ack', { command: m.command, result: m.result }); break;
     case 253: event('statustext', { severity: m.severity, text: String(m.text).replace(/\0.*$/, '') }); break;
     case 22: event('param', { name: String(m.paramId).replace(/\0.*$/, ''), value: m.paramValue }); break;
@@ -127,11 +127,16 @@ setInterval(() => {
   send(hb);
   if (v.sysid !== null && v.alt === null) askStreams(); // until the telemetry flows
 }, 1000);
+// The setpoint's speed if it came within the last second ("nan" if not finite), else null.
+function targetSpeedNow() {
+  if (v.target_at === null || Date.now() - v.target_at > 1000) return null;
+  return Number.isFinite(v.target_speed) ? v.target_speed : 'nan';
+}
 setInterval(() => {
   if (v.alt === null) return;
   write({ kind: 'state', boot_s: v.boot_s, mode: v.mode, armed: v.armed, alt: v.alt, x: v.x, y: v.y, vx: v.vx, vy: v.vy,
           speed: Math.hypot(v.vx, v.vy), yaw: v.yaw, landed: v.landed, range: v.range, alt_rel: v.alt_rel,
-          target_speed: v.target_speed });
+          target_speed: targetSpeedNow() });
 }, 100);
 
 if (args['--commands']) {

@@ -140,7 +140,8 @@ struct DdsSimLink::Impl : fdds::DataReaderListener {
     status_writer->write(&s);
   }
 
-  // Runs in Fast DDS's receive thread: answering here saves a thread hand-off per step.
+  // Runs in Fast DDS's receive thread (and once in the constructor): answering here saves a
+  // thread hand-off per step.
   void on_data_available(fdds::DataReader*) override {
     try {
       take_steps();

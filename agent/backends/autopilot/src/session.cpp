@@ -95,7 +95,7 @@ void Session::receive_until(SteadyClock::time_point until) {
   using std::chrono::milliseconds;
   auto now = SteadyClock::now();
   do {
-    const auto left = std::chrono::duration_cast<milliseconds>(until - now);
+    const auto left = std::chrono::ceil<milliseconds>(until - now);  // not 0 ms, a busy loop, for the last one
     receive(std::clamp(left, milliseconds(0), milliseconds(20)));
     now = SteadyClock::now();
   } while (now < until);
