@@ -108,7 +108,20 @@ int main(int argc, char** argv) {
         log->warn("interrupted after {} steps", link.steps_done());
         return 130;
       case agent::LinkOutcome::NoWorld:
-        log->error("no world simulator on domain {} after {} s", scenario.lockstep.domain, wait_world_s);
+        switch (link.world_heard()) {
+          case agent::WorldHeard::Nothing:
+            log->error("no world simulator on domain {} after {} s", scenario.lockstep.domain, wait_world_s);
+            break;
+          case agent::WorldHeard::OtherRunOnly:
+            log->error("no world simulator of this agent's run on domain {} after {} s: a run already going there "
+                       "steps another agent {} (give each run a domain of its own: --domain)",
+                       scenario.lockstep.domain, wait_world_s, id);
+            break;
+          case agent::WorldHeard::MatchedOnly:
+            log->error("a world simulator on domain {} matched agent {} but sent it no step in {} s (did its run "
+                       "start without this agent? see the world's log)", scenario.lockstep.domain, id, wait_world_s);
+            break;
+        }
         return 1;
       case agent::LinkOutcome::WorldSilent:
         log->error("the world simulator went silent after {} steps", link.steps_done());

@@ -117,9 +117,16 @@ SimLinkOptions options_on(int domain) {
   return o;
 }
 
+protocol::Command answer_with_its_step(const protocol::SensorBundle& b) {
+  protocol::Command c;
+  c.agent_id = b.agent_id;
+  c.step = b.step;
+  return c;
+}
+
 struct RunningLink {
   RunningLink(const SimLinkOptions& o)
-      : link(o, [](const protocol::SensorBundle& b) { return protocol::Command{b.agent_id, b.step}; }, quiet_log()),
+      : link(o, answer_with_its_step, quiet_log()),
         outcome(std::async(std::launch::async, [this] { return link.run(stop); })) {}
   ~RunningLink() {
     stop = true;
@@ -257,7 +264,7 @@ TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
   });
   int stepped_for_that_run = 0;
   for (int i = 0; i < 100; ++i) {
-    DdsSimLink link(options_on(domain.id()), [](const protocol::SensorBundle& b) { return protocol::Command{b.agent_id, b.step}; },
+    DdsSimLink link(options_on(domain.id()), answer_with_its_step,
                     quiet_log());
     std::this_thread::sleep_for(std::chrono::milliseconds(i % 3 * 10));
     stepped_for_that_run += link.steps_done() > 0;
@@ -265,6 +272,36 @@ TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
   done = true;
   world.join();
   EXPECT_EQ(stepped_for_that_run, 0) << "agents stepped for a run already going";
+}
+
+// An agent that finds no world of its own says what it did hear (agent_main's NoWorld message).
+TEST(DdsSimLink, AnAgentWithNoWorldOfItsOwnTellsWhatItHeard) {
+  TestDomain domain;
+  auto o = options_on(domain.id());
+  o.wait_world_s = 1.5;
+  {
+    RunningLink alone(o);
+    ASSERT_TRUE(ready_within(alone.outcome, 10));
+    EXPECT_EQ(alone.outcome.get(), LinkOutcome::NoWorld);
+    EXPECT_EQ(alone.link.world_heard(), WorldHeard::Nothing);
+  }
+  o.wait_world_s = 3;  // discovery on this process's own path takes milliseconds
+  {
+    ScriptedWorld silent(domain.id());
+    RunningLink agent(o);
+    ASSERT_TRUE(ready_within(agent.outcome, 10));
+    EXPECT_EQ(agent.outcome.get(), LinkOutcome::NoWorld);
+    EXPECT_EQ(agent.link.world_heard(), WorldHeard::MatchedOnly) << "a world that matched and never stepped";
+  }
+  {
+    ScriptedWorld running(domain.id());
+    RunningLink agent(o);
+    ASSERT_TRUE(eventually([&] { return running.sensors_matched(); }, 10));
+    running.send(40);
+    ASSERT_TRUE(ready_within(agent.outcome, 10));
+    EXPECT_EQ(agent.outcome.get(), LinkOutcome::NoWorld);
+    EXPECT_EQ(agent.link.world_heard(), WorldHeard::OtherRunOnly);
+  }
 }
 
 // A world stopped in its join ends its run at step 0: its agents, having heard no step, leave.

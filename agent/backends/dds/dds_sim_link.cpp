@@ -321,6 +321,12 @@ std::string DdsSimLink::error_message() const {
   return impl_->error_message;
 }
 
+WorldHeard DdsSimLink::world_heard() const {
+  std::lock_guard lock(impl_->mutex);
+  if (impl_->other_world_reported) return WorldHeard::OtherRunOnly;
+  return impl_->world_seen ? WorldHeard::MatchedOnly : WorldHeard::Nothing;
+}
+
 LinkOutcome DdsSimLink::run(const std::atomic<bool>& stop) {
   const auto start = Clock::now();
   auto joined = start;

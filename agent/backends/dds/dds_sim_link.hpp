@@ -36,6 +36,9 @@ struct SimLinkOptions {
 // WorldLost: the world's participant was dropped (its process is gone); WorldSilent: it is
 // there but sends nothing; ControllerError: the controller or the link failed (error_message()).
 enum class LinkOutcome { Finished, NoWorld, WorldSilent, WorldLost, Interrupted, ControllerError };
+// What an agent that found no world of its own did hear: nothing, a world that matched it but
+// never stepped it, or only the steps of a run already going on the domain.
+enum class WorldHeard { Nothing, MatchedOnly, OtherRunOnly };
 
 class DdsSimLink {
  public:
@@ -45,6 +48,7 @@ class DdsSimLink {
   LinkOutcome run(const std::atomic<bool>& stop);
   std::int64_t steps_done() const;
   std::string error_message() const;
+  WorldHeard world_heard() const;
 
  private:
   struct Impl;
