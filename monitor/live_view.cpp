@@ -35,17 +35,17 @@ struct LiveView::Impl : fdds::DataReaderListener {
       r->set_listener(this);
       // What came before the listener, without `mutex`: a callback holds the reader's lock while
       // it waits for `mutex`, so taking with `mutex` held could deadlock.
-      try {
-        take(r);
-      } catch (const std::exception&) {
-      }
+      take_dropping_bad_samples(r);
     }
   }
 
-  // Anything thrown here would end the process (Fast DDS's thread): a bad sample is dropped.
   void on_data_available(fdds::DataReader* reader) override {
     std::lock_guard lock(mutex);
-    if (!alive) return;
+    if (alive) take_dropping_bad_samples(reader);
+  }
+
+  // Anything thrown in a callback would end the process (Fast DDS's thread): a bad sample is dropped.
+  void take_dropping_bad_samples(fdds::DataReader* reader) {
     try {
       take(reader);
     } catch (const std::exception&) {

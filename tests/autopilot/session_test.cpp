@@ -67,20 +67,26 @@ class SessionTest : public ::testing::Test {
     session_ = std::make_unique<Session>(std::make_unique<FakeLink>(wire_), std::move(o), log_);
   }
 
+  // On the wire for the session, not read yet.
+  template <typename M>
+  void queue(const M& message) {
+    wire_->to_session.push_back(autopilot_.encode(message));
+  }
   template <typename M>
   void feed(const M& message) {
-    wire_->to_session.push_back(autopilot_.encode(message));
+    queue(message);
     session_->receive(0ms);
   }
-  void heartbeat(std::uint32_t custom_mode, bool armed = false) {
+  mavlink::Heartbeat heartbeat_message(std::uint32_t custom_mode, bool armed = false) const {
     mavlink::Heartbeat hb;
     hb.type = 2;  // quadrotor
     hb.autopilot = autopilot_type_;
     hb.base_mode = static_cast<std::uint8_t>(0x01 | (armed ? 0x80 : 0));
     hb.custom_mode = custom_mode;
     hb.system_status = armed ? 4 : 3;
-    feed(hb);
+    return hb;
   }
+  void heartbeat(std::uint32_t custom_mode, bool armed = false) { feed(heartbeat_message(custom_mode, armed)); }
   void sys_status(bool prearm_passed) {
     mavlink::SysStatus s;
     s.sensors_present = s.sensors_enabled = mavlink::kSensorPrearmCheck | 0x2F;
@@ -210,11 +216,8 @@ TEST_F(SessionTest, WithoutAHeartbeatItFailsAfterConnectTimeout) {
 // The control loop calls receive_until(next step); when it runs late, `next` has passed already.
 TEST_F(SessionTest, ALateLoopStillTakesWhatArrivedBeforeItsTick) {
   start(options(px4_profile()));
-  mavlink::Heartbeat hb;
-  hb.type = 2;
-  hb.autopilot = 12;
-  wire_->to_session.push_back(autopilot_.encode(hb));
-  wire_->to_session.push_back(autopilot_.encode(mavlink::Attitude{}));
+  queue(heartbeat_message(kPx4Posctl));
+  queue(mavlink::Attitude{});
   const auto before = SteadyClock::now();
   session_->receive_until(before - 1s);
   EXPECT_TRUE(wire_->to_session.empty()) << "frames left unread by a late loop";

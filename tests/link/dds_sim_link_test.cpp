@@ -264,8 +264,7 @@ TEST(DdsSimLink, AgentsMadeAndUnmadeBesideAWorldThatNeverPausesStaySound) {
   });
   int stepped_for_that_run = 0;
   for (int i = 0; i < 100; ++i) {
-    DdsSimLink link(options_on(domain.id()), answer_with_its_step,
-                    quiet_log());
+    DdsSimLink link(options_on(domain.id()), answer_with_its_step, quiet_log());
     std::this_thread::sleep_for(std::chrono::milliseconds(i % 3 * 10));
     stepped_for_that_run += link.steps_done() > 0;
   }
