@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The paper's evaluation: N seeded runs per approach, then Table I and the figures (see --help).
 # Sets up (packages, build) first if needed. Interrupt with Ctrl-C; the same command resumes.
+# --suite arenas runs the arena suite instead (deploy/experiment/suite.py; --suite arenas --help).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 source "${root}/deploy/lib/check_and_set_up.sh"

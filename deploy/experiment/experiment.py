@@ -47,7 +47,22 @@ def parse_args(argv):
     p.add_argument("--publish", type=Path, help="also copy the summary and figures into this folder (e.g. docs/results)")
     p.add_argument("--check-only", action="store_true",
                    help="check the command line's values (not the plan file's) and exit; experiment.sh does it before its set-up")
+    p.add_argument("--suite", choices=SUITES, help="run a suite instead, with its own options: arenas = the arena "
+                   "suite (deploy/experiment/suite.py; see --suite arenas --help)")
     return p.parse_args(argv)
+
+
+SUITES = ["arenas"]
+
+
+def suite_of(argv):
+    """(the suite named by --suite NAME or --suite=NAME, the other arguments), or (None, argv)."""
+    for k, arg in enumerate(argv):
+        if arg == "--suite" and k + 1 < len(argv):
+            return argv[k + 1], argv[:k] + argv[k + 2:]
+        if arg.startswith("--suite="):
+            return arg.split("=", 1)[1], argv[:k] + argv[k + 1:]
+    return None, argv
 
 
 def refuse_a_plan_that_is_no_file(args):
@@ -269,6 +284,13 @@ def publish(plan, folder):
 
 
 def main(argv):
+    name, rest = suite_of(argv)
+    if name is not None:
+        if name not in SUITES:
+            print(f"experiment: --suite: unknown suite '{name}' (known: {', '.join(SUITES)})", file=sys.stderr)
+            return 2
+        import suite
+        return suite.main(rest)
     args = parse_args(argv)
     try:
         if args.check_only:
