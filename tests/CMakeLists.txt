@@ -152,7 +152,7 @@ swarmsweep_wall_clock_test(integration.hil_sons LABELS sitl hil COST 180)
 swarmsweep_wall_clock_test(integration.sitl_faults LABELS sitl COST 140)
 
 # The experiment runner (deploy/experiment/), tested with Debian's python3 and unittest.
-foreach(module test_summary test_figures test_experiment_run test_runner_wait test_launch_manifest_errors test_launch_vehicles test_bench test_ablation)
+foreach(module test_summary test_figures test_experiment_run test_runner_wait test_launch_manifest_errors test_launch_vehicles test_bench test_ablation test_arena_suite)
   add_test(NAME experiment.${module} COMMAND /usr/bin/python3 -m unittest -v ${module}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/experiment)
   set_tests_properties(experiment.${module} PROPERTIES ENVIRONMENT SWARMSWEEP_BUILD_DIR=${CMAKE_BINARY_DIR}
