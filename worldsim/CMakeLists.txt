@@ -1,6 +1,6 @@
 # World model: ground truth, sensors, coverage and metrics. Plain C++: no DDS in here.
 add_library(swarmsweep_world STATIC
-  model/src/arena.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
+  model/src/arena.cpp model/src/arena_start.cpp model/src/coverage_grid.cpp model/src/metrics.cpp model/src/uav_model.cpp
   model/src/sensors.cpp model/src/radio_medium.cpp model/src/start_placement.cpp model/src/world.cpp
   model/src/coverage_run.cpp model/src/pheromone_field.cpp model/src/hil_frame.cpp
   model/src/spatial_grid.cpp model/src/norm_bound.cpp)

@@ -7,9 +7,7 @@ world:
   arena: {size_m: 16}
   region_m: 8.0
   max_time_s: 360       # wall-clock seconds here: a mixed run is free-running
-  start:
-    area: {x_min: -4, x_max: 4, y_min: -8, y_max: -6}
-  sons_start: {bs_brain_x: 4, bs_brain_y: -7.5, rw_brain_x: 8, rw_brain_y: -8}
+  start: {width_m: 8, depth_m: 2}   # along the south edge, as the paper's strip is
 lockstep:
   join_timeout_s: 240   # ArduCopter SITL is ready to arm about 42 s of its own time after start
   deadline_s: 5.0

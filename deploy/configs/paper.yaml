@@ -46,25 +46,31 @@ world:
     evaporation_units_per_paper_step: 1   # linear; per second: this / control.paper_step_s
     probe_distance_m: 1.0   # the sensor reads the cells this far ahead, left and right
     probe_angle_deg: 45     # left = +45 deg, right = -45 deg from the heading
-  start:                # decentralised start: uniform in this area, at least min_spacing_m apart
-    area: {x_min: -10, x_max: 10, y_min: -20, y_max: -17}
+  # Starts are placed relative to the arena, not in absolute coordinates. An edge is named by the
+  # way it faces (south: its outward normal points most nearly to -y), longest, or its index
+  # (0 = from the polygon's first vertex to its second; the square's are south, east, north, west).
+  start:                # decentralised start: uniform over a strip along an edge, at least min_spacing_m apart
+    edge: south
+    offset: 0.5         # the strip's centre along the edge, as a fraction of it from its first vertex
+    width_m: 20         # along the edge (only its part inside the arena is used)
+    depth_m: 3          # inward
+    inset_m: 0          # between the edge and the strip
     altitude_m: 1.5
     min_spacing_m: 1.5
-    heading_min_deg: 0  # world frame: 0 = +x (east), counter-clockwise
+    heading_min_deg: 0  # from the edge's direction (first vertex to second), ccw: 90 = straight in
     heading_max_deg: 180
-  sons_start:           # where SoNS-BS and SoNS-RW start
-    kind: formed        # formed = spawned in formation at the brain's pose below (the paper's);
-                        # scattered = the decentralised start area above, to self-organise
-    bs_brain_x: 10      # SoNS-BS: brain above the southern strip, facing north
-    bs_brain_y: -19.5
-    bs_heading_deg: 90
-    rw_brain_x: 20      # SoNS-RW: brain above the south-east corner, random inward heading
-    rw_brain_y: -20
-    rw_heading_min_deg: 90
+  sons_start:           # where SoNS-BS, SoNS-RW and sons-arw start
+    kind: formed        # formed = spawned in formation along the edge below (the paper's);
+                        # scattered = the decentralised start strip above, to self-organise
+    edge: south         # SoNS-BS, sons-arw: the line along this edge, facing in, every node inset_m inside
+                        # every edge, at the end of the edge it does not shift towards (the paper's
+                        # brain at (10, -19.5)); a line that does not fit is refused
+    inset_m: 0.5        # the centre of the edge's cell row
+    rw_brain: corner    # SoNS-RW: corner = the brain at the corner where the edge ends (the paper's, half
+                        # the line outside and not checked); inside = moved in along the corner's bisector until
+                        # every node is inset_m inside
+    rw_heading_min_deg: 90  # SoNS-RW's random heading, from the edge's direction
     rw_heading_max_deg: 180
-    arw_brain_x: 10     # sons-arw (beyond the paper): SoNS-BS's pose, the whole line inside (at
-    arw_brain_y: -19.5  # SoNS-RW's corner, half the line starts outside)
-    arw_heading_deg: 90
 
 lockstep:
   domain: 0             # DDS domain of the run (one per run)

@@ -1,9 +1,12 @@
 """Prints a scenario YAML for N UAVs: the paper's arena and start area scaled to keep its density.
 
 The paper flies 25 UAVs in a 40 m square. For N UAVs the arena's side grows with sqrt(N / 25).
-The start strip is half the arena wide, 3 m from its southern edge, with 4 m^2 per UAV: the
+The start strip is half the arena wide, 3 m in from its southern edge, with 4 m^2 per UAV: the
 paper's strip (20 m x 3 m, 2.4 m^2 per UAV, 1.5 m apart) is denser than random placement can fill
-for large N (it jams near 55 % of the disc packing; 2.4 m^2 is 74 %).
+for large N (it jams near 55 % of the disc packing; 2.4 m^2 is 74 %). The SoNS formation gets
+one node per UAV where it can (N a multiple of 5 from 10 to 105 whose line fits along the
+arena's side: 5 supervisors of N/5 - 1 sampling UAVs each); its formed start is placed along the south edge by the world, which refuses a line that
+does not fit.
 Usage: deploy/lib/scaled_scenario.py N [--max-time-s T] [--linger-s S] [--transport dds|local] [--out FILE]
 """
 import argparse
@@ -11,19 +14,19 @@ import math
 import sys
 
 PAPER_AGENTS, PAPER_SIDE_M, STRIP_M2_PER_UAV, EDGE_GAP_M = 25, 40.0, 4.0, 3.0
+MAX_SAMPLING_PER_SUPERVISOR = 20  # controllers.sons.sampling_per_supervisor's limit
+SONS_INSET_M = 0.5  # world.sons_start.inset_m's default
 
 
 def scenario(agents: int, max_time_s: float | None, linger_s: float | None, transport: str | None = None) -> str:
     side = PAPER_SIDE_M * math.sqrt(agents / PAPER_AGENTS)
     width = side / 2
     height = max(3.0, agents * STRIP_M2_PER_UAV / width)
-    y_min = -side / 2 + EDGE_GAP_M
     lines = [
         f"agents: {agents}",
         "world:",
         f"  arena: {{size_m: {side:.3f}}}",
-        "  start:",
-        f"    area: {{x_min: {-width / 2:.3f}, x_max: {width / 2:.3f}, y_min: {y_min:.3f}, y_max: {y_min + height:.3f}}}",
+        f"  start: {{edge: south, width_m: {width:.3f}, depth_m: {height:.3f}, inset_m: {EDGE_GAP_M:.3f}}}",
     ]
     if max_time_s is not None:
         lines.append(f"  max_time_s: {max_time_s:g}")
@@ -34,6 +37,9 @@ def scenario(agents: int, max_time_s: float | None, linger_s: float | None, tran
         lockstep.append(f"  transport: {transport}")
     if lockstep:
         lines += ["lockstep:", *lockstep]
+    line_m = agents - 5 - 1 + 2 * SONS_INSET_M  # its sampling UAVs 1 m apart, each end inset from the edges
+    if agents % 5 == 0 and 10 <= agents <= 5 * (1 + MAX_SAMPLING_PER_SUPERVISOR) and line_m <= side:
+        lines += ["controllers:", f"  sons: {{supervisors: 5, sampling_per_supervisor: {agents // 5 - 1}}}"]
     return "\n".join(lines) + "\n"
 
 

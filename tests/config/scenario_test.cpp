@@ -115,14 +115,20 @@ TEST(Scenario, ACellWiderThanTheArenaIsRefused) {
   EXPECT_EQ(error_of("world:\n  cell_m: 40\n  region_m: 40\n"), "");
 }
 
-TEST(Scenario, AStartAreaWhollyOutsideTheArenaIsRefusedUnlessTheSonsStartFormed) {
-  const std::string away = "world:\n  start:\n    area: {x_min: 100, x_max: 110, y_min: 0, y_max: 3}\n";
-  EXPECT_EQ(error_of(away),
-            "config: world.start.area: x 100..110, y 0..3 lies wholly outside the arena (x -20..20, y -20..20)");
-  EXPECT_EQ(error_of("approach: sons-bs\n" + away), "");  // it starts at the brain's pose instead
-  EXPECT_NE(error_of("approach: sons-bs\n" + away + "  sons_start:\n    kind: scattered\n"), "");
-  // Overlapping the arena is enough: SoNS-RW's own start is half outside.
-  EXPECT_EQ(error_of("world:\n  start:\n    area: {x_min: 15, x_max: 25, y_min: -25, y_max: -15}\n"), "");
+TEST(Scenario, StartsAreNamedByAnEdgeOfTheArenaNotByCoordinates) {
+  EXPECT_EQ(error_of("world:\n  start:\n    edge: longest\n  sons_start:\n    edge: 3\n"), "");
+  EXPECT_EQ(error_of("world:\n  start:\n    edge: southwest\n"),
+            "config: world.start.edge: expected south, north, east, west, longest or an edge's index, got 'southwest'");
+  EXPECT_EQ(error_of("world:\n  sons_start:\n    edge: 4\n"),
+            "config: world.sons_start.edge: the arena has 4 edges (0 to 3), not 4");
+  EXPECT_EQ(error_of("world:\n  arena:\n    polygon: [[0, 0], [30, 0], [0, 30]]\n  start:\n    edge: 3\n"),
+            "config: world.start.edge: the arena has 3 edges (0 to 2), not 3");
+  EXPECT_EQ(error_of("world:\n  start:\n    offset: 1.5\n").rfind("config: world.start.offset: must be within", 0), 0u);
+  EXPECT_EQ(error_of("world:\n  sons_start:\n    rw_brain: middle\n"),
+            "config: world.sons_start.rw_brain: expected corner or inside, got 'middle'");
+  // The old absolute keys are gone: a file that still has them is told so.
+  EXPECT_NE(error_of("world:\n  start:\n    area: {x_min: 0, x_max: 1, y_min: 0, y_max: 1}\n").find("world.start.area"),
+            std::string::npos);
 }
 
 TEST(Scenario, ASonsBrainMustBeOneOfTheAgents) {
@@ -150,7 +156,8 @@ TEST(Scenario, ShippedPaperConfigLoadsAndEqualsTheDefaults) {
   const Scenario defaults;
   EXPECT_EQ(file.agents, defaults.agents);
   EXPECT_DOUBLE_EQ(file.world.uav.max_speed_m_s, defaults.world.uav.max_speed_m_s);
-  EXPECT_DOUBLE_EQ(file.world.start.y_max, defaults.world.start.y_max);
+  EXPECT_DOUBLE_EQ(file.world.start.depth_m, defaults.world.start.depth_m);
+  EXPECT_EQ(file.world.start.edge, defaults.world.start.edge);
   EXPECT_DOUBLE_EQ(file.controllers.rb.short_turn_min_deg, defaults.controllers.rb.short_turn_min_deg);
   EXPECT_DOUBLE_EQ(file.lockstep.deadline_s, defaults.lockstep.deadline_s);
   EXPECT_EQ(file.world.radio_sender_position.has_value(), defaults.world.radio_sender_position.has_value());
@@ -166,7 +173,8 @@ TEST(Scenario, ShippedPaperConfigLoadsAndEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(file.controllers.sons_rw.overshoot_m, defaults.controllers.sons_rw.overshoot_m);
   EXPECT_DOUBLE_EQ(file.controllers.sons_bs.exit_margin_m, defaults.controllers.sons_bs.exit_margin_m);
   EXPECT_EQ(file.world.sons_start.formed, defaults.world.sons_start.formed);
-  EXPECT_DOUBLE_EQ(file.world.sons_start.bs_brain_y, defaults.world.sons_start.bs_brain_y);
+  EXPECT_DOUBLE_EQ(file.world.sons_start.inset_m, defaults.world.sons_start.inset_m);
+  EXPECT_EQ(file.world.sons_start.rw_brain, defaults.world.sons_start.rw_brain);
 }
 
 TEST(Scenario, SenderPositionsAreAutomaticForLdrRepulsiveOnly) {

@@ -5,4 +5,5 @@ world:
     size_m: 16
   region_m: 8.0
   start:
-    area: {x_min: -6, x_max: 6, y_min: -8, y_max: -6}
+    width_m: 12
+    depth_m: 2

@@ -29,9 +29,26 @@ class ScaledScenario(unittest.TestCase):
         for n in (25, 100, 1000, 4000):
             text = scaled_scenario.scenario(n, 10, 0)
             side = numbers(text, "size_m")[0]
-            (x0,), (x1,), (y0,), (y1,) = (numbers(text, k) for k in ("x_min", "x_max", "y_min", "y_max"))
-            self.assertAlmostEqual((x1 - x0) * (y1 - y0), 4.0 * n, delta=0.01 * n)
-            self.assertTrue(-side / 2 < x0 < x1 < side / 2 and -side / 2 < y0 < y1 < side / 2, text)
+            (width,), (depth,), (inset,) = (numbers(text, k) for k in ("width_m", "depth_m", "inset_m"))
+            self.assertAlmostEqual(width * depth, 4.0 * n, delta=0.01 * n)
+            self.assertTrue(width < side and inset + depth < side, text)
+
+    def test_the_sons_formation_has_one_node_per_uav(self):
+        for n in (10, 25, 50):
+            text = scaled_scenario.scenario(n, 10, 0)
+            self.assertEqual(5 * (1 + numbers(text, "sampling_per_supervisor")[0]), n, text)
+        self.assertNotIn("sons", scaled_scenario.scenario(100, 10, 0))  # a 94 m line in an 80 m arena
+        self.assertNotIn("sons", scaled_scenario.scenario(1000, 10, 0))  # beyond the formation's limits
+
+    def test_the_world_places_its_formed_sons_start(self):
+        for n in (10, 25, 50):
+            with tempfile.NamedTemporaryFile("w", suffix=".yaml") as f:
+                f.write(scaled_scenario.scenario(n, 10, 0))
+                f.flush()
+                for approach in ("sons-bs", "sons-arw"):
+                    out = subprocess.run([str(BUILD / "worldsim" / "worldsim"), "--config", f.name, "--approach", approach,
+                                          "--print", "agents"], capture_output=True, text=True, timeout=60)
+                    self.assertEqual(out.returncode, 0, out.stderr)
 
     def test_the_world_accepts_it_at_every_size(self):
         for n in (25, 1000):

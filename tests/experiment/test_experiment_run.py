@@ -130,7 +130,7 @@ class TimedOut(unittest.TestCase):
             # short arena, quicker than that delay under load, once came back complete.)
             scenario = Path(d) / "long.yaml"
             scenario.write_text("agents: 8\nworld:\n  arena:\n    size_m: 400\n  max_time_s: 36000\n  start:\n"
-                                "    area: {x_min: -6, x_max: 6, y_min: -200, y_max: -198}\n")
+                                "    width_m: 12\n    depth_m: 2\n")
             r = run_experiment(Path(d) / "out", "--scenario", str(scenario), "--approaches", "rb", "--runs", "2",
                                "--run-timeout-s", "0.001")
             self.assertEqual(r.returncode, 1, r.stdout + r.stderr)

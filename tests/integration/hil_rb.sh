@@ -18,8 +18,7 @@ world:
   arena: {size_m: 12}
   region_m: 6.0
   max_time_s: 90
-  start:
-    area: {x_min: -4, x_max: 4, y_min: -5.5, y_max: -3.5}
+  start: {width_m: 8, depth_m: 2, inset_m: 0.5}
 lockstep: {join_timeout_s: 180}
 vehicle: {autopilot: ardupilot, max_accel_m_s2: 2.0}
 YAML

@@ -26,9 +26,7 @@ world:
   arena: {size_m: 16}
   region_m: 8.0
   max_time_s: 150
-  start:
-    area: {x_min: -4, x_max: 4, y_min: -8, y_max: -6}
-  sons_start: {rw_brain_x: 8, rw_brain_y: -8}
+  start: {width_m: 8, depth_m: 2}
 lockstep: {join_timeout_s: 180}
 hil: {leave_margin_m: 4.0}
 vehicle: {autopilot: ardupilot, max_accel_m_s2: 2.0}

@@ -22,8 +22,7 @@ world:
   arena: {size_m: 12}
   region_m: 6.0
   max_time_s: 20
-  start:
-    area: {x_min: 1, x_max: 5, y_min: -5.5, y_max: -3.5}
+  start: {offset: 0.75, width_m: 4, depth_m: 2, inset_m: 0.5}
 lockstep: {join_timeout_s: 60, linger_s: 0}
 hil:
   vehicles: [{id: 0, x: ${x}, y: 0, heading_deg: 90}]

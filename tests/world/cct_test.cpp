@@ -34,8 +34,9 @@ config::Scenario strip_scenario() {
   config::Scenario s;
   s.agents = 1;
   s.world.arena_polygon = {{0, 0}, {3, 0}, {3, 1}, {0, 1}};
-  s.world.start.x_min = s.world.start.x_max = 0.5;
-  s.world.start.y_min = s.world.start.y_max = 0.5;
+  s.world.start.offset = 0.5 / 3;  // a point 0.5 m along the south edge, 0.5 m in
+  s.world.start.width_m = s.world.start.depth_m = 0;
+  s.world.start.inset_m = 0.5;
   s.world.start.heading_min_deg = s.world.start.heading_max_deg = 0;
   return s;
 }

@@ -1,35 +1,32 @@
-// decentralised_start: 25 UAVs in the 3 m x 20 m start area, >= 1.5 m apart, headings 0-180 deg.
+// decentralised_start: 25 UAVs in the 3 m x 20 m strip on the paper's southern boundary, >= 1.5 m
+// apart, headings 0-180 deg; in other arenas, the strip along the named edge, inside the arena.
 #include "swarmsweep/world/start_placement.hpp"
+
+#include "swarmsweep/config/config_error.hpp"
+#include "swarmsweep/world/arena_start.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <stdexcept>
 
 namespace swarmsweep::world {
 namespace {
 
-std::vector<UavState> place(std::uint64_t seed, const config::StartArea& area = {}) {
-  hal::Random rng(seed);
-  return decentralised_start(area, 25, rng);
-}
+const Arena kPaper = Arena::square(40);
 
-TEST(StartPlacement, DefaultAreaIsThreeByTwentyMetresOnTheSouthernBoundary) {
-  const config::StartArea a;
-  EXPECT_DOUBLE_EQ(a.x_max - a.x_min, 20.0);
-  EXPECT_DOUBLE_EQ(a.y_max - a.y_min, 3.0);
-  EXPECT_DOUBLE_EQ(a.y_min, -20.0);
-  EXPECT_DOUBLE_EQ(a.x_min + a.x_max, 0.0);  // centred on the boundary's middle
+std::vector<UavState> place(std::uint64_t seed, const config::StartArea& area = {}, const Arena& arena = kPaper,
+                            int n = 25) {
+  hal::Random rng(seed);
+  return decentralised_start(arena, area, n, rng);
 }
 
 TEST(StartPlacement, PlacesTwentyFiveUavs) { EXPECT_EQ(place(1).size(), 25u); }
 
-TEST(StartPlacement, AllInsideTheStartAreaAtSamplingAltitude) {
-  const config::StartArea a;
+TEST(StartPlacement, ThePapersStripIsThreeByTwentyMetresOnTheMiddleOfTheSouthernBoundary) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     for (const auto& u : place(seed)) {
-      EXPECT_TRUE(u.position.x() >= a.x_min && u.position.x() <= a.x_max) << seed;
-      EXPECT_TRUE(u.position.y() >= a.y_min && u.position.y() <= a.y_max) << seed;
+      EXPECT_TRUE(u.position.x() >= -10 && u.position.x() <= 10) << seed;
+      EXPECT_TRUE(u.position.y() >= -20 && u.position.y() <= -17) << seed;
       EXPECT_DOUBLE_EQ(u.position.z(), 1.5) << seed;
     }
   }
@@ -67,10 +64,49 @@ TEST(StartPlacement, SameSeedSamePlacement) {
 
 TEST(StartPlacement, DifferentSeedDifferentPlacement) { EXPECT_NE(place(1)[0].position, place(2)[0].position); }
 
-TEST(StartPlacement, ThrowsWhenTheAreaCannotHoldThem) {
+TEST(StartPlacement, AStripThatCannotHoldThemIsAOneLineErrorNamingTheKey) {
   config::StartArea tiny;
-  tiny.x_min = 0, tiny.x_max = 1, tiny.y_min = 0, tiny.y_max = 1;  // at most a few 1.5 m apart
-  EXPECT_THROW(place(1, tiny), std::runtime_error);
+  tiny.width_m = 1, tiny.depth_m = 1;  // at most a few 1.5 m apart
+  try {
+    place(1, tiny);
+    FAIL() << "placed 25 UAVs in 1 m^2";
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("config: world.start: cannot place 25 UAVs", 0), 0u) << e.what();
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
+  }
+}
+
+// A triangle with a 30-degree corner at (0, 0): the strip along its long base, wider than the
+// base near the corner, keeps only its part inside; headings point in, from the edge's direction.
+TEST(StartPlacement, AlongAnEdgeOfAnyArenaEveryUavIsInsideAndHeadsIn) {
+  const Arena triangle({{0, 0}, {60, 0}, {60, 60 * std::tan(M_PI / 6)}});
+  config::StartArea strip;
+  strip.edge = "2";  // the hypotenuse, from (60, 34.6) back to the corner
+  strip.offset = 0.8, strip.width_m = 40, strip.depth_m = 4;
+  const auto& hyp = triangle.edges()[2];
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    for (const auto& u : place(seed, strip, triangle, 20)) {
+      const Eigen::Vector2d p = u.position.head<2>();
+      EXPECT_TRUE(triangle.contains(p)) << seed << ": " << p.transpose();
+      EXPECT_LE(hyp.signed_distance(p), 4 + 1e-9) << seed;
+      const Eigen::Vector2d heading(std::cos(u.yaw), std::sin(u.yaw));
+      EXPECT_GE(heading.dot(hyp.inward_normal), -1e-9) << seed;
+    }
+  }
+}
+
+TEST(StartPlacement, EdgesAreNamedByTheWayTheyFaceOrTheirIndex) {
+  const Arena rect({{-30, -5}, {30, -5}, {30, 5}, {-30, 5}});
+  EXPECT_EQ(edge_frame(rect, "south").index, 0u);
+  EXPECT_EQ(edge_frame(rect, "east").index, 1u);
+  EXPECT_EQ(edge_frame(rect, "north").index, 2u);
+  EXPECT_EQ(edge_frame(rect, "west").index, 3u);
+  EXPECT_EQ(edge_frame(rect, "longest").index, 0u);
+  EXPECT_EQ(edge_frame(rect, "3").index, 3u);
+  const auto f = edge_frame(rect, "north");
+  EXPECT_EQ(f.origin, Eigen::Vector2d(30, 5));
+  EXPECT_DOUBLE_EQ(f.length, 60);
+  EXPECT_EQ(f.in, Eigen::Vector2d(0, -1));
 }
 
 }  // namespace

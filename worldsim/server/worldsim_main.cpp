@@ -6,6 +6,7 @@
 #include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/dds/dds_setup.hpp"
 #include "swarmsweep/report/run_folder.hpp"
+#include "swarmsweep/world/coverage_run.hpp"
 #include "swarmsweepPubSubTypes.h"
 
 #include <iostream>
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
     } catch (const std::invalid_argument& e) {
       throw config::ConfigError(e.what());
     }
+    world::start_poses(scenario);  // a start that does not fit the arena is refused before any agent is launched
     auto log = config::setup_logging("worldsim", process.log_file, process.log_level);  // --print checks the level too
     if (!print_key.empty()) {
       if (print_key == "agents") std::cout << scenario.agents << '\n';

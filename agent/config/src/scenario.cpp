@@ -63,6 +63,37 @@ void read_auto_bool(YamlSection& s, const std::string& key, std::optional<bool>&
   else s.fail(key, "expected auto, true or false, got '" + text + "'");
 }
 
+void read_choice(YamlSection& s, const std::string& key, std::string& value, const std::vector<std::string>& choices) {
+  s.get(key, value);
+  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
+    std::string list;
+    for (const auto& c : choices) list += (list.empty() ? "" : " or ") + c;
+    s.fail(key, "expected " + list + ", got '" + value + "'");
+  }
+}
+
+std::size_t edge_count(const WorldParams& w) { return w.arena_polygon.empty() ? 4 : w.arena_polygon.size(); }
+
+// An edge named by the way it faces, `longest`, or its index (WorldParams, StartArea).
+void read_edge(YamlSection& s, std::string& edge, std::size_t edges) {
+  s.get("edge", edge);
+  for (const char* name : {"south", "north", "east", "west", "longest"}) {
+    if (edge == name) return;
+  }
+  std::size_t used = 0;
+  int index = -1;
+  try {
+    index = std::stoi(edge, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != edge.size() || edge.empty() || index < 0) {
+    s.fail("edge", "expected south, north, east, west, longest or an edge's index, got '" + edge + "'");
+  }
+  if (static_cast<std::size_t>(index) >= edges) {
+    s.fail("edge", "the arena has " + std::to_string(edges) + " edges (0 to " + std::to_string(edges - 1) + "), not " + edge);
+  }
+}
+
 void read_world(YamlSection w, WorldParams& p) {
   auto arena = w.section("arena");
   read_positive(arena, "size_m", p.arena_size_m);
@@ -120,14 +151,12 @@ void read_world(YamlSection w, WorldParams& p) {
   pheromone.finish();
 
   auto start = w.section("start");
-  auto area = start.section("area");
-  area.get("x_min", p.start.x_min);
-  area.get("x_max", p.start.x_max);
-  area.get("y_min", p.start.y_min);
-  area.get("y_max", p.start.y_max);
-  if (p.start.x_max <= p.start.x_min) area.fail("x_max", "must be greater than x_min");
-  if (p.start.y_max <= p.start.y_min) area.fail("y_max", "must be greater than y_min");
-  area.finish();
+  read_edge(start, p.start.edge, edge_count(p));
+  start.get("offset", p.start.offset);
+  require_range(start, "offset", p.start.offset, 0, 1);
+  read_non_negative(start, "width_m", p.start.width_m);  // 0 and 0: a point
+  read_non_negative(start, "depth_m", p.start.depth_m);
+  read_non_negative(start, "inset_m", p.start.inset_m);
   read_positive(start, "altitude_m", p.start.altitude_m);
   read_non_negative(start, "min_spacing_m", p.start.min_spacing_m);
   start.get("heading_min_deg", p.start.heading_min_deg);
@@ -142,27 +171,15 @@ void read_world(YamlSection w, WorldParams& p) {
   sons.get("kind", kind);
   if (kind != "formed" && kind != "scattered") sons.fail("kind", "expected formed or scattered, got '" + kind + "'");
   p.sons_start.formed = kind == "formed";
-  sons.get("bs_brain_x", p.sons_start.bs_brain_x);
-  sons.get("bs_brain_y", p.sons_start.bs_brain_y);
-  sons.get("bs_heading_deg", p.sons_start.bs_heading_deg);
-  sons.get("rw_brain_x", p.sons_start.rw_brain_x);
-  sons.get("rw_brain_y", p.sons_start.rw_brain_y);
+  read_edge(sons, p.sons_start.edge, edge_count(p));
+  read_non_negative(sons, "inset_m", p.sons_start.inset_m);
+  read_choice(sons, "rw_brain", p.sons_start.rw_brain, {"corner", "inside"});
   sons.get("rw_heading_min_deg", p.sons_start.rw_heading_min_deg);
   sons.get("rw_heading_max_deg", p.sons_start.rw_heading_max_deg);
-  sons.get("arw_brain_x", p.sons_start.arw_brain_x);
-  sons.get("arw_brain_y", p.sons_start.arw_brain_y);
-  sons.get("arw_heading_deg", p.sons_start.arw_heading_deg);
-  sons.finish();
-  w.finish();
-}
-
-void read_choice(YamlSection& s, const std::string& key, std::string& value, const std::vector<std::string>& choices) {
-  s.get(key, value);
-  if (std::find(choices.begin(), choices.end(), value) == choices.end()) {
-    std::string list;
-    for (const auto& c : choices) list += (list.empty() ? "" : " or ") + c;
-    s.fail(key, "expected " + list + ", got '" + value + "'");
+  if (p.sons_start.rw_heading_max_deg < p.sons_start.rw_heading_min_deg) {
+    sons.fail("rw_heading_max_deg", "must not be less than rw_heading_min_deg");
   }
+  w.finish();
 }
 
 void read_lockstep(YamlSection l, LockstepParams& p) {
@@ -414,21 +431,6 @@ Box arena_box(const WorldParams& w) {
   return b;
 }
 
-// UAVs that start nowhere near the arena would search for it, not cover it. Only what the run
-// uses is checked: the start area, unless the SoNS start in formation.
-void refuse_a_start_outside_the_arena(const Scenario& s) {
-  const bool formed_sons = s.approach.rfind("sons", 0) == 0 && s.world.sons_start.formed;
-  if (formed_sons) return;
-  const auto box = arena_box(s.world);
-  const auto& a = s.world.start;
-  if (a.x_max < box.x0 || a.x_min > box.x1 || a.y_max < box.y0 || a.y_min > box.y1) {
-    std::ostringstream text;
-    text << "config: world.start.area: x " << a.x_min << ".." << a.x_max << ", y " << a.y_min << ".." << a.y_max
-         << " lies wholly outside the arena (x " << box.x0 << ".." << box.x1 << ", y " << box.y0 << ".." << box.y1 << ")";
-    throw ConfigError(text.str());
-  }
-}
-
 // Sizes that would not fit in memory or time: refused here, naming the key, rather than failing
 // later as an allocation error or a run that never ends.
 void refuse_sizes_beyond_memory_or_time(const Scenario& s) {
@@ -476,7 +478,6 @@ void validate(const Scenario& s) {
     throw ConfigError("config: world.substep_s: must not exceed the control period (1/control.rate_hz)");
   }
   refuse_sizes_beyond_memory_or_time(s);
-  refuse_a_start_outside_the_arena(s);
   if (s.approach.rfind("sons", 0) == 0 && s.controllers.sons.brain_id >= s.agents) {
     throw ConfigError("config: controllers.sons.brain_id: " + std::to_string(s.controllers.sons.brain_id) +
                       " is not below agents (" + std::to_string(s.agents) + ")");

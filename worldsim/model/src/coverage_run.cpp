@@ -3,8 +3,10 @@
 #include "swarmsweep/controllers/controller_factory.hpp"
 #include "swarmsweep/controllers/formation.hpp"
 #include "swarmsweep/hal/geometry.hpp"
+#include "swarmsweep/world/arena_start.hpp"
 #include "swarmsweep/world/metrics.hpp"
 #include "swarmsweep/world/start_placement.hpp"
+#include "swarmsweep/world/world.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -18,23 +20,13 @@ constexpr std::uint64_t kPlacementStream = 0xFFFF'FFFF'0000'0002ULL;
 namespace {
 std::vector<UavState> simulated_start(const config::Scenario& s) {
   auto rng = hal::Random::derive(s.seed, kPlacementStream);
+  const Arena arena = make_arena(s.world);
   if (!controllers::is_sons(s.approach) || !s.world.sons_start.formed) {
-    return decentralised_start(s.world.start, s.agents, rng);
+    return decentralised_start(arena, s.world.start, s.agents, rng);
   }
-  const auto& st = s.world.sons_start;
-  double yaw = 0;
-  Eigen::Vector2d brain;
-  if (s.approach == "sons-bs") {
-    yaw = hal::deg2rad(st.bs_heading_deg);
-    brain = {st.bs_brain_x, st.bs_brain_y};
-  } else if (s.approach == "sons-rw") {
-    yaw = hal::deg2rad(rng.uniform(st.rw_heading_min_deg, st.rw_heading_max_deg));
-    brain = {st.rw_brain_x, st.rw_brain_y};
-  } else {
-    yaw = hal::deg2rad(st.arw_heading_deg);
-    brain = {st.arw_brain_x, st.arw_brain_y};
-  }
-  return formed_start(controllers::Formation::caterpillar(s.controllers.sons.formation), brain, yaw, s.agents);
+  const auto formation = controllers::Formation::caterpillar(s.controllers.sons.formation);
+  const auto pose = formed_pose(arena, formation, s.world.sons_start, s.approach, s.controllers.sons_bs.shift_left, s.agents, rng);
+  return formed_start(formation, pose.brain, pose.yaw, s.agents);
 }
 }  // namespace
 

@@ -26,20 +26,39 @@ struct SamplingRule {
   double speed_tolerance = 0.01;  // fraction of max_speed_m_s
 };
 
+// Starts are placed relative to the arena, never in absolute coordinates: the arena is unknown to
+// the UAVs, and a start written for one arena would lie outside another. An edge is named by the
+// way it faces (south = the edge whose outward normal points most nearly to -y), `longest`, or its
+// index (0 = from the polygon's first vertex to its second; the square's are south, east, north, west).
+// Its frame: `along` runs from its first vertex to its second (counter-clockwise), `in` points inside.
+
+// The decentralised methods' start: a strip along an edge, uniform over its part inside the arena.
 struct StartArea {
-  double x_min = -10, x_max = 10, y_min = -20, y_max = -17;
+  std::string edge = "south";
+  double offset = 0.5;   // the strip's centre along the edge, as a fraction of it from its first vertex
+  double width_m = 20;   // along the edge
+  double depth_m = 3;    // inward
+  double inset_m = 0;    // between the edge and the strip
   double altitude_m = 1.5;
   double min_spacing_m = 1.5;
-  double heading_min_deg = 0, heading_max_deg = 180;  // world frame, 0 = +x, ccw
+  double heading_min_deg = 0, heading_max_deg = 180;  // from the edge's `along` direction, ccw (90 = straight in)
 };
 
-// Where the SoNS methods start (SPEC section 6): `formed` = spawned in formation at the brain's
-// pose below (the paper's start); `scattered` = the decentralised start area, to self-organise.
+// Where the SoNS methods start (SPEC section 6): `formed` = spawned in formation along an edge (the
+// paper's start); `scattered` = the decentralised start strip above, to self-organise.
+//  - SoNS-BS and sons-arw: the line along the edge, facing straight in, every node inset_m inside
+//    every edge, as far along the edge as it goes towards the end it does not shift to (the
+//    paper's brain at (10, -19.5) in its square);
+//  - SoNS-RW: the brain at the corner where the edge ends, heading rw_heading_*_deg from the edge's
+//    direction, as far as they point into the arena there. rw_brain: corner = the brain at the corner itself, half the line outside (the
+//    paper's start, the only formed start not checked for being inside); inside = moved in along
+//    the corner's bisector until every node is inset_m inside.
 struct SonsStart {
   bool formed = true;
-  double bs_brain_x = 10, bs_brain_y = -19.5, bs_heading_deg = 90;
-  double rw_brain_x = 20, rw_brain_y = -20, rw_heading_min_deg = 90, rw_heading_max_deg = 180;
-  double arw_brain_x = 10, arw_brain_y = -19.5, arw_heading_deg = 90;
+  std::string edge = "south";
+  double inset_m = 0.5;  // the centre of the edge's cell row
+  std::string rw_brain = "corner";  // corner | inside
+  double rw_heading_min_deg = 90, rw_heading_max_deg = 180;
 };
 
 struct WorldParams {

@@ -54,6 +54,7 @@ struct RunRecord {
 
 // Start poses for the scenario's approach (decentralised placement for the random walks); a real
 // vehicle with a pose in the scenario's hil section starts there.
+// Throws config::ConfigError, naming the key, when the start does not fit the arena.
 std::vector<UavState> start_poses(const config::Scenario& s);
 // Where real vehicle `id` stands in the arena when it arms.
 ArenaPose hil_start_pose(const config::Scenario& s, int id);
