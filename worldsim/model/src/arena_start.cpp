@@ -105,18 +105,24 @@ FormedPose formed_pose(const Arena& arena, const controllers::Formation& formati
                                 " to " + metres(start.rw_heading_max_deg) + " deg points into the arena at the corner after edge " +
                                 std::to_string(f.index) + " (" + metres(turn_deg) + " to 180 deg do)");
     }
-    pose.yaw = hal::wrap_angle(f.along_angle() + hal::deg2rad(rng.uniform(lo, hi)));
+    const auto draw = [&] { return hal::wrap_angle(f.along_angle() + hal::deg2rad(rng.uniform(lo, hi))); };
+    pose.yaw = draw();
     if (start.rw_brain == "corner") return pose;
-    // In along the corner's bisector: away from both of its edges at once, whatever the heading.
+    // In along the corner's bisector: away from both of its edges at once, whatever the heading. A
+    // heading at which the line cannot come inside at all (a line longer than a narrow arena is
+    // wide, turned across it) is drawn again.
     const Eigen::Vector2d bisector = (f.in + next.inward_normal).normalized();
-    const auto t = inside_interval(arena, formation, agents, pose.brain, bisector, pose.yaw, start.inset_m);
-    if (!t.feasible || t.hi < 0) {
-      throw config::ConfigError("config: world.sons_start.rw_brain: the SoNS-RW line (" + metres(2 * formation.max_radius()) +
-                                " m) cannot be moved in from the corner at the end of edge " + std::to_string(f.index) +
-                                " until every node is world.sons_start.inset_m = " + metres(start.inset_m) + " m inside");
+    constexpr int kDraws = 1000;
+    for (int i = 0; i < kDraws; ++i, pose.yaw = draw()) {
+      const auto t = inside_interval(arena, formation, agents, pose.brain, bisector, pose.yaw, start.inset_m);
+      if (!t.feasible || t.hi < std::max(0.0, t.lo)) continue;
+      pose.brain += to_nanometres(std::max(0.0, t.lo)) * bisector;
+      return pose;
     }
-    pose.brain += to_nanometres(std::max(0.0, t.lo)) * bisector;
-    return pose;
+    throw config::ConfigError("config: world.sons_start.rw_brain: the SoNS-RW line (" + metres(2 * formation.max_radius()) +
+                              " m) cannot be moved in from the corner at the end of edge " + std::to_string(f.index) +
+                              " at any heading until every node is world.sons_start.inset_m = " + metres(start.inset_m) +
+                              " m inside");
   }
   // SoNS-BS and sons-arw: the line along the edge, facing in, slid along it as far as it goes
   // towards the end it starts from.

@@ -52,7 +52,8 @@ struct StartArea {
 //  - SoNS-RW: the brain at the corner where the edge ends, heading rw_heading_*_deg from the edge's
 //    direction, as far as they point into the arena there. rw_brain: corner = the brain at the corner itself, half the line outside (the
 //    paper's start, the only formed start not checked for being inside); inside = moved in along
-//    the corner's bisector until every node is inset_m inside.
+//    the corner's bisector until every node is inset_m inside (a heading at which it cannot be is
+//    drawn again).
 struct SonsStart {
   bool formed = true;
   std::string edge = "south";
