@@ -2,7 +2,7 @@
 
 The families, their sizes and their splits are the table FAMILY_DESIGN below; the random
 polygons' shapes come from --seed. Every arena gets the paper's density as a multiple of 5 UAVs
-(N = clamp(5 round(area / 320), 10, 50), 25 UAVs per 1600 m^2), a start relative to its edge 0,
+(N = clamp(5 round(area / 320), 10, 25), 25 UAVs per 1600 m^2, at most the paper's 25), a start relative to its edge 0,
 and a SoNS formation of N nodes. Tuning uses seeds 1-30 on the train arenas; the report uses
 seeds 101-130 on every arena (deploy/experiment.sh --suite arenas).
 """
@@ -21,7 +21,9 @@ DEFAULT_SEED = 32
 
 M2_PER_UAV = 64.0         # the paper's density: 25 UAVs in 1600 m^2
 SUPERVISORS = 5           # the SoNS spine (controllers.sons.supervisors); N is a multiple of it
-MIN_AGENTS, MAX_AGENTS = 10, 50
+# At most 25, the paper's swarm: the SoNS hierarchy did not always settle with more nodes (in a
+# 60 m square, formed SoNS-BS: 30 nodes stalled in 2 of 6 seeds, 45 in 1, 50 in 3; 10-25 in none).
+MIN_AGENTS, MAX_AGENTS = 10, 25
 SPACING_M = 1.0           # controllers.sons.spacing_m
 INSET_M = 0.5             # world.sons_start.inset_m's default: every node this far inside every edge
 FIT_SLACK_M = 1.0         # extra room the formed line must have along its edge

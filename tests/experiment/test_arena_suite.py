@@ -117,7 +117,7 @@ class Arenas(unittest.TestCase):
             with self.subTest(arena["name"]):
                 self.assertTrue(380 <= area <= 14500, area)
                 self.assertAlmostEqual(arena["area_m2"], area, delta=0.1)
-                self.assertEqual(n, min(max(5 * math.floor(area / 64 / 5 + 0.5), 10), 50))
+                self.assertEqual(n, min(max(5 * math.floor(area / 64 / 5 + 0.5), 10), 25))
                 self.assertEqual(n % 5, 0)
                 self.assertEqual(s["agents"], n)
                 self.assertEqual(s["controllers"]["sons"]["sampling_per_supervisor"], n // 5 - 1)

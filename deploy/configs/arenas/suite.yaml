@@ -30,35 +30,35 @@ arenas:
   family: square
   split: train
   area_m2: 6400.0
-  agents: 50
+  agents: 25
   file: square-80.yaml
   vertices: 4
   start_edge_m: 80.0
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: square-120
   family: square
   split: report
   area_m2: 14400.0
-  agents: 50
+  agents: 25
   file: square-120.yaml
   vertices: 4
   start_edge_m: 120.0
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 13500
+  max_time_s: 27000
 - name: rect-2x1-long-1800
   family: rectangle
   split: train
   area_m2: 1800.0
-  agents: 30
+  agents: 25
   file: rect-2x1-long-1800.yaml
   vertices: 4
   start_edge_m: 60.0
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 3000
+  max_time_s: 3400
 - name: rect-2x1-short-1250
   family: rectangle
   split: train
@@ -74,13 +74,13 @@ arenas:
   family: rectangle
   split: train
   area_m2: 6400.0
-  agents: 50
+  agents: 25
   file: rect-4x1-long-6400.yaml
   vertices: 4
   start_edge_m: 160.0
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: rect-4x1-short-900
   family: rectangle
   split: train
@@ -96,24 +96,24 @@ arenas:
   family: rectangle
   split: report
   area_m2: 5000.0
-  agents: 50
+  agents: 25
   file: rect-2x1-long-5000.yaml
   vertices: 4
   start_edge_m: 100.0
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 4700
+  max_time_s: 9400
 - name: rect-2x1-short-6400
   family: rectangle
   split: report
   area_m2: 6400.0
-  agents: 50
+  agents: 25
   file: rect-2x1-short-6400.yaml
   vertices: 4
   start_edge_m: 56.568
   min_angle_deg: 90.0
   min_turn_deg: 90.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: rect-4x1-long-1600
   family: rectangle
   split: report
@@ -151,13 +151,13 @@ arenas:
   family: regular
   split: report
   area_m2: 6400.0
-  agents: 50
+  agents: 25
   file: regular-3-6400.yaml
   vertices: 3
   start_edge_m: 121.574
   min_angle_deg: 60.0
   min_turn_deg: 120.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: regular-5-1600
   family: regular
   split: report
@@ -173,13 +173,13 @@ arenas:
   family: regular
   split: train
   area_m2: 6399.9
-  agents: 50
+  agents: 25
   file: regular-5-6400.yaml
   vertices: 5
   start_edge_m: 60.99
   min_angle_deg: 108.0
   min_turn_deg: 72.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: regular-6-1600
   family: regular
   split: train
@@ -195,13 +195,13 @@ arenas:
   family: regular
   split: report
   area_m2: 6400.0
-  agents: 50
+  agents: 25
   file: regular-6-6400.yaml
   vertices: 6
   start_edge_m: 49.632
   min_angle_deg: 120.0
   min_turn_deg: 60.0
-  max_time_s: 6000
+  max_time_s: 12000
 - name: regular-8-1000
   family: regular
   split: report
@@ -217,13 +217,13 @@ arenas:
   family: regular
   split: train
   area_m2: 10399.9
-  agents: 50
+  agents: 25
   file: regular-8-10400.yaml
   vertices: 8
   start_edge_m: 46.41
   min_angle_deg: 135.0
   min_turn_deg: 45.0
-  max_time_s: 9800
+  max_time_s: 19500
 - name: random-450
   family: random
   split: train
@@ -250,24 +250,24 @@ arenas:
   family: random
   split: train
   area_m2: 5500.0
-  agents: 50
+  agents: 25
   file: random-5500.yaml
   vertices: 5
   start_edge_m: 128.314
   min_angle_deg: 31.86
   min_turn_deg: 36.49
-  max_time_s: 5200
+  max_time_s: 10400
 - name: random-14400
   family: random
   split: train
   area_m2: 14399.9
-  agents: 50
+  agents: 25
   file: random-14400.yaml
   vertices: 7
   start_edge_m: 92.684
   min_angle_deg: 99.68
   min_turn_deg: 33.82
-  max_time_s: 13500
+  max_time_s: 27000
 - name: random-700
   family: random
   split: report
@@ -283,32 +283,32 @@ arenas:
   family: random
   split: report
   area_m2: 2200.0
-  agents: 35
+  agents: 25
   file: random-2200.yaml
   vertices: 5
   start_edge_m: 85.416
   min_angle_deg: 30.94
   min_turn_deg: 29.81
-  max_time_s: 3000
+  max_time_s: 4200
 - name: random-3500
   family: random
   split: report
   area_m2: 3500.0
-  agents: 50
+  agents: 25
   file: random-3500.yaml
   vertices: 7
   start_edge_m: 72.377
   min_angle_deg: 101.87
   min_turn_deg: 3.47
-  max_time_s: 3300
+  max_time_s: 6600
 - name: random-9000
   family: random
   split: report
   area_m2: 9000.0
-  agents: 50
+  agents: 25
   file: random-9000.yaml
   vertices: 6
   start_edge_m: 156.113
   min_angle_deg: 31.98
   min_turn_deg: 24.9
-  max_time_s: 8500
+  max_time_s: 16900
