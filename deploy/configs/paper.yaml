@@ -219,12 +219,19 @@ controllers:
     heading_candidates: 12
     reverse_exclusion_deg: 30   # no new heading this close to the way back
     memory_cell_m: 1.0  # the brain's memory of where the line has been (its odometry frame)
-    memory_horizon_s: 300   # ground swept this long ago is fresh again
-    lookahead_m: 40     # a leg's fresh ground is counted this far at most
+    memory_horizon_s: 300   # ground swept this long ago is fresh again...
+    revisit_value: 1    # ... worth this much of ground never swept
+    observed_memory: true   # the brain remembers where it saw its sampling UAVs, not their places in the formation
+    shift_back: true    # a candidate leg: shift along the edge met by the line's length, then sweep back beside
+    crab_legs: true     # a leg may fly with the line parallel to an edge met (into a corner along the other edge)
+    crab_max_deg: 60    # ... its travel at most this far off the line's normal (the swath narrows by its cosine)
+    lookahead_lines: 2  # a leg's fresh ground is counted this many line lengths ahead at most, or as far
+                        # as the longest leg flown so far (no length of the arena is a parameter)
     min_leg_m: 2.0      # a heading whose leg would end sooner is not taken
     overshoot_m: 0.95   # keep_inside false: end a leg as SoNS-RW does, the brain this far out
-    edge_match_deg: 10  # two sightings this close in angle and line are one edge
+    edge_match_deg: 3   # two sightings this close in angle and line are one edge (a polygon's adjacent
+                        # edges may differ by less than 10 degrees)
     edge_match_m: 1.5
     max_accel_m_s2: 2.0 # the formation's braking, to end a leg in time
-    max_backoff_m: 14   # a line with no room to turn backs off (out of a corner along its bisector, else
-                        # the way it came), this far at most, in 2 m steps
+    max_backoff_lines: 0.75  # a line with no room to turn backs off (out of a corner along its bisector,
+                        # else the way it came), this many line lengths at most, in 2 m steps

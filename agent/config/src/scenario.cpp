@@ -368,14 +368,21 @@ void read_sons_arw(YamlSection r, controllers::SonsArwParams& p) {
   require_range(r, "reverse_exclusion_deg", p.reverse_exclusion_deg, 0, 89);
   read_positive(r, "memory_cell_m", p.memory_cell_m);
   read_non_negative(r, "memory_horizon_s", p.memory_horizon_s);
-  read_positive(r, "lookahead_m", p.lookahead_m);
+  r.get("revisit_value", p.revisit_value);
+  require_range(r, "revisit_value", p.revisit_value, 0, 1);
+  r.get("observed_memory", p.observed_memory);
+  r.get("shift_back", p.shift_back);
+  r.get("crab_legs", p.crab_legs);
+  r.get("crab_max_deg", p.crab_max_deg);
+  require_range(r, "crab_max_deg", p.crab_max_deg, 0, 89);
+  read_positive(r, "lookahead_lines", p.lookahead_lines);
   read_non_negative(r, "min_leg_m", p.min_leg_m);
   read_non_negative(r, "overshoot_m", p.overshoot_m);
   r.get("edge_match_deg", p.edge_match_deg);
   require_range(r, "edge_match_deg", p.edge_match_deg, 0, 89);
   read_positive(r, "edge_match_m", p.edge_match_m);
   read_positive(r, "max_accel_m_s2", p.max_accel_m_s2);
-  read_non_negative(r, "max_backoff_m", p.max_backoff_m);
+  read_non_negative(r, "max_backoff_lines", p.max_backoff_lines);
   r.finish();
 }
 

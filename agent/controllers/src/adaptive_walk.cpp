@@ -20,18 +20,23 @@ constexpr double kCheckStep = 2 * M_PI / 180;  // a turn's path is checked every
 constexpr double kParallel = 1e-3;
 constexpr double kBackoffStep = 2.0;  // m: the back-offs tried before a turn
 constexpr double kLeastLeg = 0.2;  // m: a leg out of a wedge, when no turn leaves room for min_leg_m
+constexpr double kSamplingBand = 0.3;  // m: a UAV seen this near the sampling altitude is sampling
 constexpr double kOutwardLeave = 0.26;  // sin 15 degrees: a line partly outside heads in at least this steeply
 }  // namespace
 
 AdaptiveWalkSweep::AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, const Formation& formation)
-    : p_(p), speed_(speed_m_s), edges_(p.edge_match_deg, p.edge_match_m), swept_(p.memory_cell_m, p.memory_horizon_s) {
+    : p_(p), speed_(speed_m_s), edges_(p.edge_match_deg, p.edge_match_m), swept_(p.memory_cell_m, p.memory_horizon_s, p.revisit_value) {
   int left = 0, right = 0;
   for (int n = 0; n < formation.size(); ++n) {
     offsets_.push_back(formation.offset_from(0, n));
-    if (formation.node(n).role == NodeRole::Sampling) sampling_.push_back(offsets_.back());
+    if (formation.node(n).role == NodeRole::Sampling) {
+      sampling_.push_back(offsets_.back());
+      sampling_altitude_ = formation.node(n).altitude;
+    }
     if (offsets_.back().y() > offsets_[left].y()) left = n;
     if (offsets_.back().y() < offsets_[right].y()) right = n;
   }
+  line_length_ = (offsets_[left] - offsets_[right]).norm();
   pivots_ = {Eigen::Vector2d::Zero()};
   // Without keep_inside, a turn about an end could swing the brain around a corner, out of its
   // camera's sight of every edge: such a line turns about the brain, as SoNS-RW's does.
@@ -72,7 +77,7 @@ bool AdaptiveWalkSweep::keeps_inside(const Pose& from, const Eigen::Vector2d& pi
 }
 
 double AdaptiveWalkSweep::room_ahead(const Pose& from, const Eigen::Vector2d& direction) const {
-  double room = p_.lookahead_m;
+  double room = lookahead();
   for (const auto& e : edges_.edges()) {
     const double closing = -e.normal.dot(direction);
     if (closing <= 1e-9) continue;
@@ -83,15 +88,36 @@ double AdaptiveWalkSweep::room_ahead(const Pose& from, const Eigen::Vector2d& di
 
 double AdaptiveWalkSweep::fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m,
                                       double time_s) const {
-  double fresh = 0;
+  // Each cell once: a crab leg's nodes pass over the same cells.
+  cells_.clear();
   for (const auto& o : sampling_) {
     const Eigen::Vector2d start = from.position + rotate(o, from.yaw);
     for (double s = 0.5 * p_.memory_cell_m; s < length_m; s += p_.memory_cell_m) {
       const Eigen::Vector2d q = start + s * direction;
-      if (edges_.clearance(q) >= 0) fresh += swept_.freshness(q, time_s);
+      if (edges_.clearance(q) >= 0) cells_.push_back(swept_.key(q));
     }
   }
+  std::sort(cells_.begin(), cells_.end());
+  cells_.erase(std::unique(cells_.begin(), cells_.end()), cells_.end());
+  double fresh = 0;
+  for (const auto c : cells_) fresh += swept_.freshness_of(c, time_s);
   return fresh;
+}
+
+std::vector<double> AdaptiveWalkSweep::leg_yaws(double heading) const {
+  // The line is the same whichever way it flies: body +x or -x along `heading`.
+  std::vector<double> yaws{heading, wrap_angle(heading + M_PI)};
+  if (!p_.crab_legs) return yaws;
+  const double least = std::cos(hal::deg2rad(p_.crab_max_deg));
+  const Eigen::Vector2d d = heading_vector(heading);
+  for (const auto& e : edges_.edges()) {
+    // The line along the edge: body x along its normal, whichever way flies nearer `heading`.
+    const Eigen::Vector2d x = e.normal.dot(d) >= 0 ? e.normal : Eigen::Vector2d(-e.normal);
+    const double c = x.dot(d);
+    if (c < least || c > 1 - 1e-6) continue;  // too far off, or the ordinary leg
+    yaws.push_back(std::atan2(x.y(), x.x()));
+  }
+  return yaws;
 }
 
 std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pose& from, const Eigen::Vector2d& back,
@@ -100,7 +126,7 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_to(const Pos
   // Turning where the leg ended, else after backing off the way the line came (a shift that
   // gives the line room to turn, as in a tight corner or without pivot turns).
   const double room_back = room_ahead(from, back);
-  for (double backoff = 0; backoff <= p_.max_backoff_m + 1e-9; backoff += kBackoffStep) {
+  for (double backoff = 0; backoff <= p_.max_backoff_lines * line_length_ + 1e-9; backoff += kBackoffStep) {
     if (backoff > room_back) break;
     const Pose shifted{from.position + backoff * back, from.yaw};
     auto t = best_turn_from(shifted, heading, time_s + backoff / speed_, min_leg_m);
@@ -117,15 +143,14 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_from(const P
                                                                           double time_s, double min_leg_m) const {
   std::optional<Turn> best;
   const Eigen::Vector2d direction = heading_vector(heading);
-  for (int travel : {+1, -1}) {
-    // The line is the same whichever way it flies: the body yaw that flies `heading` along +x or -x.
-    const double rotation = wrap_angle(heading + (travel > 0 ? 0 : M_PI) - from.yaw);
+  for (const double yaw : leg_yaws(heading)) {
+    const double rotation = wrap_angle(yaw - from.yaw);
     for (const auto& pivot : pivots_) {
       if (p_.keep_inside && !keeps_inside(from, pivot, rotation)) continue;
       Turn t;
       t.pivot = pivot;
       t.rotation = rotation;
-      t.travel = travel;
+      t.yaw = yaw;
       t.heading = heading;
       t.time_s = std::abs(rotation) * far_radius(pivot) / p_.turn_tip_speed_m_s;
       if (turn_paused() && std::abs(rotation) >= kHeadingTolerance) t.time_s += p_.pause_lead_steps * period_s_;
@@ -162,6 +187,12 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
     return std::all_of(crossed.begin(), crossed.end(), [&](const Eigen::Vector2d& n) { return n.dot(d) >= kOutwardLeave; });
   };
   const Eigen::Vector2d back = away.norm() > 1e-6 ? Eigen::Vector2d(away.normalized()) : Eigen::Vector2d(-travel);
+  if (p_.crab_legs && p_.edge_strips && met && turn_.strip && crossed.empty()) {
+    // A strip along one edge ended at the next: on into the corner, the line turned parallel to
+    // the edge met, so that its end reaches the corner's tip.
+    auto t = best_turn_from(from, std::atan2(travel.y(), travel.x()), time_s, p_.min_leg_m);
+    if (t && t->fresh > 0 && std::abs(t->rotation) >= kHeadingTolerance) return t;
+  }
   if (p_.edge_strips && met && !edges_.edges()[*met].stripped) {
     const Eigen::Vector2d n = edges_.edges()[*met].normal;
     std::optional<Turn> best;
@@ -178,6 +209,23 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
     }
   }
   std::optional<Turn> best;
+  if (p_.shift_back && p_.fresh_heading && met && crossed.empty()) {
+    // SoNS-BS's move among the candidates: shift along the edge by the line's length, then sweep
+    // back beside the swath just swept (the next strip of a back-and-forth, in any convex arena).
+    const Eigen::Vector2d n = edges_.edges()[*met].normal;
+    const double reverse = std::atan2(-travel.y(), -travel.x());
+    for (const Eigen::Vector2d& along : {Eigen::Vector2d(-n.y(), n.x()), Eigen::Vector2d(n.y(), -n.x())}) {
+      const double shift = std::min(line_length_, room_ahead(from, along));
+      if (shift < kBackoffStep) continue;
+      const Pose shifted{from.position + shift * along, from.yaw};
+      auto t = best_turn_from(shifted, reverse, time_s + shift / speed_, p_.min_leg_m);
+      if (!t) continue;
+      t->backoff_m = shift;
+      t->back = along;
+      t->time_s += shift / speed_;
+      if (!best || t->value(speed_) > best->value(speed_)) best = t;
+    }
+  }
   for (double h : headings) {
     const Eigen::Vector2d d = heading_vector(h);
     if (d.dot(travel) <= exclusion || !leaves(d)) continue;
@@ -243,13 +291,29 @@ void AdaptiveWalkSweep::remember(hal::Robot& robot) {
     for (const auto& d : *heard_) sighted(d);
   }
   if (!sampling_paused_) {
+    // Where the sampling UAVs the brain sees are, not where the formation says they should be: a
+    // node that lags in a turn or falls short of a corner leaves its ground fresh.
     const double t = robot.clock().time_s();
-    for (const auto& o : sampling_) swept_.mark(pose_.position + rotate(o, pose_.yaw), t);
+    const auto* seen = p_.observed_memory ? robot.relative_positioning() : nullptr;
+    int marked = 0;
+    if (seen) {
+      const double below = sampling_altitude_ - state.altitude;
+      for (const auto& n : seen->neighbours()) {
+        if (std::abs(n.position.z() - below) > kSamplingBand) continue;
+        swept_.mark(pose_.position + rotate(Eigen::Vector2d(n.position.head<2>()), pose_.yaw), t);
+        ++marked;
+      }
+    }
+    if (marked == 0) {
+      for (const auto& o : sampling_) swept_.mark(pose_.position + rotate(o, pose_.yaw), t);
+    }
   }
 }
 
 BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen::Vector2d& travel,
                                                  std::optional<std::size_t> met) {
+  longest_leg_m_ = std::max(longest_leg_m_, leg_m_);
+  leg_m_ = 0;
   auto t = plan(pose_, travel, met, robot.clock().time_s(), robot.random());
   if (!t) {
     // No turn keeps the line inside and leaves room for a leg: turn about the brain to the heading
@@ -261,6 +325,7 @@ BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen:
       const double room = room_ahead(turned(pose_, Eigen::Vector2d::Zero(), rotation), heading_vector(h));
       if (i == 0 || room > escape.leg_m) {
         escape.heading = h;
+        escape.yaw = h;
         escape.rotation = rotation;
         escape.leg_m = room;
       }
@@ -270,6 +335,7 @@ BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen:
     t = escape;
   }
   turn_ = *t;
+  planned_edges_ = edges_.edges().size();
   robot.log().debug("SoNS-ARW step {}: at ({:.1f}, {:.1f}) yaw {:.1f}, edge {} of {}: turn {:.1f} deg about ({:.1f}, {:.1f}), leg {:.1f} m, fresh {:.0f}{}",
                     robot.clock().step(), pose_.position.x(), pose_.position.y(), hal::rad2deg(pose_.yaw),
                     met ? static_cast<int>(*met) : -1, edges_.edges().size(), hal::rad2deg(t->rotation), t->pivot.x(),
@@ -309,7 +375,21 @@ BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
     // along an edge, that half degree would bring the line's end to it within a leg.
     const Eigen::Vector2d travel = heading_vector(leg_heading_);
     if (const auto met = edge_ahead(robot, travel)) return start_leg_or_turn(robot, travel, met);
+    leg_m_ += speed_ * period_s_;
     return leg_motion();
+  }
+  // An edge first seen while the line backs off or turns (its ends swing over ground no camera has
+  // seen) may stand in the planned path: plan again with it.
+  if (p_.keep_inside && edges_.edges().size() != planned_edges_) {
+    planned_edges_ = edges_.edges().size();
+    const double step = speed_ * period_s_ + speed_ * speed_ / (2 * p_.max_accel_m_s2);
+    const bool blocked = phase_ == Phase::BackOff
+                             ? room_ahead(pose_, turn_.back) < std::min(step, turn_.backoff_m - backed_m_)
+                             : !keeps_inside(pose_, turn_.pivot, wrap_angle(turn_.yaw - pose_.yaw));
+    if (blocked) {
+      robot.log().debug("SoNS-ARW step {}: an edge first seen blocks the turn: planning again", robot.clock().step());
+      return start_leg_or_turn(robot, heading_vector(leg_heading_), std::nullopt);
+    }
   }
   if (phase_ == Phase::BackOff) {
     if (backed_m_ + speed_ * period_s_ <= turn_.backoff_m + 1e-9) {
@@ -320,7 +400,7 @@ BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
     }
     phase_ = turn_paused() ? Phase::Pause : Phase::Turn;
   }
-  const double remaining = wrap_angle(turn_.heading + (turn_.travel > 0 ? 0 : M_PI) - robot.flight().state().yaw);
+  const double remaining = wrap_angle(turn_.yaw - robot.flight().state().yaw);
   if (std::abs(remaining) < kHeadingTolerance) {
     phase_ = Phase::Leg;
     leg_heading_ = turn_.heading;

@@ -9,7 +9,14 @@
 //  - edge_strips: at an edge not swept along yet, the next leg runs along it with one end of the
 //    line at the edge, so that edges and corners never wait for a leg to end there;
 //  - fresh_heading: of heading_candidates random headings, the leg that sweeps the most ground
-//    not swept for memory_horizon_s, per second of turn and leg, wins.
+//    not swept for memory_horizon_s, per second of turn and leg, wins;
+//  - shift_back: among the candidates, SoNS-BS's move: shift along the edge met by the line's
+//    length, then sweep back beside the swath just swept;
+//  - crab_legs: a leg may also fly with the line parallel to an edge met rather than across its
+//    travel (up to crab_max_deg off), so that a line sliding along one edge into a corner lies
+//    along the other edge when it gets there: the corner is swept to its tip.
+// No parameter is a length of the arena: the lookahead and the back-off are in line lengths, and
+// the lookahead grows with the longest leg flown.
 #pragma once
 
 #include "swarmsweep/controllers/edge_memory.hpp"
@@ -17,6 +24,7 @@
 #include "swarmsweep/controllers/sons_sweep.hpp"
 #include "swarmsweep/controllers/swept_memory.hpp"
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -35,15 +43,21 @@ struct SonsArwParams {
   int heading_candidates = 12;
   double reverse_exclusion_deg = 30;  // no new heading this close to the way back
   double memory_cell_m = 1.0;
-  double memory_horizon_s = 300;  // ground swept this long ago counts as fresh again
-  double lookahead_m = 40;        // a leg's ground is scored this far at most (no edge known beyond)
+  double memory_horizon_s = 300;  // ground swept this long ago counts as fresh again...
+  double revisit_value = 1;       // ... worth this much of ground never swept
+  bool observed_memory = true;     // remember where the sampling UAVs were seen, not the formation's places
+  bool shift_back = true;          // a candidate: shift along the edge by the line's length, sweep back
+  bool crab_legs = true;
+  double crab_max_deg = 60;        // a crab leg's travel this far off the line's normal at most
+  double lookahead_lines = 2;     // a leg's ground is scored this many line lengths ahead at most,
+                                  // or as far as the longest leg flown, where no edge is known
   double min_leg_m = 2.0;         // a heading whose leg would end sooner is not taken
   double overshoot_m = 0.95;      // keep_inside off: the leg ends once the brain is this far out (SoNS-RW)
-  double edge_match_deg = 10;     // sightings this close in angle and line are one edge
+  double edge_match_deg = 3;      // sightings this close in angle and line are one edge
   double edge_match_m = 1.5;
   double max_accel_m_s2 = 2.0;    // the formation's braking, for ending a leg in time
-  double max_backoff_m = 14;      // a line with no room to turn backs off, this far at most: out of a
-                                  // corner along its bisector, else the way it came
+  double max_backoff_lines = 0.75;  // a line with no room to turn backs off, this many line lengths at
+                                    // most: out of a corner along its bisector, else the way it came
 };
 
 class AdaptiveWalkSweep : public SweepBehaviour {
@@ -53,11 +67,12 @@ class AdaptiveWalkSweep : public SweepBehaviour {
     Eigen::Vector2d position{0, 0};  // the brain's, odometry frame
     double yaw = 0;
   };
-  // One way to start a new leg: rotate the line about a node, then fly along body +x or -x.
+  // One way to start a new leg: rotate the line about a node to `yaw`, then fly along `heading`
+  // (across the line, or crabwise with the line parallel to an edge).
   struct Turn {
     Eigen::Vector2d pivot{0, 0};  // body frame (the brain is 0)
     double rotation = 0;          // rad, counter-clockwise positive
-    int travel = +1;
+    double yaw = 0;      // the line's yaw on the leg, odometry frame
     double heading = 0;  // the new leg's direction, odometry frame
     bool strip = false;
     double backoff_m = 0;            // first fly back this far along `back` (odometry frame)
@@ -93,6 +108,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
                                    double min_leg_m) const;
   std::optional<Turn> best_turn_from(const Pose& from, double heading, double time_s, double min_leg_m) const;
   double fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m, double time_s) const;
+  std::vector<double> leg_yaws(double heading) const;
+  double lookahead() const { return std::max(p_.lookahead_lines * line_length_, longest_leg_m_); }
   Pose turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   double far_radius(const Eigen::Vector2d& pivot) const;
   bool turn_paused() const { return p_.turn_tip_speed_m_s > speed_ * (1 + 1e-9); }
@@ -120,6 +137,12 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   double backed_m_ = 0;
   bool sampling_paused_ = false;
   double period_s_ = 0.1;
+  double line_length_ = 0;   // between the line's two ends
+  double sampling_altitude_ = 1.5;
+  double longest_leg_m_ = 0;
+  double leg_m_ = 0;         // flown on this leg so far
+  std::size_t planned_edges_ = 0;  // edges known when the turn was planned
+  mutable std::vector<std::int64_t> cells_;  // fresh_along's scratch
 };
 
 }  // namespace swarmsweep::controllers
