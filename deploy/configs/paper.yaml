@@ -208,7 +208,8 @@ controllers:
     preparation_speed_m_s: 3.0  # farthest node's speed while rotating with sampling paused
   sons_arw:             # beyond the paper: the adaptive SoNS random walk (docs/REPRODUCTION.md)
     keep_inside: true   # every node reports the edges it sees; legs end and turns keep the whole line inside
-    inside_margin_m: 0.5     # ... no node closer than this to an edge (the centre of the edge's cells)
+    inside_margin_m: 0.2     # ... no node closer than this to an edge (near enough to sweep a corner's cells;
+                        # 0.5, the centre of the edge's cell row, left acute corners' cells unswept)
     pivot_turns: true   # turn about either end of the line too (the end at the edge stays put)
     turn_tip_speed_m_s: 2.0  # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
                         # (2.0: the half of the line nearer the pivot still samples; a sweep is in docs/REPRODUCTION.md)
@@ -220,7 +221,9 @@ controllers:
     reverse_exclusion_deg: 30   # no new heading this close to the way back
     memory_cell_m: 1.0  # the brain's memory of where the line has been (its odometry frame)
     memory_horizon_s: 300   # ground swept this long ago is fresh again...
-    revisit_value: 1    # ... worth this much of ground never swept
+    revisit_value: 0.2  # ... worth this much of ground never swept (1: as much)
+    restrip: true       # in the tail (the memory grows less than 2 % in memory_horizon_s), every edge is
+                        # due for its strip again
     observed_memory: true   # the brain remembers where it saw its sampling UAVs, not their places in the formation
     shift_back: true    # a candidate leg: shift along the edge met by the line's length, then sweep back beside
     crab_legs: true     # a leg may fly with the line parallel to an edge met (into a corner along the other edge)

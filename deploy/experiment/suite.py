@@ -128,6 +128,10 @@ def select_arenas(arenas, split, wanted):
 
 
 def starts_of(approach, starts):
+    # SoNS-BS's sweep assumes the paper's start, the line in the outermost strip: scattered, it is
+    # no method (it flew kilometres outside in a trial), so it runs formed only.
+    if approach == "sons-bs":
+        return [s for s in starts if s == "formed"]
     return starts if approach.startswith("sons") else ["decentralised"]
 
 

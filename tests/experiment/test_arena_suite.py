@@ -263,10 +263,11 @@ class EveryArenaStarts(unittest.TestCase):
         """The loader takes every file, and the formed line and the start strip fit (the world
         refuses a formed line that does not): one seed, 1 s of each run."""
         with tempfile.TemporaryDirectory() as tmp:
-            r = suite(Path(tmp) / "suite", "--approaches", "rb,sons-bs,sons-arw", "--runs", "1", "--jobs", "1",
+            r = suite(Path(tmp) / "suite", "--approaches", "rb,sons-bs,sons-rw,sons-arw", "--runs", "1", "--jobs", "1",
                       "--max-time-s", "1")
             self.assertEqual(r.returncode, 0, r.stdout[-3000:] + r.stderr)
-            self.assertEqual(len([line for line in r.stdout.splitlines() if line.startswith("[")]), 5 * len(index()))
+            # rb; sons-bs formed only (its sweep assumes the formed start); sons-rw and sons-arw both
+            self.assertEqual(len([line for line in r.stdout.splitlines() if line.startswith("[")]), 6 * len(index()))
 
 
 class BadInput(unittest.TestCase):

@@ -371,6 +371,7 @@ void read_sons_arw(YamlSection r, controllers::SonsArwParams& p) {
   r.get("revisit_value", p.revisit_value);
   require_range(r, "revisit_value", p.revisit_value, 0, 1);
   r.get("observed_memory", p.observed_memory);
+  r.get("restrip", p.restrip);
   r.get("shift_back", p.shift_back);
   r.get("crab_legs", p.crab_legs);
   r.get("crab_max_deg", p.crab_max_deg);

@@ -20,6 +20,7 @@ constexpr double kCheckStep = 2 * M_PI / 180;  // a turn's path is checked every
 constexpr double kParallel = 1e-3;
 constexpr double kBackoffStep = 2.0;  // m: the back-offs tried before a turn
 constexpr double kLeastLeg = 0.2;  // m: a leg out of a wedge, when no turn leaves room for min_leg_m
+constexpr double kTailGrowth = 0.02;  // the memory grows less than this in memory_horizon_s: the tail
 constexpr double kSamplingBand = 0.3;  // m: a UAV seen this near the sampling altitude is sampling
 constexpr double kOutwardLeave = 0.26;  // sin 15 degrees: a line partly outside heads in at least this steeply
 }  // namespace
@@ -314,6 +315,17 @@ BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen:
                                                  std::optional<std::size_t> met) {
   longest_leg_m_ = std::max(longest_leg_m_, leg_m_);
   leg_m_ = 0;
+  if (p_.restrip && p_.edge_strips && robot.clock().time_s() - growth_since_s_ >= p_.memory_horizon_s) {
+    // The tail: the memory has grown by less than kTailGrowth in memory_horizon_s. The edges and
+    // corners, where random legs come last, are swept again.
+    const bool tail = swept_.cells() < (1 + kTailGrowth) * static_cast<double>(growth_cells_);
+    growth_since_s_ = robot.clock().time_s();
+    growth_cells_ = swept_.cells();
+    const auto& known = edges_.edges();
+    if (tail && std::all_of(known.begin(), known.end(), [](const KnownEdge& e) { return e.stripped; })) {
+      for (std::size_t i = 0; i < known.size(); ++i) edges_.edge(i).stripped = false;
+    }
+  }
   auto t = plan(pose_, travel, met, robot.clock().time_s(), robot.random());
   if (!t) {
     // No turn keeps the line inside and leaves room for a leg: turn about the brain to the heading

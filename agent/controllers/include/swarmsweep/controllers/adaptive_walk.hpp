@@ -32,7 +32,7 @@ namespace swarmsweep::controllers {
 
 struct SonsArwParams {
   bool keep_inside = true;
-  double inside_margin_m = 0.5;   // the centre of the edge's cell row: it is still swept
+  double inside_margin_m = 0.2;   // near enough an edge to sweep its cells, and a corner's
   bool pivot_turns = true;
   double turn_tip_speed_m_s = 2.0;  // speed of the node farthest from the pivot; above the
                                     // sampling speed the turn pauses sampling
@@ -44,7 +44,8 @@ struct SonsArwParams {
   double reverse_exclusion_deg = 30;  // no new heading this close to the way back
   double memory_cell_m = 1.0;
   double memory_horizon_s = 300;  // ground swept this long ago counts as fresh again...
-  double revisit_value = 1;       // ... worth this much of ground never swept
+  double revisit_value = 0.2;      // ... worth this much of ground never swept
+  bool restrip = true;             // in the tail (memory grows < 2 % in memory_horizon_s), strips are due again
   bool observed_memory = true;     // remember where the sampling UAVs were seen, not the formation's places
   bool shift_back = true;          // a candidate: shift along the edge by the line's length, sweep back
   bool crab_legs = true;
@@ -142,6 +143,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   double longest_leg_m_ = 0;
   double leg_m_ = 0;         // flown on this leg so far
   std::size_t planned_edges_ = 0;  // edges known when the turn was planned
+  double growth_since_s_ = 0;      // the memory held growth_cells_ cells then
+  std::size_t growth_cells_ = 0;
   mutable std::vector<std::int64_t> cells_;  // fresh_along's scratch
 };
 
