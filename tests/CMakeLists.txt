@@ -32,6 +32,9 @@ swarmsweep_test(monitor_tests SOURCES ${monitor_sources} LIBS swarmsweep_web Pkg
 
 file(GLOB dds_sources CONFIGURE_DEPENDS dds/*.cpp)
 swarmsweep_test(dds_tests SOURCES ${dds_sources} LIBS swarmsweep_idl swarmsweep_inproc swarmsweep_report)
+if(TARGET dds_tests)
+  target_compile_definitions(dds_tests PRIVATE SWARMSWEEP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
 
 file(GLOB local_link_sources CONFIGURE_DEPENDS local_link/*.cpp)
 swarmsweep_test(local_link_tests SOURCES ${local_link_sources} LIBS swarmsweep_local_link_server)
@@ -104,6 +107,11 @@ foreach(approach rb ldr-random ldr-repulsive pm sons-bs sons-rw sons-arw)
   set_tests_properties(integration.dds_matches_inprocess.${approach} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
   math(EXPR domain "${domain} + 1")
 endforeach()
+# sons-arw in an arena other than the square: the suite's triangle (regular-3-1600).
+add_test(NAME integration.dds_matches_inprocess.sons-arw.triangle
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/integration/dds_matches_inprocess.sh ${CMAKE_BINARY_DIR} sons-arw 11 197 dds
+                 ${PROJECT_SOURCE_DIR}/deploy/configs/arenas/regular-3-1600.yaml)
+set_tests_properties(integration.dds_matches_inprocess.sons-arw.triangle PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 # The same over the local link (lockstep.transport local): RB, and SoNS-RW for the radio inbox.
 set(domain 180)
 foreach(approach rb sons-rw)

@@ -211,8 +211,9 @@ controllers:
     inside_margin_m: 0.2     # ... no node closer than this to an edge (near enough to sweep a corner's cells;
                         # 0.5, the centre of the edge's cell row, left acute corners' cells unswept)
     pivot_turns: true   # turn about either end of the line too (the end at the edge stays put)
-    turn_tip_speed_m_s: 2.0  # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
-                        # (2.0: the half of the line nearer the pivot still samples; a sweep is in docs/REPRODUCTION.md)
+    turn_tip_speed_m_s: 1.25 # speed of the node farthest from the pivot; above speed_m_s the turn pauses sampling
+                        # (1.25: the fastest whose lagging ends stayed within 1 m of the arena on the
+                        # suite's training arenas, seeds 1-4; 2.0 took them 1.8 m out)
     pause_lead_steps: 4 # hold still this long before a paused turn
     sample_near_pivot: true  # in a paused turn, nodes slow enough for the sampling rule keep sampling
     edge_strips: true   # at an edge not swept along yet, the next leg runs along it, one end at the edge

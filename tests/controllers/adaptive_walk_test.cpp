@@ -39,14 +39,26 @@ struct Edge {
   double offset;
   double distance(const Eigen::Vector2d& p) const { return normal.dot(p) + offset; }
 };
-const std::array<Edge, 4> kSquare{{{{0, 1}, 20}, {{-1, 0}, 20}, {{0, -1}, 20}, {{1, 0}, 20}}};
+const std::vector<Edge> kSquare{{{0, 1}, 20}, {{-1, 0}, 20}, {{0, -1}, 20}, {{1, 0}, 20}};
+
+// A convex polygon's edges (vertices counter-clockwise) as half-planes.
+std::vector<Edge> edges_of(const std::vector<Eigen::Vector2d>& v) {
+  std::vector<Edge> out;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const Eigen::Vector2d d = (v[(i + 1) % v.size()] - v[i]).normalized();
+    const Eigen::Vector2d n(-d.y(), d.x());
+    out.push_back({n, -n.dot(v[i])});
+  }
+  return out;
+}
 
 // The brain of an ideal rigid line: every node exactly at its place, every command flown exactly,
 // and each edge reported (in the brain's frame) while any node is within its camera's reach of it.
 class RigidLine {
  public:
-  RigidLine(const SonsArwParams& p, std::uint64_t seed, Eigen::Vector2d brain, double yaw_deg)
-      : robot(seed), walk(p, 1.0, kLine), position(brain) {
+  RigidLine(const SonsArwParams& p, std::uint64_t seed, Eigen::Vector2d brain, double yaw_deg,
+            std::vector<Edge> arena_edges = kSquare)
+      : robot(seed), walk(p, 1.0, kLine), position(brain), arena(std::move(arena_edges)) {
     robot.flight_state.yaw = deg2rad(yaw_deg);
     robot.flight_state.altitude = 4;
   }
@@ -54,7 +66,7 @@ class RigidLine {
   double clearance() const {
     double c = 1e9;
     for (int n = 0; n < kLine.size(); ++n) {
-      for (const auto& e : kSquare) c = std::min(c, e.distance(node(n)));
+      for (const auto& e : arena) c = std::min(c, e.distance(node(n)));
     }
     return c;
   }
@@ -62,7 +74,7 @@ class RigidLine {
     const double yaw = robot.flight_state.yaw;
     reported.clear();
     robot.edges.clear();
-    for (const auto& e : kSquare) {
+    for (const auto& e : arena) {
       const hal::BoundaryDetection seen{e.distance(position), rotate(e.normal, -yaw)};
       if (std::abs(seen.distance) <= 4) robot.edges.push_back(seen);  // the brain's own camera, 4 m up
       for (int n = 0; n < kLine.size(); ++n) {
@@ -92,6 +104,7 @@ class RigidLine {
   FakeRobot robot;
   AdaptiveWalkSweep walk;
   Eigen::Vector2d position;
+  std::vector<Edge> arena;
   std::vector<hal::BoundaryDetection> reported;
 };
 
@@ -201,6 +214,52 @@ TEST(SonsArwTurn, AWalkOfFiveMinutesNeverTakesANodeOutOfTheArena) {
     EXPECT_GT(turns, 5) << "seed " << seed;
     EXPECT_GE(worst, 0.0) << "seed " << seed;  // no node ever beyond an edge's line
   }
+}
+
+// Arenas where a rigid 20 m line that keeps its shape used to fail (issue 32): a 30-degree corner, a
+// 4:1 rectangle, and a polygon with two adjacent edges 5 degrees apart. With the corner sweeps and
+// crab legs the line's nodes reach into every corner, and no node ever crosses an edge.
+struct ArenaCase {
+  const char* name;
+  std::vector<Eigen::Vector2d> vertices;
+  Eigen::Vector2d brain;  // the line along edge 0, facing north, every node inside
+};
+const std::vector<ArenaCase> kArenas = {
+    {"triangle with a 30-degree corner", {{-20.71, -38.64}, {20.71, -38.64}, {0, 38.64}}, {0, -38.0}},
+    {"4:1 rectangle", {{-40, -10}, {40, -10}, {40, 10}, {-40, 10}}, {0, -9.5}},
+    {"polygon with edges 5 degrees apart", {{-30, -20}, {30, -20}, {36, 0}, {37, 5}, {10, 25}, {-30, 15}}, {0, -19.5}},
+};
+
+TEST(SonsArwArenas, EveryNodeStaysInsideAndTheLineReachesIntoEveryCorner) {
+  for (const auto& arena : kArenas) {
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(::testing::Message() << arena.name << ", seed " << seed);
+      RigidLine line(SonsArwParams{}, seed, arena.brain, 90, edges_of(arena.vertices));
+      ASSERT_GE(line.clearance(), 0.0);
+      double worst = 1e9;
+      std::vector<double> nearest(arena.vertices.size(), 1e9);  // each corner's nearest node so far
+      for (int k = 0; k < 12000; ++k) {  // 20 minutes
+        line.step();
+        worst = std::min(worst, line.clearance());
+        for (std::size_t v = 0; v < arena.vertices.size(); ++v) {
+          for (int n = 0; n < kLine.size(); ++n) {
+            if (kLine.node(n).role != controllers::NodeRole::Sampling) continue;
+            nearest[v] = std::min(nearest[v], (line.node(n) - arena.vertices[v]).norm());
+          }
+        }
+      }
+      EXPECT_GE(worst, 0.0);
+      // The nearest a node may come to a corner of angle a, inside_margin_m from both edges, is
+      // margin / sin(a / 2): 0.77 m at 30 degrees. Within 2 m, a node sweeps the corner's cells.
+      for (std::size_t v = 0; v < arena.vertices.size(); ++v) EXPECT_LT(nearest[v], 2.0) << "corner " << v;
+    }
+  }
+}
+
+TEST(SonsArwArenas, AdjacentEdgesFiveDegreesApartAreRememberedAsTwo) {
+  RigidLine line(SonsArwParams{}, 1, kArenas[2].brain, 90, edges_of(kArenas[2].vertices));
+  for (int k = 0; k < 12000; ++k) line.step();
+  EXPECT_EQ(line.walk.edges().edges().size(), 6u);
 }
 
 // ---------------------------------------------------------------- the heading choice

@@ -34,7 +34,7 @@ struct SonsArwParams {
   bool keep_inside = true;
   double inside_margin_m = 0.2;   // near enough an edge to sweep its cells, and a corner's
   bool pivot_turns = true;
-  double turn_tip_speed_m_s = 2.0;  // speed of the node farthest from the pivot; above the
+  double turn_tip_speed_m_s = 1.25;  // speed of the node farthest from the pivot; above the
                                     // sampling speed the turn pauses sampling
   int pause_lead_steps = 4;         // hold still this long before a paused turn (as SoNS-RW)
   bool sample_near_pivot = true;    // in a paused turn, nodes still slow enough keep sampling
