@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 import summary
-from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics
+from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics, report_failures
 
 PAPER_APPROACHES = ["rb", "ldr-random", "ldr-repulsive", "pm", "sons-bs", "sons-rw"]  # the default plan
 APPROACHES = PAPER_APPROACHES + ["sons-arw"]  # every known one; sons-arw (SoNS-ARW) is beyond the paper
@@ -318,12 +318,7 @@ def main(argv):
     except OSError as e:  # a results folder that cannot be made or written, say
         print(f"experiment: {e.strerror or e}: {e.filename or ''}", file=sys.stderr)
         return 1
-    if failures:
-        print(f"experiment: {len(failures)} runs failed (rerun to retry them):", file=sys.stderr)
-        for f in failures:
-            print(f"  {f}", file=sys.stderr)
-        return 1
-    return 0
+    return report_failures("experiment", failures)
 
 
 if __name__ == "__main__":

@@ -12,6 +12,7 @@ import shutil
 import signal
 import threading
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -38,6 +39,16 @@ def is_done(spec: RunSpec, results: Path) -> bool:
 def load_metrics(spec: RunSpec, results: Path) -> dict:
     with open(spec.folder(results) / "metrics.json") as f:
         return json.load(f)
+
+
+def report_failures(prog: str, failures: list) -> int:
+    """The exit code of a command whose runs are done: 1 with the failed runs listed, else 0."""
+    if not failures:
+        return 0
+    print(f"{prog}: {len(failures)} runs failed (rerun to retry them):", file=sys.stderr)
+    for f in failures:
+        print(f"  {f}", file=sys.stderr)
+    return 1
 
 
 def git_revision() -> str:

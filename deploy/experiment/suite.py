@@ -20,7 +20,7 @@ from pathlib import Path
 
 import suite_summary
 from experiment import APPROACHES, UsageError, clock, prepare_results
-from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics
+from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics, report_failures
 
 DEFAULT_INDEX = ROOT / "deploy" / "configs" / "arenas" / "suite.yaml"
 DEFAULT_APPROACHES = ["rb", "sons-bs", "sons-rw", "sons-arw"]
@@ -322,12 +322,7 @@ def main(argv):
     except OSError as e:
         print(f"suite: {e.strerror or e}: {e.filename or ''}", file=sys.stderr)
         return 1
-    if failures:
-        print(f"suite: {len(failures)} runs failed (rerun to retry them):", file=sys.stderr)
-        for f in failures:
-            print(f"  {f}", file=sys.stderr)
-        return 1
-    return 0
+    return report_failures("suite", failures)
 
 
 if __name__ == "__main__":
