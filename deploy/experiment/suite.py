@@ -46,6 +46,9 @@ def parse_args(argv):
                    help="first seed (default 101: the report; tuning uses seeds 1-30 on the train arenas)")
     p.add_argument("--jobs", type=int, default=0, help="runs in parallel (default 0 = one per core)")
     p.add_argument("--run-timeout-s", type=float, default=1800.0, help="stop a run still going after this")
+    p.add_argument("--overlay", type=Path,
+                   help="a scenario YAML merged over every arena's scenario (an ablation: one rule off, say); "
+                        "the scenarios are written beside the runs")
     p.add_argument("--max-time-s", type=float,
                    help="override every arena's world.max_time_s (short test runs); the scenarios are written beside the runs")
     p.add_argument("--out", type=Path, default=ROOT / "runs" / "suite",
@@ -146,15 +149,28 @@ def groups_of(arenas, approaches, starts):
     return out
 
 
-def scenario_for(arena, start, out, max_time_s):
-    """The arena's scenario file, or, for the scattered start or a max time override, a variant
-    of it written into <out>/<arena>/<start>.yaml."""
-    if start != "scattered" and max_time_s is None:
+def merged(base, overlay):
+    """overlay's keys over base's, section by section."""
+    for key, value in overlay.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            merged(base[key], value)
+        else:
+            base[key] = value
+    return base
+
+
+def scenario_for(arena, start, out, max_time_s, overlay=None):
+    """The arena's scenario file, or, for the scattered start, a max time override or an overlay,
+    a variant of it written into <out>/<arena>/<start>.yaml."""
+    if start != "scattered" and max_time_s is None and overlay is None:
         return arena["path"]
     import yaml
     data = load_yaml(arena["path"], "arena scenario")
-    world = data.setdefault("world", {})
     changes = []
+    if overlay is not None:
+        merged(data, overlay["data"])
+        changes.append(f"{overlay['path']} over it")
+    world = data.setdefault("world", {})
     if start == "scattered":
         world.setdefault("sons_start", {})["kind"] = "scattered"
         changes.append("world.sons_start.kind: scattered")
@@ -184,7 +200,7 @@ def run_all(plan, groups, revision):
     jobs, runners, total = [], [], 0
     for arena, start, approaches in groups:
         folder = folder_of(plan["out"], arena, start)
-        scenario = scenario_for(arena, start, plan["out"], plan["max_time_s"])
+        scenario = scenario_for(arena, start, plan["out"], plan["max_time_s"], plan["overlay"])
         prepare_results({"out": folder, "scenario": scenario, "backend": "inprocess", "approaches": approaches,
                          "runs": plan["runs"], "first_seed": plan["first_seed"]}, revision)
         runner = Runner(folder, scenario, "inprocess", plan["build_dir"], plan["run_timeout_s"], revision)
@@ -272,6 +288,7 @@ def write_record(plan, index, approaches, starts, arenas, revision):
               "index_sha256": hashlib.sha256(index.read_bytes()).hexdigest(),
               "arenas": [a["name"] for a in arenas], "approaches": approaches, "starts": starts,
               "runs": plan["runs"], "first_seed": plan["first_seed"], "max_time_s": plan["max_time_s"],
+              "overlay": plan["overlay"]["path"] if plan["overlay"] else None,
               "git_revision": revision}
     plan["out"].mkdir(parents=True, exist_ok=True)
     (plan["out"] / "suite.json").write_text(json.dumps(record, indent=2) + "\n")
@@ -299,7 +316,12 @@ def main(argv):
             return 0
         plan = {"out": args.out.resolve(), "runs": args.runs, "first_seed": args.first_seed,
                 "jobs": args.jobs or os.cpu_count() or 1, "run_timeout_s": args.run_timeout_s,
-                "max_time_s": args.max_time_s, "build_dir": args.build_dir.resolve()}
+                "max_time_s": args.max_time_s, "build_dir": args.build_dir.resolve(), "overlay": None}
+        if args.overlay is not None:
+            data = load_yaml(args.overlay, "overlay")
+            if not isinstance(data, dict):
+                raise UsageError(f"overlay {args.overlay}: expected a mapping of scenario keys")
+            plan["overlay"] = {"path": str(args.overlay), "data": data}
         groups = groups_of(arenas, approaches, starts)
         failures = []
         if not args.summary_only:

@@ -1,6 +1,7 @@
 """The arena suite: deploy/lib/arena_suite.py's arenas (deterministic, committed as generated,
 convex, within the brief's sizes) and deploy/experiment/suite.py end to end on a tiny suite."""
 import csv
+import json
 import math
 import shutil
 import subprocess
@@ -255,6 +256,21 @@ class TinySuite(unittest.TestCase):
         self.assertEqual(again.returncode, 0, again.stderr)
         self.assertIn("4 already done, 0 to run", again.stdout)
         self.assertEqual([line for line in again.stdout.splitlines() if line.startswith("[")], [])
+
+
+@unittest.skipUnless(cpp_has_the_relative_starts(), "no inproc_run that reads world.start.edge")
+class Overlay(unittest.TestCase):
+    def test_an_overlay_is_merged_over_every_arena_and_runs(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            overlay = Path(tmp) / "off.yaml"
+            overlay.write_text("controllers:\n  sons_arw:\n    crab_legs: false\n")
+            r = suite(Path(tmp) / "suite", "--arenas", "square-20", "--approaches", "sons-arw", "--starts", "formed",
+                      "--runs", "1", "--jobs", "1", "--max-time-s", "200", "--overlay", str(overlay))
+            self.assertEqual(r.returncode, 0, r.stdout[-2000:] + r.stderr)
+            variant = yaml.safe_load((Path(tmp) / "suite" / "square-20" / "formed.yaml").read_text())
+            self.assertIs(variant["controllers"]["sons_arw"]["crab_legs"], False)
+            self.assertEqual(variant["controllers"]["sons"], scenario({"file": "square-20.yaml"})["controllers"]["sons"])
+            self.assertEqual(json.loads((Path(tmp) / "suite" / "suite.json").read_text())["overlay"], str(overlay))
 
 
 @unittest.skipUnless(cpp_has_the_relative_starts(), "no inproc_run that reads world.start.edge")
