@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[2]
 CONFIGS = ROOT / "deploy" / "configs" / "sons_arw"
 # (name in the table, override file or None for the defaults)
 VARIANTS = [
-    ("all rules (turn tip 2.0 m/s)", None),
+    ("all rules (turn tip 1.25 m/s)", None),
     ("without keep_inside (legs end and turns as SoNS-RW's)", "without_keep_inside.yaml"),
     ("without pivot_turns (turns about the brain, after backing off)", "without_pivot_turns.yaml"),
     ("without edge_strips", "without_edge_strips.yaml"),
@@ -22,8 +22,15 @@ VARIANTS = [
     ("without sample_near_pivot", "without_sample_near_pivot.yaml"),
     ("turn tip 1.0 m/s (no pause)", "tip_speed_1.0.yaml"),
     ("turn tip 1.5 m/s", "tip_speed_1.5.yaml"),
+    ("turn tip 2.0 m/s (the default before the arena suite)", "tip_speed_2.0.yaml"),
     ("turn tip 2.5 m/s", "tip_speed_2.5.yaml"),
     ("turn tip 3.0 m/s (SoNS-RW's preparation speed)", "tip_speed_3.0.yaml"),
+    ("without crab_legs (and so without corner sweeps)", "without_crab_legs.yaml"),
+    ("without observed_memory (the formation's places marked swept)", "without_observed_memory.yaml"),
+    ("without restrip (no tail strips)", "without_restrip.yaml"),
+    ("without shift_back", "without_shift_back.yaml"),
+    ("revisit_value 1 (swept ground as fresh as new after the horizon)", "revisit_1.yaml"),
+    ("inside_margin_m 0.5", "inside_margin_0.5.yaml"),
     ("scattered start", "scattered.yaml"),
 ]
 
