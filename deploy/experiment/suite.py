@@ -18,6 +18,7 @@ import threading
 import time
 from pathlib import Path
 
+import summary
 import suite_summary
 from experiment import APPROACHES, UsageError, clock, prepare_results
 from runner import ROOT, RunFailed, Runner, RunSpec, git_revision, is_done, load_metrics, report_failures
@@ -271,8 +272,8 @@ def summarise(plan, groups, arenas):
     rows = suite_summary.arena_rows(arenas, records)
     families = suite_summary.family_rows(rows)
     out = plan["out"]
-    suite_summary.write_csv(rows, out / "suite_summary.csv")
-    suite_summary.write_csv(families, out / "suite_families.csv", suite_summary.FAMILY_COLUMNS)
+    summary.write_csv(rows, out / "suite_summary.csv", suite_summary.COLUMNS)
+    summary.write_csv(families, out / "suite_families.csv", suite_summary.FAMILY_COLUMNS)
     seeds = f"{plan['first_seed']}-{plan['first_seed'] + plan['runs'] - 1}"
     per_family = suite_summary.family_markdown(families)
     (out / "suite_summary.md").write_text(suite_summary.arena_markdown(rows, plan["runs"], seeds) + per_family)

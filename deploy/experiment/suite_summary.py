@@ -5,10 +5,10 @@ A run's record is its metrics.json. CCT statistics are over the runs that comple
 over every run (as summary.py does). "/ RB" is the mean CCT over RB's mean CCT in the same arena;
 RB starts from the decentralised strip, and its runs are the reference for every start kind.
 """
-import csv
 import math
 
 from summary import PAPER_NAMES, _cell, mean_sd, ordered, ratio
+
 
 START_ORDER = ["decentralised", "formed", "scattered"]
 
@@ -88,14 +88,6 @@ def family_rows(rows):
                             "worst_arena": worst["arena"] if worst else "",
                             "runs": sum(r["runs"] for r in mine), "completed": sum(r["completed"] for r in mine)})
     return out
-
-
-def write_csv(rows, path, columns=COLUMNS):
-    with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=columns)
-        w.writeheader()
-        for row in rows:
-            w.writerow({k: _cell(row[k], 6) for k in columns})
 
 
 def _name(approach):

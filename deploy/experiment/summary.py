@@ -69,12 +69,12 @@ def _cell(value, digits):
     return str(value)
 
 
-def write_csv(rows, path):
+def write_csv(rows, path, columns=COLUMNS):
     with open(path, "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
+        w = csv.DictWriter(f, fieldnames=columns)
         w.writeheader()
         for row in rows:
-            w.writerow({k: _cell(row[k], 6) for k in COLUMNS})
+            w.writerow({k: _cell(row[k], 6) for k in columns})
 
 
 def markdown_table(rows):
