@@ -229,6 +229,10 @@ controllers:
     shift_back: true    # a candidate leg: shift along the edge met by the line's length, then sweep back beside
     crab_legs: true     # a leg may fly with the line parallel to an edge met (into a corner along the other edge)
     crab_max_deg: 60    # ... its travel at most this far off the line's normal (the swath narrows by its cosine)
+    fresh_targets: false  # in the tail, legs aimed at the corners' tips and the nearest unswept cells (shift, turn,
+                        # sweep on); off by default: mixed on the training arenas (docs/ARENA_SUITE.md)
+    target_candidates: 6  # ... this many cells aimed at, a quarter of the line apart at least
+    corner_margin_m: 0.05 # ... a corner's tip visited this near both its edges
     lookahead_lines: 2  # a leg's fresh ground is counted this many line lengths ahead at most, or as far
                         # as the longest leg flown so far (no length of the arena is a parameter)
     min_leg_m: 2.0      # a heading whose leg would end sooner is not taken

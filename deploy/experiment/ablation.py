@@ -31,6 +31,7 @@ VARIANTS = [
     ("without shift_back", "without_shift_back.yaml"),
     ("revisit_value 1 (swept ground as fresh as new after the horizon)", "revisit_1.yaml"),
     ("inside_margin_m 0.5", "inside_margin_0.5.yaml"),
+    ("with fresh_targets (aimed legs in the tail; off by default)", "fresh_targets.yaml"),
     ("scattered start", "scattered.yaml"),
 ]
 

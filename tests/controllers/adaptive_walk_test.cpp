@@ -256,6 +256,52 @@ TEST(SonsArwArenas, EveryNodeStaysInsideAndTheLineReachesIntoEveryCorner) {
   }
 }
 
+// fresh_targets: once less ground never swept is left than a line's width, the line is aimed at what
+// is left, a corner's tip first: a sampling node comes within corner_margin_m of both its edges
+// (0.19 m from a 30-degree tip), where inside_margin_m alone stops it at 0.77 m.
+TEST(SonsArwArenas, AimedLegsTakeASamplingNodeIntoEveryCornersTip) {
+  for (const bool aimed : {true, false}) {
+    SonsArwParams p;
+    p.fresh_targets = aimed;
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      SCOPED_TRACE(::testing::Message() << (aimed ? "aimed" : "not aimed") << ", seed " << seed);
+      const auto& arena = kArenas[0];
+      RigidLine line(p, seed, arena.brain, 90, edges_of(arena.vertices));
+      std::vector<double> nearest(arena.vertices.size(), 1e9);
+      double worst = 1e9;
+      for (int k = 0; k < 12000; ++k) {
+        line.step();
+        worst = std::min(worst, line.clearance());
+        for (std::size_t v = 0; v < arena.vertices.size(); ++v) {
+          for (int n = 0; n < kLine.size(); ++n) {
+            if (kLine.node(n).role == controllers::NodeRole::Sampling) nearest[v] = std::min(nearest[v], (line.node(n) - arena.vertices[v]).norm());
+          }
+        }
+      }
+      EXPECT_GE(worst, 0.0);
+      const double tip = *std::max_element(nearest.begin(), nearest.end());  // the corner reached least deep
+      if (aimed) {
+        EXPECT_LT(tip, 0.35);
+      } else {
+        EXPECT_GT(tip, 0.7);
+      }
+    }
+  }
+}
+
+TEST(SonsArwArenas, TheCornerTipsAreWhereBothEdgesAreTheCornerMarginAway) {
+  AdaptiveWalkSweep walk(SonsArwParams{}, 1.0, kLine);
+  walk.edges().observe({0, 0}, 5, {0, 1});   // y >= -5
+  walk.edges().observe({0, 0}, 5, {-1, 0});  // x <= 5
+  walk.edges().observe({0, 0}, 5, {1, 0});   // x >= -5
+  const auto tips = walk.corner_tips();
+  ASSERT_EQ(tips.size(), 2u);  // the two corners of the edges met; the parallel pair meets nowhere
+  for (const auto& t : tips) {
+    EXPECT_NEAR(t.y(), -5 + 0.05, 1e-9);
+    EXPECT_NEAR(std::abs(t.x()), 5 - 0.05, 1e-9);
+  }
+}
+
 TEST(SonsArwArenas, AdjacentEdgesFiveDegreesApartAreRememberedAsTwo) {
   RigidLine line(SonsArwParams{}, 1, kArenas[2].brain, 90, edges_of(kArenas[2].vertices));
   for (int k = 0; k < 12000; ++k) line.step();

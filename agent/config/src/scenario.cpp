@@ -376,6 +376,10 @@ void read_sons_arw(YamlSection r, controllers::SonsArwParams& p) {
   r.get("crab_legs", p.crab_legs);
   r.get("crab_max_deg", p.crab_max_deg);
   require_range(r, "crab_max_deg", p.crab_max_deg, 0, 89);
+  r.get("fresh_targets", p.fresh_targets);
+  r.get("target_candidates", p.target_candidates);
+  read_non_negative(r, "corner_margin_m", p.corner_margin_m);
+  require_range(r, "target_candidates", p.target_candidates, 1, 100);
   read_positive(r, "lookahead_lines", p.lookahead_lines);
   read_non_negative(r, "min_leg_m", p.min_leg_m);
   read_non_negative(r, "overshoot_m", p.overshoot_m);

@@ -22,6 +22,10 @@ constexpr double kBackoffStep = 2.0;  // m: the back-offs tried before a turn
 constexpr double kLeastLeg = 0.2;  // m: a leg out of a wedge, when no turn leaves room for min_leg_m
 constexpr double kTailGrowth = 0.02;  // the memory grows less than this in memory_horizon_s: the tail
 constexpr double kSamplingBand = 0.3;  // m: a UAV seen this near the sampling altitude is sampling
+constexpr double kTipReach = 0.3;  // m: a sampling UAV seen this near a corner's tip has visited it
+constexpr int kTipAttempts = 3;
+constexpr double kShiftBraking = 0.5;      // m/s^2: an aimed shift slows down into its end...
+constexpr double kLeastShiftSpeed = 0.1;   // m/s: ... to this speed at least     // legs aimed at one corner's tip at most
 constexpr double kOutwardLeave = 0.26;  // sin 15 degrees: a line partly outside heads in at least this steeply
 }  // namespace
 
@@ -38,6 +42,13 @@ AdaptiveWalkSweep::AdaptiveWalkSweep(const SonsArwParams& p, double speed_m_s, c
     if (offsets_.back().y() < offsets_[right].y()) right = n;
   }
   line_length_ = (offsets_[left] - offsets_[right]).norm();
+  if (!sampling_.empty()) {
+    const auto by_y = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.y() < b.y(); };
+    aimers_ = {*std::max_element(sampling_.begin(), sampling_.end(), by_y),
+               *std::min_element(sampling_.begin(), sampling_.end(), by_y),
+               *std::min_element(sampling_.begin(), sampling_.end(),
+                                 [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.norm() < b.norm(); })};
+  }
   pivots_ = {Eigen::Vector2d::Zero()};
   // Without keep_inside, a turn about an end could swing the brain around a corner, out of its
   // camera's sight of every edge: such a line turns about the brain, as SoNS-RW's does.
@@ -85,6 +96,126 @@ double AdaptiveWalkSweep::room_ahead(const Pose& from, const Eigen::Vector2d& di
     room = std::min(room, (line_clearance(e, from) - p_.inside_margin_m) / closing);
   }
   return std::max(0.0, room);
+}
+
+bool AdaptiveWalkSweep::inside(const Pose& pose, double margin) const {
+  return std::all_of(edges_.edges().begin(), edges_.edges().end(),
+                     [&](const KnownEdge& e) { return line_clearance(e, pose) >= margin - 1e-6; });
+}
+
+std::vector<Eigen::Vector2d> AdaptiveWalkSweep::corner_tips() const {
+  std::vector<Eigen::Vector2d> tips;
+  const auto& known = edges_.edges();
+  for (std::size_t i = 0; i < known.size(); ++i) {
+    for (std::size_t j = i + 1; j < known.size(); ++j) {
+      const Eigen::Vector2d &a = known[i].normal, &b = known[j].normal;
+      const double det = a.x() * b.y() - a.y() * b.x();
+      if (std::abs(det) < kParallel) continue;
+      // Where both edges' lines are corner_margin_m away: a . p + offset_a = m, b . p + offset_b = m.
+      const double ra = p_.corner_margin_m - known[i].offset, rb = p_.corner_margin_m - known[j].offset;
+      const Eigen::Vector2d tip((ra * b.y() - rb * a.y()) / det, (a.x() * rb - b.x() * ra) / det);
+      if (edges_.clearance(tip) >= p_.corner_margin_m - 1e-6) tips.push_back(tip);  // a corner of the edges met
+    }
+  }
+  return tips;
+}
+
+std::vector<AdaptiveWalkSweep::Target> AdaptiveWalkSweep::unswept_targets(const Pose& from, double time_s,
+                                                                          std::size_t& never) const {
+  // The cells never swept within a lookahead of the brain and inside every edge met, each as the
+  // nearest point of it a node may stand on; the nearest first, a quarter of the line apart.
+  const double reach = lookahead(), c = p_.memory_cell_m;
+  std::vector<Target> targets;
+  for (const auto& tip : corner_tips()) {
+    const auto key = swept_.key(tip);
+    const bool visited = std::any_of(visited_tips_.begin(), visited_tips_.end(),
+                                     [&](const Eigen::Vector2d& v) { return (v - tip).norm() < kTipReach; });
+    const auto aimed = aimed_.find(key);
+    if (!visited && (aimed == aimed_.end() || aimed->second < kTipAttempts) && (tip - from.position).norm() <= reach) {
+      targets.push_back({tip, key, true});
+    }
+  }
+  std::vector<std::pair<double, Eigen::Vector2d>> found;
+  const auto lo = [&](double v) { return static_cast<std::int64_t>(std::floor((v - reach) / c)); };
+  const auto hi = [&](double v) { return static_cast<std::int64_t>(std::floor((v + reach) / c)); };
+  never = 0;
+  for (auto ix = lo(from.position.x()); ix <= hi(from.position.x()); ++ix) {
+    for (auto iy = lo(from.position.y()); iy <= hi(from.position.y()); ++iy) {
+      Eigen::Vector2d q((static_cast<double>(ix) + 0.5) * c, (static_cast<double>(iy) + 0.5) * c);
+      const auto key = swept_.key(q);
+      if (edges_.clearance(q) < 0 || swept_.freshness_of(key, time_s) < 1 - 1e-9) continue;
+      ++never;
+      if (aimed_.count(key)) continue;
+      for (int pass = 0; pass < 2; ++pass) {
+        for (const auto& e : edges_.edges()) {
+          const double d = e.distance(q);
+          if (d < p_.inside_margin_m) q += (p_.inside_margin_m - d) * e.normal;
+        }
+      }
+      if (swept_.key(q) != key || edges_.clearance(q) < p_.inside_margin_m - 1e-6) continue;  // no foothold in it
+      found.emplace_back((q - from.position).squaredNorm(), q);
+    }
+  }
+  std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const double apart = 0.25 * line_length_;
+  const std::size_t corners = targets.size();
+  for (const auto& f : found) {
+    if (targets.size() - corners >= static_cast<std::size_t>(p_.target_candidates)) break;
+    if (std::all_of(targets.begin() + static_cast<std::ptrdiff_t>(corners), targets.end(),
+                    [&](const Target& t) { return (t.point - f.second).norm() >= apart; })) {
+      targets.push_back({f.second, swept_.key(f.second), false});
+    }
+  }
+  return targets;
+}
+
+std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_targeted(const Pose& from, double time_s,
+                                                                         const std::vector<Target>& targets) const {
+  std::optional<Turn> best;
+  std::vector<double> yaws{from.yaw};
+  for (const auto& e : edges_.edges()) {
+    yaws.push_back(std::atan2(e.normal.y(), e.normal.x()));   // the line parallel to the edge
+    yaws.push_back(std::atan2(e.normal.x(), -e.normal.y()));  // the line across it
+  }
+  for (const auto& target : targets) {
+    const double margin = target.corner ? std::min(p_.corner_margin_m, p_.inside_margin_m) : p_.inside_margin_m;
+    for (const double wanted : yaws) {
+      // A rotation too small to turn is not turned: the line shifts at the yaw it has.
+      const bool turning = std::abs(wrap_angle(wanted - from.yaw)) >= kHeadingTolerance;
+      const double yaw = turning ? wanted : from.yaw, rotation = wrap_angle(yaw - from.yaw);
+      for (const auto& aimer : aimers_) {
+        const Eigen::Vector2d brain = target.point - rotate(aimer, yaw);
+        const Pose at{brain, yaw}, shifted{brain, from.yaw};
+        if (!inside(at, margin)) continue;
+        // Shift, then turn at the target; else turn where the line is, then shift.
+        const bool shift_first = inside(shifted, margin) && (!turning || keeps_inside(shifted, Eigen::Vector2d::Zero(), rotation));
+        if (!shift_first && turning && !keeps_inside(from, Eigen::Vector2d::Zero(), rotation)) continue;
+        const double shift = (brain - from.position).norm();
+        const Eigen::Vector2d way = shift > 1e-9 ? Eigen::Vector2d((brain - from.position) / shift) : Eigen::Vector2d::Zero();
+        double turn_s = std::abs(rotation) * far_radius(Eigen::Vector2d::Zero()) / p_.turn_tip_speed_m_s;
+        if (turn_paused() && turning) turn_s += p_.pause_lead_steps * period_s_;
+        for (const double sign : {1.0, -1.0}) {
+          const Eigen::Vector2d direction = sign * heading_vector(yaw);
+          Turn t;
+          t.rotation = rotation;
+          t.yaw = yaw;
+          t.heading = std::atan2(direction.y(), direction.x());
+          (shift_first ? t.backoff_m : t.approach_m) = shift;
+          (shift_first ? t.back : t.approach) = way;
+          t.time_s = shift / speed_ + turn_s;
+          // A corner's tip is the whole visit (the next plan leads out of it); a cell is swept on through.
+          t.leg_m = room_ahead(at, direction);
+          if (!target.corner && t.leg_m < kLeastLeg) continue;
+          if (target.corner && t.leg_m < kLeastLeg) t.leg_m = 0;  // the visit is the leg
+          t.fresh = (target.corner ? 1 : 0) + (t.leg_m > 0 ? fresh_along(at, direction, t.leg_m, time_s + t.time_s) : 0);
+          t.targeted = true;
+          t.target_cell = target.key;
+          if (t.fresh >= 1 && (!best || t.value(speed_) > best->value(speed_))) best = t;
+        }
+      }
+    }
+  }
+  return best;
 }
 
 double AdaptiveWalkSweep::fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m,
@@ -235,6 +366,15 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::plan(const Pose& from,
     if (!p_.fresh_heading) return t;
     if (!best || t->value(speed_) > best->value(speed_)) best = t;
   }
+  if (p_.fresh_targets && p_.fresh_heading && crossed.empty()) {
+    // The tail: less ground never swept nearby than a line's width of it. What is left (the corners'
+    // tips, scattered cells) is aimed at directly, before any ground swept once is swept again.
+    std::size_t never = 0;
+    const auto targets = unswept_targets(from, time_s, never);
+    if (never < sampling_.size()) {
+      if (auto t = best_targeted(from, time_s, targets)) return t;
+    }
+  }
   if (best) return best;
   // No random heading has room (they were few, or the corner is tight): every 10 degrees, the
   // longest leg outside the excluded sector, else the longest leg at all, else any turn that keeps
@@ -297,11 +437,18 @@ void AdaptiveWalkSweep::remember(hal::Robot& robot) {
     const double t = robot.clock().time_s();
     const auto* seen = p_.observed_memory ? robot.relative_positioning() : nullptr;
     int marked = 0;
+    const auto tips = p_.fresh_targets && seen ? corner_tips() : std::vector<Eigen::Vector2d>{};
     if (seen) {
       const double below = sampling_altitude_ - state.altitude;
       for (const auto& n : seen->neighbours()) {
         if (std::abs(n.position.z() - below) > kSamplingBand) continue;
-        swept_.mark(pose_.position + rotate(Eigen::Vector2d(n.position.head<2>()), pose_.yaw), t);
+        const Eigen::Vector2d at = pose_.position + rotate(Eigen::Vector2d(n.position.head<2>()), pose_.yaw);
+        swept_.mark(at, t);
+        if (p_.fresh_targets) {
+          for (const auto& tip : tips) {
+            if ((at - tip).norm() < kTipReach) visited_tips_.push_back(tip);
+          }
+        }
         ++marked;
       }
     }
@@ -347,15 +494,38 @@ BrainMotion AdaptiveWalkSweep::start_leg_or_turn(hal::Robot& robot, const Eigen:
     t = escape;
   }
   turn_ = *t;
+  if (turn_.targeted) ++aimed_[turn_.target_cell];
   planned_edges_ = edges_.edges().size();
-  robot.log().debug("SoNS-ARW step {}: at ({:.1f}, {:.1f}) yaw {:.1f}, edge {} of {}: turn {:.1f} deg about ({:.1f}, {:.1f}), leg {:.1f} m, fresh {:.0f}{}",
+  robot.log().debug("SoNS-ARW step {}: at ({:.1f}, {:.1f}) yaw {:.1f}, edge {} of {}: turn {:.1f} deg about ({:.1f}, {:.1f}), leg {:.1f} m, fresh {:.0f}, shift {:.1f} m{}",
                     robot.clock().step(), pose_.position.x(), pose_.position.y(), hal::rad2deg(pose_.yaw),
                     met ? static_cast<int>(*met) : -1, edges_.edges().size(), hal::rad2deg(t->rotation), t->pivot.x(),
-                    t->pivot.y(), t->leg_m, t->fresh, t->strip ? " along the edge" : "");
+                    t->pivot.y(), t->leg_m, t->fresh, t->backoff_m + t->approach_m, t->strip ? " along the edge" : "");
   phase_ = turn_.backoff_m > 0 ? Phase::BackOff : turn_paused() ? Phase::Pause : Phase::Turn;
   pause_steps_ = 0;
   backed_m_ = 0;
+  approached_m_ = 0;
   return advance(robot);
+}
+
+std::optional<BrainMotion> AdaptiveWalkSweep::shift_motion(const Eigen::Vector2d& way, double length_m, double& done_m) const {
+  // An aimed shift brakes into its end (a corner's tip lies corner_margin_m from two edges, and the
+  // formation's nodes lag the brain); other shifts keep the sampling speed.
+  const double left = length_m - done_m;
+  const double v = turn_.targeted ? std::min(speed_, std::max(kLeastShiftSpeed, std::sqrt(2 * kShiftBraking * left))) : speed_;
+  if (v * period_s_ > left + 1e-9) return std::nullopt;
+  done_m += v * period_s_;
+  BrainMotion m;
+  m.velocity = v * rotate(way, -pose_.yaw);
+  return m;
+}
+
+BrainMotion AdaptiveWalkSweep::begin_leg(hal::Robot& robot) {
+  leg_heading_ = turn_.heading;
+  // A corner's tip visited is the whole leg: the line, within corner_margin_m of two edges, plans
+  // its way out from there rather than fly a step on.
+  if (turn_.targeted && turn_.leg_m <= 0) return start_leg_or_turn(robot, heading_vector(turn_.heading), std::nullopt);
+  phase_ = Phase::Leg;
+  return leg_motion();
 }
 
 BrainMotion AdaptiveWalkSweep::leg_motion() const {
@@ -395,29 +565,32 @@ BrainMotion AdaptiveWalkSweep::advance(hal::Robot& robot) {
   if (p_.keep_inside && edges_.edges().size() != planned_edges_) {
     planned_edges_ = edges_.edges().size();
     const double step = speed_ * period_s_ + speed_ * speed_ / (2 * p_.max_accel_m_s2);
-    const bool blocked = phase_ == Phase::BackOff
-                             ? room_ahead(pose_, turn_.back) < std::min(step, turn_.backoff_m - backed_m_)
-                             : !keeps_inside(pose_, turn_.pivot, wrap_angle(turn_.yaw - pose_.yaw));
+    const bool blocked =
+        phase_ == Phase::BackOff    ? room_ahead(pose_, turn_.back) < std::min(step, turn_.backoff_m - backed_m_)
+        : phase_ == Phase::Approach ? room_ahead(pose_, turn_.approach) < std::min(step, turn_.approach_m - approached_m_)
+                                    : !keeps_inside(pose_, turn_.pivot, wrap_angle(turn_.yaw - pose_.yaw));
     if (blocked) {
       robot.log().debug("SoNS-ARW step {}: an edge first seen blocks the turn: planning again", robot.clock().step());
       return start_leg_or_turn(robot, heading_vector(leg_heading_), std::nullopt);
     }
   }
   if (phase_ == Phase::BackOff) {
-    if (backed_m_ + speed_ * period_s_ <= turn_.backoff_m + 1e-9) {
-      backed_m_ += speed_ * period_s_;
-      BrainMotion m;
-      m.velocity = speed_ * rotate(turn_.back, -pose_.yaw);
-      return m;
-    }
+    if (const auto m = shift_motion(turn_.back, turn_.backoff_m, backed_m_)) return *m;
     phase_ = turn_paused() ? Phase::Pause : Phase::Turn;
+  }
+  if (phase_ == Phase::Approach) {
+    sampling_paused_ = false;
+    if (const auto m = shift_motion(turn_.approach, turn_.approach_m, approached_m_)) return *m;
+    return begin_leg(robot);
   }
   const double remaining = wrap_angle(turn_.yaw - robot.flight().state().yaw);
   if (std::abs(remaining) < kHeadingTolerance) {
-    phase_ = Phase::Leg;
-    leg_heading_ = turn_.heading;
+    if (turn_.approach_m > 0) {
+      phase_ = Phase::Approach;
+      return advance(robot);
+    }
     sampling_paused_ = false;
-    return leg_motion();
+    return begin_leg(robot);
   }
   BrainMotion m;
   sampling_paused_ = turn_paused();

@@ -14,7 +14,11 @@
 //    length, then sweep back beside the swath just swept;
 //  - crab_legs: a leg may also fly with the line parallel to an edge met rather than across its
 //    travel (up to crab_max_deg off), so that a line sliding along one edge into a corner lies
-//    along the other edge when it gets there: the corner is swept to its tip.
+//    along the other edge when it gets there: the corner is swept to its tip;
+//  - fresh_targets: candidates aimed at the ground never swept: the line shifts straight and turns
+//    about the brain, or turns and then shifts (the arena is convex, so a shift between two places
+//    inside stays inside), and sweeps on with an end or the middle of its sampling line over one of
+//    the nearest unswept cells: a line laid along an edge slides into the corner's tip.
 // No parameter is a length of the arena: the lookahead and the back-off are in line lengths, and
 // the lookahead grows with the longest leg flown.
 #pragma once
@@ -26,6 +30,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <unordered_map>
 #include <vector>
 
 namespace swarmsweep::controllers {
@@ -50,6 +55,9 @@ struct SonsArwParams {
   bool shift_back = true;          // a candidate: shift along the edge by the line's length, sweep back
   bool crab_legs = true;
   double crab_max_deg = 60;        // a crab leg's travel this far off the line's normal at most
+  bool fresh_targets = false;     // off: on the training arenas it helped the random ones and cost square-80 two runs
+  int target_candidates = 6;       // the nearest unswept cells aimed at, a quarter line apart at least
+  double corner_margin_m = 0.05;   // a corner's tip is visited this near both its edges
   double lookahead_lines = 2;     // a leg's ground is scored this many line lengths ahead at most,
                                   // or as far as the longest leg flown, where no edge is known
   double min_leg_m = 2.0;         // a heading whose leg would end sooner is not taken
@@ -63,7 +71,7 @@ struct SonsArwParams {
 
 class AdaptiveWalkSweep : public SweepBehaviour {
  public:
-  enum class Phase { Leg, BackOff, Pause, Turn };
+  enum class Phase { Leg, BackOff, Pause, Turn, Approach };
   struct Pose {
     Eigen::Vector2d position{0, 0};  // the brain's, odometry frame
     double yaw = 0;
@@ -79,6 +87,10 @@ class AdaptiveWalkSweep : public SweepBehaviour {
     double backoff_m = 0;            // first fly back this far along `back` (odometry frame)
     Eigen::Vector2d back{0, 0};
     double time_s = 0, leg_m = 0, fresh = 0;
+    double approach_m = 0;           // after the turn, fly this far along `approach` (odometry frame)
+    Eigen::Vector2d approach{0, 0};
+    bool targeted = false;          // fresh_targets: aimed at target_cell (a memory key)
+    std::int64_t target_cell = 0;
     double value(double speed) const { return fresh / (time_s + leg_m / speed + 1e-9); }
   };
 
@@ -99,6 +111,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   bool keeps_inside(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   // How far the line can fly along `direction` before a node comes within the margin of an edge met.
   double room_ahead(const Pose& from, const Eigen::Vector2d& direction) const;
+  // Where a node visits each corner of the edges met: corner_margin_m from both edges.
+  std::vector<Eigen::Vector2d> corner_tips() const;
   // The new leg after a leg along `travel` (odometry frame) ended at edge `met`: a strip along it,
   // or the best of the random headings; none if no heading leaves room for a leg.
   std::optional<Turn> plan(const Pose& from, const Eigen::Vector2d& travel, std::optional<std::size_t> met,
@@ -108,6 +122,15 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   std::optional<Turn> best_turn_to(const Pose& from, const Eigen::Vector2d& back, double heading, double time_s,
                                    double min_leg_m) const;
   std::optional<Turn> best_turn_from(const Pose& from, double heading, double time_s, double min_leg_m) const;
+  struct Target {
+    Eigen::Vector2d point{0, 0};
+    std::int64_t key = 0;
+    bool corner = false;
+  };
+  std::optional<Turn> best_targeted(const Pose& from, double time_s, const std::vector<Target>& targets) const;
+  // The corners not yet visited, then the nearest cells never swept; `never` counts those cells.
+  std::vector<Target> unswept_targets(const Pose& from, double time_s, std::size_t& never) const;
+  bool inside(const Pose& pose, double margin) const;
   double fresh_along(const Pose& from, const Eigen::Vector2d& direction, double length_m, double time_s) const;
   std::vector<double> leg_yaws(double heading) const;
   double lookahead() const { return std::max(p_.lookahead_lines * line_length_, longest_leg_m_); }
@@ -118,6 +141,9 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   void remember(hal::Robot& robot);
   BrainMotion advance(hal::Robot& robot);
   BrainMotion leg_motion() const;
+  BrainMotion begin_leg(hal::Robot& robot);
+  // One step of a straight shift along `way`, `done_m` of `length_m` flown; none once it is flown.
+  std::optional<BrainMotion> shift_motion(const Eigen::Vector2d& way, double length_m, double& done_m) const;
   BrainMotion start_leg_or_turn(hal::Robot& robot, const Eigen::Vector2d& travel, std::optional<std::size_t> met);
 
   SonsArwParams p_;
@@ -125,6 +151,7 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   std::vector<Eigen::Vector2d> offsets_;   // every node's place in the brain's body frame
   std::vector<Eigen::Vector2d> sampling_;  // the sampling nodes' places
   std::vector<Eigen::Vector2d> pivots_;    // the brain, then the line's two ends
+  std::vector<Eigen::Vector2d> aimers_;    // the sampling line's two ends and its middle
   EdgeMemory edges_;
   SweptMemory swept_;
   const std::vector<hal::BoundaryDetection>* heard_ = nullptr;
@@ -136,6 +163,7 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   Turn turn_;
   int pause_steps_ = 0;
   double backed_m_ = 0;
+  double approached_m_ = 0;
   bool sampling_paused_ = false;
   double period_s_ = 0.1;
   double line_length_ = 0;   // between the line's two ends
@@ -146,6 +174,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   double growth_since_s_ = 0;      // the memory held growth_cells_ cells then
   std::size_t growth_cells_ = 0;
   mutable std::vector<std::int64_t> cells_;  // fresh_along's scratch
+  std::unordered_map<std::int64_t, int> aimed_;  // targeted legs aimed at each cell so far
+  std::vector<Eigen::Vector2d> visited_tips_;    // corner tips a sampling UAV was seen at
 };
 
 }  // namespace swarmsweep::controllers
