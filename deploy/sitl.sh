@@ -12,11 +12,14 @@
 #   --first-instance  the first instance number (default 0): ports move up with it
 #   --speedup S       ardupilot only: physics S times faster than the wall clock (default 1)
 #   --param N=V       a parameter at start (ardupilot: added to the defaults file; px4: PX4_PARAM_N)
-#   --check           start nothing: print the flight stack that would run (exit 0), or why there is none (exit 1)
+#   --check           start nothing: print the flight stack that would run (exit 0), or say why not:
+#                     exit 3 when it is absent (nothing at its path), exit 1 when it is there but broken
+#                     (not an executable file; a PX4 folder without an executable bin/px4 or etc/)
 # The URLs are also written to DIR/urls.txt, one line per instance: "N URL FOLDER".
+# Exit codes: 2 bad options (or, without --check, no usable flight stack); 1 a SITL instance died.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-usage() { sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; }
 die() { echo "sitl.sh: $1" >&2; exit 2; }
 
 autopilot="" count=1 sitl="" out="" first=0 speedup=1 check=0
@@ -47,17 +50,26 @@ case "${autopilot}" in ardupilot | px4) ;; "") die "--autopilot ardupilot|px4 is
 for p in "${params[@]}"; do [[ "${p}" =~ ^[A-Z0-9_]+=[-+0-9.eE]+$ ]] || die "--param: '${p}' is not NAME=NUMBER"; done
 
 shared="${root}/../shared/sitl"
-missing() {
+# absent MESSAGE: no flight stack at all (--check: 3, which the SITL tests take as "skip").
+# broken MESSAGE: one is there but cannot run (--check: 1, which fails those tests).
+absent() {
+  echo "sitl.sh: $1" >&2
+  exit $((check ? 3 : 2))
+}
+broken() {
   echo "sitl.sh: $1" >&2
   exit $((check ? 1 : 2))
 }
 if [ "${autopilot}" = ardupilot ]; then
   sitl="${sitl:-${ARDUPILOT_SITL:-${shared}/arducopter}}"
-  [ -f "${sitl}" ] && [ -x "${sitl}" ] || missing "no ArduCopter SITL binary at '${sitl}' (set ARDUPILOT_SITL or --sitl; see the README)"
+  [ -e "${sitl}" ] || absent "no ArduCopter SITL binary at '${sitl}' (set ARDUPILOT_SITL or --sitl; see the README)"
+  [ -f "${sitl}" ] && [ -x "${sitl}" ] || broken "'${sitl}' is not an executable file (ArduCopter SITL; ARDUPILOT_SITL or --sitl)"
   defaults="$(dirname "${sitl}")/copter.parm"
 else
   sitl="${sitl:-${PX4_SITL_DIR:-${shared}/px4}}"
-  [ -x "${sitl}/bin/px4" ] && [ -d "${sitl}/etc" ] || missing "no PX4 SITL at '${sitl}' (bin/px4 and etc/; set PX4_SITL_DIR or --sitl; see the README)"
+  [ -e "${sitl}" ] || absent "no PX4 SITL at '${sitl}' (bin/px4 and etc/; set PX4_SITL_DIR or --sitl; see the README)"
+  [ -f "${sitl}/bin/px4" ] && [ -x "${sitl}/bin/px4" ] && [ -d "${sitl}/etc" ] \
+    || broken "'${sitl}' is not a PX4 SITL folder (an executable bin/px4 and etc/; PX4_SITL_DIR or --sitl)"
 fi
 sitl="$(cd "$(dirname "${sitl}")" && pwd)/$(basename "${sitl}")"
 if ((check)); then

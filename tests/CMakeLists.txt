@@ -81,8 +81,8 @@ foreach(script ${integration_scripts})
   add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 endforeach()
-# Bad input opens no DDS and runs nothing: it can run beside anything.
-set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
+# Bad input and the SITL check open no DDS and run nothing: they can run beside anything.
+set_tests_properties(integration.test_bad_input integration.test_sitl_check PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
 foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
   swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()

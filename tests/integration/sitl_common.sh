@@ -1,16 +1,20 @@
 # Shared set-up of the SITL scenarios (sourced after common.sh): finding the flight stacks, starting
 # one SITL instance with deploy/sitl.sh (which also finds them: ARDUPILOT_SITL, PX4_SITL_DIR, as
 # deploy/test.sh sets them, else ../shared/sitl/), the test ground station (tests/sitl/gcs.js) and an agent.
-# A test whose flight stack is missing exits 77, which ctest reports as skipped.
-SITL_SCRIPT="${here}/../../deploy/sitl.sh"
+# A test whose flight stack is absent exits 77, which ctest reports as skipped; a broken one fails.
+SITL_SCRIPT="${SITL_SCRIPT:-${here}/../../deploy/sitl.sh}"  # a test of this file may point it elsewhere
 GCS_JS="${here}/../sitl/gcs.js"
 
-# sitl_available PROFILE: deploy/sitl.sh finds that flight stack; else says why and returns 1.
+# sitl_available PROFILE: deploy/sitl.sh finds that flight stack (0); it is absent, said why (1);
+# any other outcome of --check (a broken flight stack or script) fails the test.
 sitl_available() {
-  local reason
-  reason="$("${SITL_SCRIPT}" --autopilot "$1" --check 2>&1)" && return 0
-  echo "SKIPPED: ${reason#sitl.sh: }"
-  return 1
+  local reason status=0
+  reason="$("${SITL_SCRIPT}" --autopilot "$1" --check 2>&1)" || status=$?
+  case "${status}" in
+    0) return 0 ;;
+    3) echo "SKIPPED: ${reason#sitl.sh: }"; return 1 ;;
+    *) fail "deploy/sitl.sh --autopilot $1 --check failed with exit ${status}: ${reason}" ;;
+  esac
 }
 
 # stop_sitl: stops every SITL this test started (deploy/sitl.sh stops its flight stacks on
