@@ -227,3 +227,7 @@ add_test(NAME faults.kill_loop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_loop.sh ${CMAKE_BINARY_DIR} --runs 20 --long
                  --out ${CMAKE_BINARY_DIR}/test-output/faults.kill_loop)
 set_tests_properties(faults.kill_loop PROPERTIES LABELS faults ${cpu_heavy} TIMEOUT 2400 SKIP_RETURN_CODE 77)
+# The campaign report's checks against crafted run folders (seconds, no DDS).
+add_test(NAME faults.report COMMAND /usr/bin/python3 -m unittest -v test_campaign_report
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/faults)
+set_tests_properties(faults.report PROPERTIES LABELS faults TIMEOUT 60)

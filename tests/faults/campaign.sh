@@ -5,19 +5,22 @@
 # A fault campaign: N lockstep coverage runs over DDS (the world, one agent process per UAV and the
 # monitor, each run on its own DDS domain), each with ONE fault injected at a random step:
 #   kill     SIGKILL of 1..MAX (default 3) random agents: failed_agents must name exactly them
-#   stop     SIGSTOP of one agent for 2-10 s, then SIGCONT: failed_agents must be a subset of {it}
+#   stop     SIGSTOP of one agent for 2-10 s, then SIGCONT: failed_agents must be a subset of {it},
+#            and name it when it was stopped longer than the lockstep's deadline_s (5 s), not when shorter
 #   brain    SoNS (sons-bs, sons-rw): SIGKILL of agent 0, the brain at start: failed_agents = [0]
 #   monitor  the monitor SIGKILLed and started again: the restarted one must get the result
 #   netcut   the victims (1..MAX agents) on their own emulated host (network namespace), whose
 #            link is cut: failed_agents must name exactly them (needs root; skipped otherwise)
 #   world    the world SIGKILLed: every agent and the monitor must exit by themselves within 5 s,
 #            non-zero, saying so in their log
-# Every run but `world` must complete or reach its time limit with the world exiting 0 and writing
-# a complete run folder (--out RUN_DIR/world: metrics.json, visits.csv, coverage.csv).
+# Every run but `world` must complete with the world exiting 0 and writing a complete run folder
+# (--out RUN_DIR/world: metrics.json, visits.csv, coverage.csv); a run that reaches its time limit
+# fails unless its kind allows it (campaign_report.py TIME_LIMIT_ALLOWED, with why: none does).
 # Kinds go round-robin (default: kill,stop,brain,monitor,world,netcut), approaches round-robin per
 # kind; victims, steps and stop lengths come from --seed. Default: 30 runs, 10 agents, seed 1,
 # OUT = BUILD_DIR/test-output/faults.campaign. Prints the table and writes OUT/campaign.txt and
-# OUT/campaign.json; exits 1 if a run failed its checks (a `world` run included).
+# OUT/campaign.json; exits 1 if a run failed its checks (a `world` run included), could not be
+# evaluated, or the table does not hold N runs.
 # --require-complete: a run that reaches its time limit counts as lost too. --long: a long test,
 # skipped (exit 77) unless SWARMSWEEP_LONG_TESTS=1 (how ctest keeps faults.campaign out of the
 # default suite).
@@ -26,7 +29,7 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 PYTHON=/usr/bin/python3
 REPORT="${here}/campaign_report.py"
 
-usage() { sed -n '2,24p' "$0" | sed 's/^# \{0,1\}//'; }
+usage() { sed -n '2,26p' "$0" | sed 's/^# \{0,1\}//'; }
 [ $# -ge 1 ] || { usage >&2; exit 2; }
 case "$1" in -h | --help) usage; exit 0 ;; esac
 [ -d "$1" ] || { echo "campaign.sh: no build directory '$1'" >&2; exit 2; }
@@ -34,7 +37,7 @@ BUILD_DIR="$(cd "$1" && pwd)"
 shift
 runs=30 seed=1 kinds="kill,stop,brain,monitor,world,netcut" out="" agents=10 kill_max=3
 approaches="rb,ldr-random,ldr-repulsive,pm,sons-bs,sons-rw" domain_base=200 run_timeout=240
-grace_s=5 observe_s=35 arena_m=40 max_time_s=2500 require_complete=false long=0
+grace_s=5 observe_s=35 arena_m=40 max_time_s=2500 deadline_s=5 require_complete=false long=0
 while (($#)); do
   case "$1" in
     -h | --help) usage; exit 0 ;;
@@ -118,6 +121,7 @@ controllers:
     supervisors: ${sup}
     sampling_per_supervisor: ${per}
 lockstep:
+  deadline_s: ${deadline_s}
   linger_s: 15
   progress_every_steps: 10
 EOF
@@ -319,7 +323,7 @@ echo "fault campaign: ${runs} runs, kinds ${kinds}, ${agents} agents, seed ${see
 cat > "${OUT}/campaign_config.json" <<EOF
 {"runs": ${runs}, "seed": ${seed}, "kinds": $(json_str "${kinds}"), "agents": ${agents}, "kill_agents_max": ${kill_max},
  "approaches": $(json_str "${approaches}"), "arena_m": ${arena_m}, "max_time_s": ${max_time_s}, "grace_s": ${grace_s},
- "observe_s": ${observe_s}, "run_timeout_s": ${run_timeout}, "scenario": $(json_str "${config}"), "build_dir": $(json_str "${BUILD_DIR}")}
+ "observe_s": ${observe_s}, "run_timeout_s": ${run_timeout}, "deadline_s": ${deadline_s}, "scenario": $(json_str "${config}"), "build_dir": $(json_str "${BUILD_DIR}")}
 EOF
 # run_one: the run number ${run}. Called with its stderr into the run folder, which also takes
 # bash's notices of the processes the campaign killed.
@@ -452,7 +456,7 @@ run_one() {
 {"run": ${run}, "kind": "${kind}", "approach": "${approach}", "seed": ${run_seed}, "domain": ${DOMAIN},
  "victims": $(json_list "${victims[@]}"), "inject_step": ${target}, "inject_step_seen": ${seen:-null},
  "stop_s": ${stop_s:-null}, "wall_s": ${wall}, "max_time_s": ${max_time_s}, "run_timeout_s": ${run_timeout},
- "grace_s": ${grace_s}, "observe_s": ${observe_s}, "require_complete": ${require_complete}, "world_rc": ${world_rc:-null}, "monitor_rc": ${monitor_rc:-null},
+ "grace_s": ${grace_s}, "observe_s": ${observe_s}, "deadline_s": ${deadline_s}, "require_complete": ${require_complete}, "world_rc": ${world_rc:-null}, "monitor_rc": ${monitor_rc:-null},
  "monitor2_rc": ${monitor2_rc:-null}, "agents_left": $(json_str "${agents_left}"),
  "skip_reason": $(json_str "${skip_reason}"), "setup_error": $(json_str "${setup_error}"),
  "inject_error": $(json_str "${inject_error}"), "processes": [${procs_json}]}

@@ -6,7 +6,9 @@
                                         RUN_DIR/world and the logs; writes RUN_DIR/result.json and
                                         prints one line
   campaign_report.py table OUT          gathers OUT/run_*/result.json into OUT/campaign.json and
-                                        OUT/campaign.txt and prints the table; exits 1 if a run failed
+                                        OUT/campaign.txt and prints the table; exits 1 if a run failed,
+                                        a run folder has no result (could not be evaluated), or the
+                                        table's run count is not campaign_config.json's "runs"
 
 python3 standard library only.
 """
@@ -17,6 +19,13 @@ import sys
 
 KINDS = ["kill", "stop", "brain", "monitor", "netcut", "world"]
 RUN_FOLDER_FILES = ["metrics.json", "visits.csv", "coverage.csv"]
+# Fault kinds whose runs may end at their time limit, each with why. None may: every fault the
+# campaign injects leaves a swarm that is meant to complete (issue 34).
+TIME_LIMIT_ALLOWED = {}
+# A stopped agent must be declared failed when stopped deadline_s + this or longer, and must not be
+# when stopped deadline_s - this or shorter; in between either is right (the step it was stopped in
+# had already waited for part of its deadline, and SIGCONT's agent takes a moment to answer).
+STOP_MARGIN_S = 1.0
 
 
 def load_json(path):
@@ -95,7 +104,14 @@ def check_world_folder(res, fault):
     res["failed_agents_detail"] = m.get("failed_agents", [])
     if fault.get("require_complete") and not res["completed"]:
         res["problems"].append("the run did not complete (time_s %s, covered %s)" % (m.get("time_s"), m.get("covered_fraction")))
-    elif not (res["completed"] or res["time_limit"]):
+    elif res["time_limit"]:
+        why = TIME_LIMIT_ALLOWED.get(fault["kind"])
+        if why:
+            res["notes"].append("reached its time limit, which a %s fault allows: %s" % (fault["kind"], why))
+        else:
+            res["problems"].append("the run reached its time limit (%s s, covered %s): a %s fault does not allow it"
+                                   % (max_time, m.get("covered_fraction"), fault["kind"]))
+    elif not res["completed"]:
         res["problems"].append("the run neither completed nor reached its time limit (time_s %s, covered %s)"
                                % (m.get("time_s"), m.get("covered_fraction")))
     return m
@@ -116,6 +132,7 @@ def check_failed_agents(res, fault):
         res["notes"].append("victim %s stopped %.1f s: %s" % (
             victims, fault.get("stop_s", 0),
             "declared failed" if res["stop_victim_declared_failed"] else "not declared failed"))
+        check_stop_deadline(res, fault)
     else:  # monitor: nobody is to fail
         exact = got == []
     res["failed_agents_exact"] = exact
@@ -126,6 +143,21 @@ def check_failed_agents(res, fault):
         if fault.get("inject_step") is not None and f.get("step", 0) < fault["inject_step"] - 200:
             res["notes"].append("agent %s failed at step %s, before the fault (step %s)"
                                 % (f.get("id"), f.get("step"), fault["inject_step"]))
+
+
+def check_stop_deadline(res, fault):
+    """A victim stopped longer than the lockstep's deadline_s is declared failed; shorter, it is not."""
+    deadline, stop_s = fault.get("deadline_s"), fault.get("stop_s")
+    if deadline is None or stop_s is None:
+        res["problems"].append("fault.json has no deadline_s or stop_s: the deadline rule cannot be checked")
+        return
+    declared = res["stop_victim_declared_failed"]
+    if stop_s >= deadline + STOP_MARGIN_S and not declared:
+        res["problems"].append("the victim stopped %.1f s, longer than deadline_s %.1f s, was not declared failed"
+                               % (stop_s, deadline))
+    elif stop_s <= deadline - STOP_MARGIN_S and declared:
+        res["problems"].append("the victim stopped %.1f s, shorter than deadline_s %.1f s, was declared failed"
+                               % (stop_s, deadline))
 
 
 def check_monitor(res, fault, world_metrics):
@@ -201,6 +233,15 @@ def check_world_kill(res, fault):
 
 
 def evaluate(run_dir):
+    """Writes RUN_DIR/result.json. A run that cannot be evaluated has none, and fails the table."""
+    try:
+        return evaluate_run(run_dir)
+    except Exception as e:  # a malformed fault.json or metrics.json: said, never a silent pass
+        print("campaign_report.py: cannot evaluate %s: %s: %s" % (run_dir, type(e).__name__, e), file=sys.stderr)
+        return 2
+
+
+def evaluate_run(run_dir):
     fault = load_json(os.path.join(run_dir, "fault.json"))
     if fault is None:
         print("campaign_report.py: no readable %s/fault.json" % run_dir, file=sys.stderr)
@@ -275,14 +316,26 @@ def one_line(r):
     return line
 
 
+def unevaluated(out, name):
+    """A failed entry for the run folder NAME, which has no readable result.json."""
+    m = re.match(r"run_(\d+)-(\w+)$", name)
+    return {"run": int(m.group(1)) if m else -1, "kind": m.group(2) if m else "?", "approach": "?", "seed": "?",
+            "status": "fail", "run_dir": os.path.join(out, name), "notes": [], "warnings": [],
+            "problems": ["could not be evaluated: no readable %s/result.json" % name]}
+
+
 def table(out):
     runs = []
     for name in sorted(os.listdir(out)):
-        if name.startswith("run_"):
+        if name.startswith("run_") and os.path.isdir(os.path.join(out, name)):
             r = load_json(os.path.join(out, name, "result.json"))
-            if r is not None:
-                runs.append(r)
+            runs.append(r if isinstance(r, dict) and "status" in r else unevaluated(out, name))
     meta = load_json(os.path.join(out, "campaign_config.json")) or {}
+    campaign_problems = []
+    if meta.get("runs") != len(runs):
+        campaign_problems.append("the table has %d runs, the campaign was configured for %s (%s)"
+                                 % (len(runs), meta.get("runs", "?"), "campaign_config.json" if meta else
+                                    "no readable campaign_config.json"))
     summary = {}
     for kind in KINDS + sorted({r["kind"] for r in runs} - set(KINDS)):
         rs = [r for r in runs if r["kind"] == kind]
@@ -335,6 +388,7 @@ def table(out):
     lines.append("-" * len(hdr))
     lines.append("%d runs, %d passed, %d failed, %d skipped" % (
         len(runs), sum(s["passed"] for s in summary.values()), total_failed, sum(s["skipped"] for s in summary.values())))
+    lines += ["CAMPAIGN FAILED: " + p for p in campaign_problems]
     lines.append("")
     lines.append("runs:")
     lines += ["  " + one_line(r) for r in runs]
@@ -362,9 +416,10 @@ def table(out):
     with open(os.path.join(out, "campaign.txt"), "w") as f:
         f.write(text)
     with open(os.path.join(out, "campaign.json"), "w") as f:
-        json.dump({"config": meta, "summary": summary, "failed": total_failed, "runs": runs}, f, indent=1)
+        json.dump({"config": meta, "summary": summary, "failed": total_failed, "campaign_problems": campaign_problems,
+                   "runs": runs}, f, indent=1)
     sys.stdout.write(text)
-    return 1 if total_failed else 0
+    return 1 if total_failed or campaign_problems else 0
 
 
 def main(argv):
