@@ -54,7 +54,7 @@ target_link_libraries(swarmsweep_mavlink PUBLIC OpenSSL::Crypto)
 # turns controller commands into setpoints (no controller code here, and no DDS).
 add_library(swarmsweep_autopilot STATIC
   backends/autopilot/src/telemetry.cpp backends/autopilot/src/setpoint.cpp
-  backends/autopilot/src/profile.cpp backends/autopilot/src/session.cpp
+  backends/autopilot/src/profile.cpp backends/autopilot/src/session.cpp backends/autopilot/src/session_landing.cpp
   backends/autopilot/src/streams.cpp backends/autopilot/src/readiness.cpp)
 target_include_directories(swarmsweep_autopilot PUBLIC backends/autopilot/include)
 target_link_libraries(swarmsweep_autopilot PUBLIC swarmsweep_mavlink swarmsweep_hal swarmsweep_protocol spdlog::spdlog)

@@ -112,7 +112,10 @@ vehicle:                # the real backend: agent --backend mavlink flies a PX4 
   mode_timeout_s: 30         # each phase's own limit; refused commands are retried until then
   arm_timeout_s: 30
   takeoff_timeout_s: 30      # not at takeoff_altitude_m by then: land, exit 1
-  land_timeout_s: 60         # still armed this long after asking to land: exit 1
+  land_command_timeout_s: 5  # landing: NAV_LAND not shown as the land mode by then (or refused): ask for the land mode
+  land_mode_timeout_s: 5     # the land mode not shown by then (or refused): descend on our own setpoints
+  land_descent_timeout_s: 40 # our own descent still armed by then: exit 1 (docs/SAFETY.md)
+  land_timeout_s: 60         # the whole landing, at least the three above: still armed by then, exit 1
   on_link_lost: hover   # hover | land
   on_stop: land         # Ctrl-C or the end of a run in flight: land and disarm | hover (the autopilot's failsafe takes over)
   streams:              # telemetry asked of the autopilot (SET_MESSAGE_INTERVAL), Hz; 0 = not asked

@@ -230,6 +230,9 @@ TEST(Scenario, VehicleTimeoutsRampAndStopHaveTheirDefaults) {
   EXPECT_DOUBLE_EQ(v.arm_timeout_s, 30);
   EXPECT_DOUBLE_EQ(v.takeoff_timeout_s, 30);
   EXPECT_DOUBLE_EQ(v.land_timeout_s, 60);
+  EXPECT_DOUBLE_EQ(v.land_command_timeout_s, 5);
+  EXPECT_DOUBLE_EQ(v.land_mode_timeout_s, 5);
+  EXPECT_DOUBLE_EQ(v.land_descent_timeout_s, 40);
   EXPECT_DOUBLE_EQ(v.max_accel_m_s2, 1.0);
   EXPECT_DOUBLE_EQ(v.command_timeout_s, 1.0);
   EXPECT_EQ(v.on_stop, "land");
@@ -271,6 +274,19 @@ TEST(Scenario, VehicleKeysAreRead) {
   EXPECT_DOUBLE_EQ(v.streams.ekf_status_hz, 0);
 }
 
+TEST(Scenario, LandingStageTimeoutsAreReadAndBoundedByTheWholeLanding) {
+  const VehicleParams v = parse_scenario("vehicle:\n  land_command_timeout_s: 2\n  land_mode_timeout_s: 3.5\n"
+                                         "  land_descent_timeout_s: 30\n  land_timeout_s: 35.5\n")
+                              .vehicle;
+  EXPECT_DOUBLE_EQ(v.land_command_timeout_s, 2);
+  EXPECT_DOUBLE_EQ(v.land_mode_timeout_s, 3.5);
+  EXPECT_DOUBLE_EQ(v.land_descent_timeout_s, 30);
+  EXPECT_DOUBLE_EQ(v.land_timeout_s, 35.5);
+  EXPECT_EQ(error_of("vehicle:\n  land_descent_timeout_s: 55\n"),
+            "config: vehicle.land_timeout_s: must be at least land_command_timeout_s + land_mode_timeout_s + "
+            "land_descent_timeout_s (65 s)");
+}
+
 TEST(Scenario, OnStopIsLandOrHover) {
   EXPECT_EQ(error_of("vehicle:\n  on_stop: fly\n"), "config: vehicle.on_stop: expected land or hover, got 'fly'");
 }
@@ -292,7 +308,8 @@ TEST(Scenario, StreamsIsASectionOfKnownRates) {
 
 TEST(Scenario, VehicleTimeoutsMustBePositive) {
   for (const char* key : {"connect_timeout_s", "ready_timeout_s", "mode_timeout_s", "arm_timeout_s", "takeoff_timeout_s",
-                          "land_timeout_s", "max_accel_m_s2"}) {
+                          "land_timeout_s", "land_command_timeout_s", "land_mode_timeout_s", "land_descent_timeout_s",
+                          "max_accel_m_s2"}) {
     for (const char* value : {"0", "-1"}) {
       const std::string e = error_of(std::string("vehicle:\n  ") + key + ": " + value + "\n");
       EXPECT_NE(e.find(std::string("config: vehicle.") + key + ": must be positive"), std::string::npos)
@@ -315,6 +332,9 @@ TEST(Scenario, ShippedPaperConfigVehicleEqualsTheDefaults) {
   EXPECT_DOUBLE_EQ(file.arm_timeout_s, d.arm_timeout_s);
   EXPECT_DOUBLE_EQ(file.takeoff_timeout_s, d.takeoff_timeout_s);
   EXPECT_DOUBLE_EQ(file.land_timeout_s, d.land_timeout_s);
+  EXPECT_DOUBLE_EQ(file.land_command_timeout_s, d.land_command_timeout_s);
+  EXPECT_DOUBLE_EQ(file.land_mode_timeout_s, d.land_mode_timeout_s);
+  EXPECT_DOUBLE_EQ(file.land_descent_timeout_s, d.land_descent_timeout_s);
   EXPECT_DOUBLE_EQ(file.max_accel_m_s2, d.max_accel_m_s2);
   EXPECT_EQ(file.on_stop, d.on_stop);
   EXPECT_DOUBLE_EQ(file.streams.attitude_hz, d.streams.attitude_hz);

@@ -17,6 +17,7 @@ const USAGE = `usage: node fake_autopilot.js --profile px4|ardupilot
        [--rate-hz 20] [--ready-after-s 5|8] [--prearm-fail TEXT] [--stop-streams-after-s S]
        [--log FILE] [--silent-after-s S] [--takeover-after-s S] [--deny-arm N]
        [--offboard-loss-s 0.5] [--sysid 1] [--compid 1] [--signing-key PASSPHRASE_OR_HEX]
+       [--refuse-land unsupported|denied|unanswered] [--refuse-land-mode unsupported|denied|unanswered]
 
   --connect HOST:PORT  bind an ephemeral UDP port on 127.0.0.1, send everything to HOST:PORT
   --listen PORT        bind UDP 127.0.0.1:PORT, answer the last sender
@@ -43,6 +44,9 @@ const USAGE = `usage: node fake_autopilot.js --profile px4|ardupilot
   --deny-arm N         refuse the first N arm requests once ready with TEMPORARILY_REJECTED (1)
   --offboard-loss-s T  px4: leave OFFBOARD for POSCTL when no setpoint for T s (default 0.5)
   --sysid N --compid N our MAVLink system / component id (default 1 / 1)
+  --refuse-land R      answer NAV_LAND with UNSUPPORTED (3) or DENIED (2), or not at all; no landing
+  --refuse-land-mode R the same for DO_SET_MODE / SET_MODE asking for the land mode (px4 AUTO.LAND,
+                       ardupilot LAND)
   --signing-key K      MAVLink 2 signing: key = the 32 bytes of K if K is exactly 64 hex digits,
                        else SHA-256(K as UTF-8). Everything sent is signed (link id 0); incoming
                        frames without a valid signature (or with a replayed timestamp) are dropped
@@ -67,6 +71,7 @@ function parseArgs(argv) {
     '--log': 'str', '--silent-after-s': 'num', '--takeover-after-s': 'num', '--deny-arm': 'int',
     '--offboard-loss-s': 'num', '--sysid': 'int', '--compid': 'int', '--signing-key': 'str',
     '--ready-after-s': 'num', '--prearm-fail': 'str', '--stop-streams-after-s': 'num',
+    '--refuse-land': 'str', '--refuse-land-mode': 'str',
   };
   const o = {};
   for (let i = 0; i < argv.length; i++) {
@@ -105,6 +110,8 @@ function parseArgs(argv) {
     readyAfter: o['--ready-after-s'] ?? null,  // default per profile, below
     prearmFail: o['--prearm-fail'] ?? null,
     stopStreamsAfter: o['--stop-streams-after-s'] ?? null,
+    refuseLand: o['--refuse-land'] ?? null,
+    refuseLandMode: o['--refuse-land-mode'] ?? null,
     connect: null,
     listen: null,
     tcpListen: null,
@@ -131,6 +138,11 @@ function parseArgs(argv) {
   if (cfg.silentAfter !== null && cfg.silentAfter < 0) usageError('--silent-after-s must be >= 0');
   if (cfg.takeoverAfter !== null && cfg.takeoverAfter < 0) usageError('--takeover-after-s must be >= 0');
   if (cfg.denyArm < 0) usageError('--deny-arm must be >= 0');
+  for (const k of ['refuseLand', 'refuseLandMode']) {
+    if (cfg[k] !== null && !['unsupported', 'denied', 'unanswered'].includes(cfg[k])) {
+      usageError(`bad --${k === 'refuseLand' ? 'refuse-land' : 'refuse-land-mode'} '${cfg[k]}' (unsupported|denied|unanswered)`);
+    }
+  }
   if (!(cfg.offboardLoss > 0)) usageError('--offboard-loss-s must be > 0');
   if (cfg.sysid < 1 || cfg.sysid > 255) usageError('--sysid must be in 1..255');
   if (cfg.compid < 1 || cfg.compid > 255) usageError('--compid must be in 1..255');
@@ -582,8 +594,14 @@ function px4ModeRejectText() { // PX4 prints this at most once a second
   statustext(SEV.CRITICAL, 'Switching to Offboard is currently not available');
 }
 
+// --refuse-land / --refuse-land-mode: the ACK's result, or null when unanswered.
+const refusalResult = kind => (kind === 'denied' ? RES.DENIED : kind === 'unsupported' ? RES.UNSUPPORTED : null);
+const isLandModeAsked = (main, sub) => (PX4 ? Math.round(main) === PX4_AUTO && Math.round(sub || 0) === PX4_SUB_LAND
+  : Math.round(main) === APM_LAND);
+
 function modeRequest(baseMode, main, sub) {
   if (!(baseMode & 1)) return [RES.DENIED, 'not_custom_mode']; // only custom modes are understood
+  if (cfg.refuseLandMode !== null && isLandModeAsked(main, sub)) return [refusalResult(cfg.refuseLandMode), 'refuse_land_mode'];
   if (PX4) {
     main = Math.round(main); sub = Math.round(sub || 0);
     if (!PX4_MAIN[main]) return [RES.DENIED, 'unknown_mode'];
@@ -626,7 +644,7 @@ function respond(command, handler, from, sendAck = true) {
     const texts = deferredTexts;
     deferredTexts = null;
     if (res !== undefined) {
-      if (sendAck) ack(command, res, from);
+      if (sendAck && res !== null) ack(command, res, from); // null: unanswered (--refuse-land ... unanswered)
       if (res !== RES.ACCEPTED) event('refused', { command, result: res, reason: reason ?? 'refused' });
     }
     for (const [sev, text] of texts) statustext(sev, text);
@@ -653,6 +671,7 @@ function commandHandler(c) {
       }
       return [RES.FAILED, 'not_armed_in_guided'];
     case CMD.NAV_LAND:
+      if (cfg.refuseLand !== null) return [refusalResult(cfg.refuseLand), 'refuse_land'];
       setMode(PX4 ? { main: PX4_AUTO, sub: PX4_SUB_LAND } : APM_LAND, 'command');
       return [RES.ACCEPTED];
     default: return [RES.UNSUPPORTED, 'unsupported'];

@@ -41,6 +41,9 @@ autopilot::SessionOptions session_options(const config::VehicleParams& v) {
   o.mode_timeout_s = v.mode_timeout_s;
   o.arm_timeout_s = v.arm_timeout_s;
   o.takeoff_timeout_s = v.takeoff_timeout_s;
+  o.land_command_timeout_s = v.land_command_timeout_s;
+  o.land_mode_timeout_s = v.land_mode_timeout_s;
+  o.land_descent_timeout_s = v.land_descent_timeout_s;
   o.land_timeout_s = v.land_timeout_s;
   o.on_link_lost = v.on_link_lost == "land" ? autopilot::OnLinkLost::Land : autopilot::OnLinkLost::Hover;
   o.on_stop = v.on_stop == "hover" ? autopilot::OnStop::Hover : autopilot::OnStop::Land;

@@ -213,6 +213,9 @@ void read_vehicle(YamlSection v, VehicleParams& p) {
                             {"connect_timeout_s", &p.connect_timeout_s}, {"ready_timeout_s", &p.ready_timeout_s},
                             {"mode_timeout_s", &p.mode_timeout_s}, {"arm_timeout_s", &p.arm_timeout_s},
                             {"takeoff_timeout_s", &p.takeoff_timeout_s}, {"land_timeout_s", &p.land_timeout_s},
+                            {"land_command_timeout_s", &p.land_command_timeout_s},
+                            {"land_mode_timeout_s", &p.land_mode_timeout_s},
+                            {"land_descent_timeout_s", &p.land_descent_timeout_s},
                             {"max_accel_m_s2", &p.max_accel_m_s2}}) {
     read_positive(v, key, *value);
   }
@@ -233,6 +236,13 @@ void read_vehicle(YamlSection v, VehicleParams& p) {
   v.get("signing_key_file", p.signing_key_file);
   v.get("accept_unsigned", p.accept_unsigned);
   if (p.min_altitude_m >= p.max_altitude_m) v.fail("min_altitude_m", "must be below max_altitude_m");
+  if (const double stages = p.land_command_timeout_s + p.land_mode_timeout_s + p.land_descent_timeout_s;
+      stages > p.land_timeout_s) {
+    std::ostringstream sum;
+    sum << stages;
+    v.fail("land_timeout_s", "must be at least land_command_timeout_s + land_mode_timeout_s + land_descent_timeout_s (" +
+                                 sum.str() + " s)");
+  }
   auto d = v.section("devices");
   for (auto [key, value] : {std::pair{"boundary_camera", &p.devices.boundary_camera}, {"obstacle_sensor", &p.devices.obstacle_sensor},
                             {"relative_positioning", &p.devices.relative_positioning}, {"radio", &p.devices.radio}}) {

@@ -13,6 +13,10 @@ AutopilotProfile px4_profile() {
   p.holds_altitude = true;
   p.control_mode_of = [](std::uint32_t custom) { return (custom >> 16) & 0xFFu; };
   p.control_mode = 6;
+  p.land_mode_param2 = 4;
+  p.land_mode_param3 = 6;
+  p.is_land_mode = [](std::uint32_t custom) { return ((custom >> 16) & 0xFFu) == 4 && (custom >> 24) == 6; };
+  p.land_mode_name = "AUTO.LAND";
   return p;
 }
 
@@ -25,6 +29,9 @@ AutopilotProfile ardupilot_profile() {
   p.needs_ekf_position = true;
   p.control_mode_of = [](std::uint32_t custom) { return custom; };
   p.control_mode = 4;
+  p.land_mode_param2 = 9;
+  p.is_land_mode = [](std::uint32_t custom) { return custom == 9; };
+  p.land_mode_name = "LAND";
   return p;
 }
 

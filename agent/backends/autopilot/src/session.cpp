@@ -1,5 +1,6 @@
 #include "swarmsweep/autopilot/session.hpp"
 
+#include "command_names.hpp"
 #include "swarmsweep/autopilot/readiness.hpp"
 
 #include <spdlog/fmt/fmt.h>
@@ -12,31 +13,6 @@ namespace swarmsweep::autopilot {
 
 namespace {
 double seconds(SteadyClock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-const char* command_name(std::uint16_t id) {
-  switch (id) {
-    case mavlink::command::kDoSetMode: return "DO_SET_MODE";
-    case mavlink::command::kComponentArmDisarm: return "COMPONENT_ARM_DISARM";
-    case mavlink::command::kNavTakeoff: return "NAV_TAKEOFF";
-    case mavlink::command::kNavLand: return "NAV_LAND";
-    case mavlink::command::kSetMessageInterval: return "SET_MESSAGE_INTERVAL";
-    default: return "command";
-  }
-}
-
-const char* result_name(std::uint8_t r) {
-  switch (r) {
-    case mavlink::kResultAccepted: return "accepted";
-    case mavlink::kResultTemporarilyRejected: return "temporarily rejected";
-    case mavlink::kResultDenied: return "denied";
-    case mavlink::kResultUnsupported: return "unsupported";
-    case mavlink::kResultFailed: return "failed";
-    case mavlink::kResultInProgress: return "in progress";
-    default: return "unknown result";
-  }
-}
-
-constexpr double kDisarmAfterTouchdownS = 2.0;  // the autopilot disarms by itself; ask if it has not
 }  // namespace
 
 const char* to_string(Phase p) {
@@ -201,6 +177,7 @@ void Session::take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point n
     return;
   }
   if (!pending_ || ack.command != pending_->command.command) return;
+  pending_->last_result = ack.result;
   if (ack.result == mavlink::kResultAccepted || ack.result == mavlink::kResultInProgress) {
     pending_->refused_last = false;
     pending_->accepted = ack.result == mavlink::kResultAccepted;
@@ -257,6 +234,9 @@ void Session::give_up(const std::string& reason, SteadyClock::time_point now) {
 void Session::start_landing(SteadyClock::time_point now) {
   enter(Phase::Landing, now);
   on_ground_since_ = now;
+  hover_altitude_ = std::isfinite(last_altitude_) ? last_altitude_ : 0.0;
+  enter_landing_stage(LandingStage::Command,
+                      fmt::format("asking the autopilot to land (NAV_LAND), holding {:.2f} m meanwhile", hover_altitude_), now);
   command(mavlink::command::kNavLand, {}, now);
 }
 
@@ -444,27 +424,7 @@ Phase Session::tick(const protocol::Command* controller_command, SteadyClock::ti
       break;
     }
     case Phase::Landing:
-      if (!telemetry_.armed()) {
-        log_->info("autopilot: landed and disarmed {:.1f} s after landing was asked", seconds(now - phase_since_));
-        const bool gave_up = !failure_.empty();
-        enter(Phase::Landed, now);
-        if (gave_up) enter(Phase::Failed, now);
-        break;
-      }
-      if (!telemetry_.on_ground(now, kStatusMaxAgeS)) on_ground_since_ = now;
-      if (seconds(now - on_ground_since_) > kDisarmAfterTouchdownS) {
-        keep_asking(mavlink::command::kComponentArmDisarm, {0, 0, 0, 0, 0, 0, 0}, now);
-      } else {
-        keep_asking(mavlink::command::kNavLand, {}, now);
-      }
-      if (seconds(now - phase_since_) > o_.land_timeout_s) {
-        failure_ = fmt::format("still armed {:g} s (vehicle.land_timeout_s) after landing was asked, at {:.2f} m",
-                               o_.land_timeout_s, altitude(now));
-        log_->error("autopilot session: {}", failure_);
-        enter(Phase::Failed, now);
-      } else {
-        report_wait(fmt::format("at {:.2f} m", altitude(now)), now);
-      }
+      tick_landing(now);
       break;
     case Phase::LinkLost:
       if (o_.on_link_lost == OnLinkLost::Hover) hover(now);

@@ -46,6 +46,12 @@ Setpoint still_setpoint() {
   return sp;
 }
 
+Setpoint descent_setpoint(double speed_m_s) {
+  Setpoint sp = still_setpoint();
+  sp.message.vz = static_cast<float>(speed_m_s);  // NED: positive is down
+  return sp;
+}
+
 Setpoint hover_setpoint(double current_altitude, double target_altitude, const SetpointLimits& limits) {
   return make(0, 0, 0, current_altitude, target_altitude, limits);
 }

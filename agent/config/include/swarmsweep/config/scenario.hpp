@@ -148,6 +148,11 @@ struct VehicleParams {
   double mode_timeout_s = 30;
   double arm_timeout_s = 30;
   double takeoff_timeout_s = 30;
+  // The landing's ways down (README "Stopping and giving up", docs/SAFETY.md): each stage's limit;
+  // their sum must not exceed land_timeout_s, the whole landing's.
+  double land_command_timeout_s = 5;
+  double land_mode_timeout_s = 5;
+  double land_descent_timeout_s = 40;
   double land_timeout_s = 60;
   double max_accel_m_s2 = 1.0;
   std::string on_link_lost = "hover";  // hover | land

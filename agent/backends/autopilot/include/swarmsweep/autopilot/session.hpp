@@ -38,6 +38,15 @@ enum class Phase {
 };
 const char* to_string(Phase p);
 
+// The way down a landing is on (Session::landing_stage()).
+enum class LandingStage {
+  Command,      // NAV_LAND asked; setpoints hold the altitude meanwhile
+  Mode,         // the autopilot's land mode asked (DO_SET_MODE); setpoints hold the altitude
+  Descent,      // the agent's own descent on velocity setpoints, in offboard / guided
+  ByAutopilot,  // the heartbeat shows the land mode: the autopilot lands, no more setpoints
+};
+const char* to_string(LandingStage s);
+
 enum class OnLinkLost { Hover, Land };
 enum class OnStop { Land, Hover };
 
@@ -56,7 +65,14 @@ struct SessionOptions {
   double mode_timeout_s = 30;      // each phase's own limit
   double arm_timeout_s = 30;
   double takeoff_timeout_s = 30;
-  double land_timeout_s = 60;
+  // A landing's ways down, each tried when the one before was refused (MAV_RESULT_UNSUPPORTED or
+  // DENIED: at once) or did not show in the heartbeat within its time-out: NAV_LAND, then the
+  // autopilot's land mode, then a descent on the agent's own setpoints. Setpoints are streamed
+  // until the autopilot shows its land mode or disarms, so no offboard-loss failsafe fires.
+  double land_command_timeout_s = 5;
+  double land_mode_timeout_s = 5;
+  double land_descent_timeout_s = 40;  // from max_altitude_m (10) at 0.5 m/s takes 20 s
+  double land_timeout_s = 60;          // the whole landing: still armed after this, Failed
   double status_every_s = 5;       // how often a wait says what it waits for
   OnLinkLost on_link_lost = OnLinkLost::Hover;
   OnStop on_stop = OnStop::Land;
@@ -93,6 +109,7 @@ class Session {
   hal::FlightState flight_state(SteadyClock::time_point now = SteadyClock::now()) const;
   // Altitude above ground as the controller sees it (NaN without fresh telemetry).
   double altitude(SteadyClock::time_point now) const;
+  LandingStage landing_stage() const { return landing_stage_; }
   const Telemetry& telemetry() const { return telemetry_; }
   const mavlink::ParserStats& parser_stats() const { return parser_.stats(); }
 
@@ -103,6 +120,7 @@ class Session {
     SteadyClock::time_point sent_at{};
     bool refused_last = false;
     bool accepted = false;  // acknowledged: not resent (its effect shows in the telemetry)
+    std::optional<std::uint8_t> last_result;  // the last COMMAND_ACK's result, if any came
   };
 
   template <typename M>
@@ -123,6 +141,14 @@ class Session {
   // Gives up with a one-line reason: lands first if the vehicle is armed.
   void give_up(const std::string& reason, SteadyClock::time_point now);
   void start_landing(SteadyClock::time_point now);
+  // The Landing phase's step (session_landing.cpp): the stages of LandingStage, then disarmed.
+  void tick_landing(SteadyClock::time_point now);
+  void enter_landing_stage(LandingStage next, const std::string& why, SteadyClock::time_point now);
+  // The pending command is `id` and the autopilot refused it for good (UNSUPPORTED or DENIED).
+  bool refused_for_good(std::uint16_t id) const;
+  std::string answer_to(std::uint16_t id) const;  // "unanswered", or the last refusal
+  void hold_while_landing(SteadyClock::time_point now);
+  void descend(SteadyClock::time_point now);
   // A wait that lasted `limit_s`: gives up with `what`. Says every status_every_s what it waits for.
   bool out_of_time(SteadyClock::time_point since, double limit_s, const std::string& what, SteadyClock::time_point now);
   void report_wait(const std::string& what, SteadyClock::time_point now);
@@ -143,7 +169,8 @@ class Session {
   AccelerationLimiter ramp_;
   Phase phase_ = Phase::WaitingForAutopilot;
   SteadyClock::time_point started_ = SteadyClock::now(), phase_since_{}, last_heartbeat_sent_{}, found_at_{};
-  SteadyClock::time_point last_report_{}, last_setpoint_{}, on_ground_since_{};
+  SteadyClock::time_point last_report_{}, last_setpoint_{}, on_ground_since_{}, landing_stage_since_{};
+  LandingStage landing_stage_ = LandingStage::Command;
   std::optional<PendingCommand> pending_;
   std::string failure_;
   std::string last_status_text_;  // the last warning, or the last text while there was none

@@ -27,6 +27,10 @@ struct Setpoint {
 // No motion at all, vertical included (before take-off).
 Setpoint still_setpoint();
 
+// Straight down at `speed_m_s` (BODY_NED velocity, no horizontal motion, no turn): a landing of
+// the agent's own when the autopilot's land command and land mode were refused.
+Setpoint descent_setpoint(double speed_m_s);
+
 // A hover (no horizontal motion, no turn) that holds `target_altitude`.
 Setpoint hover_setpoint(double current_altitude, double target_altitude, const SetpointLimits& limits);
 
