@@ -46,6 +46,17 @@ class LandingTest : public SessionTest {
     const auto it = std::find_if(commands.begin(), commands.end(), [&](const auto& c) { return c.command == id; });
     return it == commands.end() ? mavlink::CommandLong{} : *it;
   }
+  // Stops the flight at `s`; the autopilot answers NAV_LAND, then the land mode, with these results:
+  // the session is then descending on its own.
+  void refuse_both(double& s, std::uint8_t land_result, std::uint8_t mode_result) {
+    session_->request_stop(at(s));
+    split();
+    ack(mavlink::command::kNavLand, land_result);
+    tick_streaming(s, 0.1);
+    ack(mavlink::command::kDoSetMode, mode_result);
+    tick_streaming(s, 0.1);
+    ASSERT_EQ(session_->landing_stage(), LandingStage::Descent);
+  }
   bool logged(const std::string& text) const { return log_text_.str().find(text) != std::string::npos; }
 };
 
@@ -127,13 +138,8 @@ TEST_F(LandingTest, ARefusedLandModeDescendsOnTheAgentsOwnSetpoints) {
   double s = fly_px4();
   const auto c = forward(1.0);
   for (int i = 0; i < 10; ++i) tick(s += 0.1, &c);
-  session_->request_stop(at(s));
-  split();
-  ack(mavlink::command::kNavLand, mavlink::kResultUnsupported);
-  tick_streaming(s, 0.1);
-  ack(mavlink::command::kDoSetMode, mavlink::kResultDenied);
+  refuse_both(s, mavlink::kResultUnsupported, mavlink::kResultDenied);
   const Sent descent = tick_streaming(s, 2.0);
-  EXPECT_EQ(session_->landing_stage(), LandingStage::Descent);
   EXPECT_TRUE(logged("AUTO.LAND mode refused (denied, result 2): descending on our own setpoints at 0.50 m/s in OFFBOARD"))
       << log_text_.str();
   for (const auto& sp : descent.setpoints) {
@@ -153,13 +159,7 @@ TEST_F(LandingTest, ARefusedLandModeDescendsOnTheAgentsOwnSetpoints) {
 TEST_F(LandingTest, TheOwnDescentOutsideTheControlModeAsksForItAgain) {
   start(options(px4_profile()));
   double s = fly_px4();
-  session_->request_stop(at(s));
-  split();
-  ack(mavlink::command::kNavLand, mavlink::kResultUnsupported);
-  tick_streaming(s, 0.1);
-  ack(mavlink::command::kDoSetMode, mavlink::kResultUnsupported);
-  tick_streaming(s, 0.1);
-  ASSERT_EQ(session_->landing_stage(), LandingStage::Descent);
+  refuse_both(s, mavlink::kResultUnsupported, mavlink::kResultUnsupported);
   heartbeat(kPx4Posctl, true);  // e.g. an offboard-loss failsafe before the landing began
   const Sent again = tick_streaming(s, 0.3);
   ASSERT_EQ(count(again.commands, mavlink::command::kDoSetMode), 1);
@@ -171,12 +171,8 @@ TEST_F(LandingTest, AnOwnDescentStillArmedAfterLandDescentTimeoutFails) {
   o.land_descent_timeout_s = 2;
   start(o);
   double s = fly_ardupilot();
-  session_->request_stop(at(s));
-  split();
-  ack(mavlink::command::kNavLand, mavlink::kResultDenied);
-  tick_streaming(s, 0.1);
-  ack(mavlink::command::kDoSetMode, mavlink::kResultDenied);
-  tick_streaming(s, 2.0);
+  refuse_both(s, mavlink::kResultDenied, mavlink::kResultDenied);  // the descent began at s - 0.1
+  tick_streaming(s, 1.9);
   EXPECT_EQ(session_->phase(), Phase::Landing);
   tick(s += 0.1);
   tick(s += 0.1);
@@ -186,13 +182,7 @@ TEST_F(LandingTest, AnOwnDescentStillArmedAfterLandDescentTimeoutFails) {
 
 TEST_F(LandingTest, ALandingOnTheGroundHoldsStillInsteadOfClimbingToTheMinimumAltitude) {
   start(options(ardupilot_profile()));
-  found(kArduStabilize, true);
-  ekf(mavlink::ekf::kPosHorizAbs);
-  tick(0.1);
-  heartbeat(kArduGuided);
-  tick(0.2);
-  heartbeat(kArduGuided, true);
-  EXPECT_EQ(tick(0.3), Phase::TakingOff);
+  arm_ardupilot();
   session_->request_stop(at(0.4));
   ASSERT_EQ(session_->phase(), Phase::Landing);
   split();

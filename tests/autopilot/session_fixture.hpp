@@ -171,7 +171,8 @@ class SessionTest : public ::testing::Test {
     sent();
     return s;
   }
-  double fly_ardupilot() {
+  // From the first heartbeat to armed in GUIDED on the ground, taking off (the tick at 0.3 s).
+  void arm_ardupilot() {
     found(kArduStabilize, true);
     ekf(mavlink::ekf::kPosHorizAbs);
     EXPECT_EQ(tick(0.1), Phase::SwitchingMode);
@@ -179,6 +180,9 @@ class SessionTest : public ::testing::Test {
     EXPECT_EQ(tick(0.2), Phase::Arming);
     heartbeat(kArduGuided, true);
     EXPECT_EQ(tick(0.3), Phase::TakingOff);
+  }
+  double fly_ardupilot() {
+    arm_ardupilot();
     position(1.5);
     EXPECT_EQ(tick(0.4), Phase::Flying);
     sent();

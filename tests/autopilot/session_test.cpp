@@ -231,13 +231,7 @@ TEST_F(SessionTest, AnUnansweredArmIsSentAgainWithAGrowingConfirmation) {
 
 TEST_F(SessionTest, ArduPilotTakesOffByCommand) {
   start(options(ardupilot_profile()));
-  found(kArduStabilize, true);
-  ekf(mavlink::ekf::kPosHorizAbs);
-  tick(0.1);
-  heartbeat(kArduGuided);
-  tick(0.2);
-  heartbeat(kArduGuided, true);
-  EXPECT_EQ(tick(0.3), Phase::TakingOff);
+  arm_ardupilot();
   commands();
   tick(0.4);
   const auto takeoff = commands(mavlink::command::kNavTakeoff);
