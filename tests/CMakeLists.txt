@@ -83,7 +83,7 @@ foreach(script ${integration_scripts})
 endforeach()
 # Bad input and the SITL check open no DDS and run nothing: they can run beside anything.
 set_tests_properties(integration.test_bad_input integration.test_sitl_check PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
-foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing test_mavlink_landing)  # domains 157, 192, 193, 194
+foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing test_mavlink_landing test_systemd_stop)  # domains 157, 192-195
   swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()
 # The fake autopilot's own checks, against a client of node-mavlink (ports from the kernel).

@@ -1,6 +1,8 @@
 # Sourced by the fake autopilot's flight tests after common.sh, with DOMAIN and OUT set: fly().
 fake_dir="${here}/../fake_autopilot"
 [ -d "${fake_dir}/node_modules/node-mavlink" ] || fail "node-mavlink is not installed: run deploy/setup.sh"
+RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
+mkdir -p "${OUT}/logs"
 
 # fly NAME PROFILE FAKE_ARGS...: starts the fake and the agent; the agent's pid is in $agent_pid.
 # LINK=tcp makes the fake a TCP server and the agent its client. Each case gets a port of its own:

@@ -14,8 +14,6 @@
 #  - Ctrl-C in flight lands and disarms the vehicle, and the agent exits 130 (both, one over tcp://).
 source "$(dirname "$0")/common.sh"
 DOMAIN=192  # fixed: it runs beside the other wall-clock tests (tests/CMakeLists.txt)
-RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
-mkdir -p "${OUT}/logs"
 
 source "${here}/fake_flight.sh"
 

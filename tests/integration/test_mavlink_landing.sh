@@ -10,8 +10,6 @@
 # (0.5 s, as PX4's COM_OF_LOSS_T) until the autopilot shows its land mode or disarms.
 source "$(dirname "$0")/common.sh"
 DOMAIN=194  # fixed: it runs beside the other wall-clock tests (tests/CMakeLists.txt)
-RUN_DIR="${OUT}"  # fail() shows the tails of ${OUT}/logs/*.log
-mkdir -p "${OUT}/logs"
 source "${here}/fake_flight.sh"
 
 # land NAME EXPECT_LAND_MODE: Ctrl-C 2 s into the flight, then the checks on the fake's log.
