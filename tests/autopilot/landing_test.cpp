@@ -77,6 +77,7 @@ TEST_F(LandingTest, ARefusedLandCommandAsksForTheLandModeAtOnceAndKeepsStreaming
   EXPECT_EQ(mode.param[1], 4) << "PX4 main mode AUTO";
   EXPECT_EQ(mode.param[2], 6) << "PX4 sub mode LAND";
   EXPECT_TRUE(logged("NAV_LAND refused (unsupported, result 3): asking for the autopilot's AUTO.LAND mode")) << log_text_.str();
+  EXPECT_FALSE(logged("refused NAV_LAND")) << "a second line, saying it is asked again: " << log_text_.str();
   // The setpoints hold the altitude (PX4: local z) and slow down at the ramp, not at once.
   const Sent holding = tick_streaming(s, 0.5);
   EXPECT_EQ(holding.setpoints.front().coordinate_frame, mavlink::frame::kLocalNed);

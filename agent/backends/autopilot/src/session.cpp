@@ -184,6 +184,8 @@ void Session::take_ack(const mavlink::CommandAck& ack, SteadyClock::time_point n
     return;  // the state the command asks for shows in the telemetry; until then it may be resent
   }
   pending_->refused_last = true;
+  const bool for_good = ack.result == mavlink::kResultUnsupported || ack.result == mavlink::kResultDenied;
+  if (phase_ == Phase::Landing && for_good) return;  // not asked again: the landing's next stage says so
   // Refusals repeat while the autopilot is not ready: say the first and then every tenth.
   if (pending_->attempts == 1 || pending_->attempts % 10 == 0) {
     log_->warn("autopilot refused {} ({}, result {}), attempt {}: asking again every {:.1f} s", command_name(ack.command),
