@@ -157,10 +157,52 @@ TEST_F(LandingTest, ARefusedLandModeDescendsOnTheAgentsOwnSetpoints) {
   EXPECT_TRUE(logged("landed and disarmed")) << log_text_.str();
 }
 
+TEST_F(LandingTest, AnUnsupportedDoSetModeAsksForTheLandModeWithSetModeUntilLandModeTimeout) {
+  start(options(px4_profile()));
+  double s = fly_px4();
+  session_->request_stop(at(s));
+  const double asked = s;
+  split();
+  ack(mavlink::command::kNavLand, mavlink::kResultUnsupported);
+  tick_streaming(s, 0.1);
+  ack(mavlink::command::kDoSetMode, mavlink::kResultUnsupported);
+  std::vector<mavlink::SetMode> set_modes;
+  for (int i = 0; i < 30; ++i) {
+    tick(s += 0.1);
+    for (const auto& f : sent()) {
+      if (const auto m = mavlink::as<mavlink::SetMode>(f)) set_modes.push_back(*m);
+    }
+  }
+  EXPECT_EQ(session_->landing_stage(), LandingStage::Mode) << "an unsupported DO_SET_MODE is not the end of the land mode";
+  EXPECT_TRUE(logged("landing (land mode): DO_SET_MODE unsupported: asking for the AUTO.LAND mode with SET_MODE"))
+      << log_text_.str();
+  ASSERT_EQ(set_modes.size(), 3u) << "every command_timeout_s";
+  EXPECT_EQ(set_modes[0].custom_mode, kPx4Land);
+  EXPECT_EQ(set_modes[0].base_mode & 1, 1) << "MAV_MODE_FLAG_CUSTOM_MODE_ENABLED";
+  EXPECT_EQ(set_modes[0].target_system, 1);
+  while (session_->landing_stage() == LandingStage::Mode && s < asked + 10) tick(s += 0.1);
+  EXPECT_EQ(session_->landing_stage(), LandingStage::Descent);
+  EXPECT_NEAR(s - asked, 5.2, 0.01) << "land_mode_timeout_s (5 s) from the stage's start at 0.1 s";
+  EXPECT_TRUE(logged("(unsupported, result 3, then SET_MODE): descending")) << log_text_.str();
+}
+
+TEST_F(LandingTest, ALandModeShownAfterSetModeEndsTheSetpoints) {
+  start(options(ardupilot_profile()));
+  double s = fly_ardupilot();
+  session_->request_stop(at(s));
+  ack(mavlink::command::kNavLand, mavlink::kResultUnsupported);
+  tick(s += 0.1);
+  ack(mavlink::command::kDoSetMode, mavlink::kResultUnsupported);
+  tick(s += 0.1);
+  heartbeat(kArduLand, true);
+  tick(s += 0.1);
+  EXPECT_EQ(session_->landing_stage(), LandingStage::ByAutopilot);
+}
+
 TEST_F(LandingTest, TheOwnDescentOutsideTheControlModeAsksForItAgain) {
   start(options(px4_profile()));
   double s = fly_px4();
-  refuse_both(s, mavlink::kResultUnsupported, mavlink::kResultUnsupported);
+  refuse_both(s, mavlink::kResultUnsupported, mavlink::kResultDenied);
   heartbeat(kPx4Posctl, true);  // e.g. an offboard-loss failsafe before the landing began
   const Sent again = tick_streaming(s, 0.3);
   ASSERT_EQ(count(again.commands, mavlink::command::kDoSetMode), 1);

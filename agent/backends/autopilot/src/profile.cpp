@@ -15,6 +15,7 @@ AutopilotProfile px4_profile() {
   p.control_mode = 6;
   p.land_mode_param2 = 4;
   p.land_mode_param3 = 6;
+  p.land_custom_mode = (4u << 16) | (6u << 24);
   p.is_land_mode = [](std::uint32_t custom) { return ((custom >> 16) & 0xFFu) == 4 && (custom >> 24) == 6; };
   p.land_mode_name = "AUTO.LAND";
   return p;
@@ -30,6 +31,7 @@ AutopilotProfile ardupilot_profile() {
   p.control_mode_of = [](std::uint32_t custom) { return custom; };
   p.control_mode = 4;
   p.land_mode_param2 = 9;
+  p.land_custom_mode = 9;
   p.is_land_mode = [](std::uint32_t custom) { return custom == 9; };
   p.land_mode_name = "LAND";
   return p;

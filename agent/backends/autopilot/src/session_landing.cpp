@@ -33,9 +33,22 @@ void Session::enter_landing_stage(LandingStage next, const std::string& why, Ste
   landing_stage_since_ = now;
 }
 
+bool Session::refused_with(std::uint16_t id, std::uint8_t result) const {
+  return pending_ && pending_->command.command == id && pending_->last_result == result;
+}
+
 bool Session::refused_for_good(std::uint16_t id) const {
-  return pending_ && pending_->command.command == id && pending_->last_result &&
-         (*pending_->last_result == mavlink::kResultUnsupported || *pending_->last_result == mavlink::kResultDenied);
+  return refused_with(id, mavlink::kResultUnsupported) || refused_with(id, mavlink::kResultDenied);
+}
+
+void Session::send_land_set_mode(SteadyClock::time_point now) {
+  if (seconds(now - land_set_mode_sent_) < o_.command_timeout_s) return;
+  land_set_mode_sent_ = now;
+  mavlink::SetMode m;
+  m.target_system = telemetry_.sysid;
+  m.base_mode = static_cast<std::uint8_t>(1 | (telemetry_.armed() ? 0x80 : 0));  // custom mode; armed, as MAVSDK sends
+  m.custom_mode = o_.profile.land_custom_mode;
+  send(m);
 }
 
 std::string Session::answer_to(std::uint16_t id) const {
@@ -85,14 +98,21 @@ void Session::tick_landing(SteadyClock::time_point now) {
       }
       break;
     case LandingStage::Mode:
-      if (const bool refused = refused_for_good(mavlink::command::kDoSetMode); refused || in_stage > o_.land_mode_timeout_s) {
+      if (const bool refused = refused_with(mavlink::command::kDoSetMode, mavlink::kResultDenied);
+          refused || in_stage > o_.land_mode_timeout_s) {
         enter_landing_stage(
             LandingStage::Descent,
-            fmt::format("{} mode {} ({}): descending on our own setpoints at {:.2f} m/s in {}", o_.profile.land_mode_name,
+            fmt::format("{} mode {} ({}{}): descending on our own setpoints at {:.2f} m/s in {}", o_.profile.land_mode_name,
                         refused ? "refused" :
                         fmt::format("not shown within vehicle.land_mode_timeout_s = {:g} s", o_.land_mode_timeout_s),
-                        answer_to(mavlink::command::kDoSetMode), o_.limits.max_climb_m_s, control_mode_name()),
+                        answer_to(mavlink::command::kDoSetMode), land_by_set_mode_ ? ", then SET_MODE" : "",
+                        o_.limits.max_climb_m_s, control_mode_name()),
             now);
+      } else if (!land_by_set_mode_ && refused_with(mavlink::command::kDoSetMode, mavlink::kResultUnsupported)) {
+        land_by_set_mode_ = true;
+        enter_landing_stage(LandingStage::Mode, "DO_SET_MODE unsupported: asking for the " + o_.profile.land_mode_name +
+                                                    " mode with SET_MODE",
+                            landing_stage_since_);  // the same stage and time-out
       }
       break;
     case LandingStage::Descent:
@@ -116,6 +136,8 @@ void Session::tick_landing(SteadyClock::time_point now) {
     keep_asking(mavlink::command::kComponentArmDisarm, {0, 0, 0, 0, 0, 0, 0}, now);
   } else if (landing_stage_ == LandingStage::Command) {
     keep_asking(mavlink::command::kNavLand, {}, now);
+  } else if (landing_stage_ == LandingStage::Mode && land_by_set_mode_) {
+    send_land_set_mode(now);
   } else if (landing_stage_ == LandingStage::Mode) {
     keep_asking(mavlink::command::kDoSetMode, {1, o_.profile.land_mode_param2, o_.profile.land_mode_param3, 0, 0, 0, 0}, now);
   } else if (landing_stage_ == LandingStage::Descent && !o_.profile.in_control_mode(custom_mode)) {

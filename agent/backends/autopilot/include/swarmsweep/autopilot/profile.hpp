@@ -18,8 +18,9 @@ struct AutopilotProfile {
   std::uint32_t (*control_mode_of)(std::uint32_t custom_mode) = nullptr;
   std::uint32_t control_mode = 0;   // the value control_mode_of() gives in offboard / guided
   // The autopilot's own land mode (a landing's second way down): DO_SET_MODE param2 and param3,
-  // and how its heartbeat shows it.
+  // SET_MODE's custom_mode, and how its heartbeat shows it.
   float land_mode_param2 = 0, land_mode_param3 = 0;
+  std::uint32_t land_custom_mode = 0;
   bool (*is_land_mode)(std::uint32_t custom_mode) = nullptr;
   std::string land_mode_name;
 

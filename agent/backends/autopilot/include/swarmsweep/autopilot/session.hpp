@@ -41,7 +41,8 @@ const char* to_string(Phase p);
 // The way down a landing is on (Session::landing_stage()).
 enum class LandingStage {
   Command,      // NAV_LAND asked; setpoints hold the altitude meanwhile
-  Mode,         // the autopilot's land mode asked (DO_SET_MODE); setpoints hold the altitude
+  Mode,         // the autopilot's land mode asked (DO_SET_MODE, or SET_MODE where that is
+                // unsupported); setpoints hold the altitude
   Descent,      // the agent's own descent on velocity setpoints, in offboard / guided
   ByAutopilot,  // the heartbeat shows the land mode: the autopilot lands, no more setpoints
 };
@@ -66,7 +67,8 @@ struct SessionOptions {
   double arm_timeout_s = 30;
   double takeoff_timeout_s = 30;
   // A landing's ways down, each tried when the one before was refused (MAV_RESULT_UNSUPPORTED or
-  // DENIED: at once) or did not show in the heartbeat within its time-out: NAV_LAND, then the
+  // DENIED: at once; an unsupported DO_SET_MODE is tried as SET_MODE instead) or did not show in
+  // the heartbeat within its time-out: NAV_LAND, then the
   // autopilot's land mode, then a descent on the agent's own setpoints. Setpoints are streamed
   // until the autopilot shows its land mode or disarms, so no offboard-loss failsafe fires.
   double land_command_timeout_s = 5;
@@ -146,6 +148,8 @@ class Session {
   void enter_landing_stage(LandingStage next, const std::string& why, SteadyClock::time_point now);
   // The pending command is `id` and the autopilot refused it for good (UNSUPPORTED or DENIED).
   bool refused_for_good(std::uint16_t id) const;
+  bool refused_with(std::uint16_t id, std::uint8_t result) const;
+  void send_land_set_mode(SteadyClock::time_point now);  // every command_timeout_s
   std::string answer_to(std::uint16_t id) const;  // "unanswered", or the last refusal
   void hold_while_landing(SteadyClock::time_point now);
   void descend(SteadyClock::time_point now);
@@ -171,6 +175,8 @@ class Session {
   SteadyClock::time_point started_ = SteadyClock::now(), phase_since_{}, last_heartbeat_sent_{}, found_at_{};
   SteadyClock::time_point last_report_{}, last_setpoint_{}, on_ground_since_{}, landing_stage_since_{};
   LandingStage landing_stage_ = LandingStage::Command;
+  bool land_by_set_mode_ = false;  // DO_SET_MODE unsupported: the land mode asked with SET_MODE
+  SteadyClock::time_point land_set_mode_sent_{};
   std::optional<PendingCommand> pending_;
   std::string failure_;
   std::string last_status_text_;  // the last warning, or the last text while there was none
