@@ -81,9 +81,9 @@ foreach(script ${integration_scripts})
   add_test(NAME integration.${name} COMMAND bash ${script} ${CMAKE_BINARY_DIR})
   set_tests_properties(integration.${name} PROPERTIES LABELS integration TIMEOUT 300 ${cpu_heavy})
 endforeach()
-# Bad input opens no DDS and runs nothing: it can run beside anything.
-set_tests_properties(integration.test_bad_input PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
-foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing)  # domains 157, 192, 193
+# Bad input and the SITL check open no DDS and run nothing: they can run beside anything.
+set_tests_properties(integration.test_bad_input integration.test_sitl_check PROPERTIES RESOURCE_LOCK "" PROCESSORS 2 COST 0 TIMEOUT 120)
+foreach(name test_hil_fake_autopilot test_mavlink_faults test_mavlink_signing test_mavlink_landing test_systemd_stop)  # domains 157, 192-195
   swarmsweep_wall_clock_test(integration.${name} LOCK mavlink_fake_ports COST 100)
 endforeach()
 # The fake autopilot's own checks, against a client of node-mavlink (ports from the kernel).
@@ -227,3 +227,7 @@ add_test(NAME faults.kill_loop
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/faults/kill_loop.sh ${CMAKE_BINARY_DIR} --runs 20 --long
                  --out ${CMAKE_BINARY_DIR}/test-output/faults.kill_loop)
 set_tests_properties(faults.kill_loop PROPERTIES LABELS faults ${cpu_heavy} TIMEOUT 2400 SKIP_RETURN_CODE 77)
+# The campaign report's checks against crafted run folders (seconds, no DDS).
+add_test(NAME faults.report COMMAND /usr/bin/python3 -m unittest -v test_campaign_report
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/faults)
+set_tests_properties(faults.report PROPERTIES LABELS faults TIMEOUT 60)
