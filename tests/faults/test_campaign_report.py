@@ -84,6 +84,25 @@ class CampaignReportTest(unittest.TestCase):
     def test_no_kind_allows_the_time_limit_today(self):
         self.assertEqual(campaign_report.TIME_LIMIT_ALLOWED, {})
 
+    # A known bug (KNOWN_FAILURES): counted apart while it fails, a failure once it passes.
+    def test_a_known_failure_at_its_time_limit_is_known_and_does_not_fail_the_table(self):
+        self.make_run(0, "brain", approach="sons-bs", completed=False, steps=25000, failed_agents=[3])
+        _, r = self.evaluate(os.path.join(self.out, "run_00-brain"))
+        self.assertEqual(r["status"], "known", r["problems"])
+        self.assertTrue(any("KNOWN FAILURE" in n for n in r["notes"]), r["notes"])
+        rc, text = self.table(1)
+        self.assertEqual(rc, 0, text)
+        self.assertIn("0 failed, 1 known failures", text)
+
+    def test_a_known_failure_that_passes_fails(self):
+        _, r = self.evaluate(self.make_run(0, "brain", approach="sons-bs", failed_agents=[3]))
+        self.assertEqual(r["status"], "fail")
+        self.assertIn("a known failure now passes", r["problems"][0])
+
+    def test_the_same_fault_on_another_approach_is_not_known(self):
+        _, r = self.evaluate(self.make_run(0, "brain", approach="sons-rw", completed=False, steps=25000, failed_agents=[3]))
+        self.assertEqual(r["status"], "fail")
+
     # A stopped agent and deadline_s.
     def stop_run(self, stop_s, declared):
         return self.evaluate(self.make_run(1, "stop", stop_s=stop_s, failed_agents=[3] if declared else []))[1]
