@@ -1,6 +1,7 @@
 #include "swarmsweep/config/app.hpp"
 
 #include "swarmsweep/config/file_check.hpp"
+#include "swarmsweep/controllers/controller_factory.hpp"
 
 #include <spdlog/sinks/basic_file_sink.h>
 #include <spdlog/sinks/stdout_sinks.h>
@@ -18,7 +19,9 @@ namespace swarmsweep::config {
 
 void ScenarioOptions::add_to(CLI::App& app, bool with_domain) {
   app.add_option("--config", config_file, "scenario YAML file (default: the paper's setup)")->check(regular_file());
-  app.add_option("--approach", approach, "rb | ldr-random | ldr-repulsive | pm | sons-bs | sons-rw");
+  std::string names;
+  for (const auto& name : controllers::available_approaches()) names += (names.empty() ? "" : " | ") + name;
+  app.add_option("--approach", approach, names);
   app.add_option("--seed", seed, "run seed")->transform(unsigned_integer());
   app.add_option("--agents", agents, "number of UAVs")->transform(whole_number_in(1, 10000));
   if (with_domain) app.add_option("--domain", domain, "DDS domain of the run")->transform(whole_number_in(0, 232));
