@@ -69,6 +69,12 @@ AdaptiveWalkSweep::Pose AdaptiveWalkSweep::turned(const Pose& from, const Eigen:
   return {from.position + rotate(pivot, from.yaw) - rotate(pivot, from.yaw + rotation), wrap_angle(from.yaw + rotation)};
 }
 
+double AdaptiveWalkSweep::turn_seconds(const Eigen::Vector2d& pivot, double rotation) const {
+  double s = std::abs(rotation) * far_radius(pivot) / p_.turn_tip_speed_m_s;
+  if (turn_paused() && std::abs(rotation) >= kHeadingTolerance) s += p_.pause_lead_steps * period_s_;
+  return s;
+}
+
 double AdaptiveWalkSweep::far_radius(const Eigen::Vector2d& pivot) const {
   double r = 1e-3;
   for (const auto& o : offsets_) r = std::max(r, (o - pivot).norm());
@@ -192,8 +198,7 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_targeted(const Po
         if (!shift_first && turning && !keeps_inside(from, Eigen::Vector2d::Zero(), rotation)) continue;
         const double shift = (brain - from.position).norm();
         const Eigen::Vector2d way = shift > 1e-9 ? Eigen::Vector2d((brain - from.position) / shift) : Eigen::Vector2d::Zero();
-        double turn_s = std::abs(rotation) * far_radius(Eigen::Vector2d::Zero()) / p_.turn_tip_speed_m_s;
-        if (turn_paused() && turning) turn_s += p_.pause_lead_steps * period_s_;
+        const double turn_s = turn_seconds(Eigen::Vector2d::Zero(), rotation);
         for (const double sign : {1.0, -1.0}) {
           const Eigen::Vector2d direction = sign * heading_vector(yaw);
           Turn t;
@@ -284,8 +289,7 @@ std::optional<AdaptiveWalkSweep::Turn> AdaptiveWalkSweep::best_turn_from(const P
       t.rotation = rotation;
       t.yaw = yaw;
       t.heading = heading;
-      t.time_s = std::abs(rotation) * far_radius(pivot) / p_.turn_tip_speed_m_s;
-      if (turn_paused() && std::abs(rotation) >= kHeadingTolerance) t.time_s += p_.pause_lead_steps * period_s_;
+      t.time_s = turn_seconds(pivot, rotation);
       const Pose after = turned(from, pivot, rotation);
       t.leg_m = room_ahead(after, direction);
       if (t.leg_m < min_leg_m) continue;

@@ -136,6 +136,8 @@ class AdaptiveWalkSweep : public SweepBehaviour {
   double lookahead() const { return std::max(p_.lookahead_lines * line_length_, longest_leg_m_); }
   Pose turned(const Pose& from, const Eigen::Vector2d& pivot, double rotation) const;
   double far_radius(const Eigen::Vector2d& pivot) const;
+  // How long a turn by `rotation` about `pivot` takes, with the pause before it.
+  double turn_seconds(const Eigen::Vector2d& pivot, double rotation) const;
   bool turn_paused() const { return p_.turn_tip_speed_m_s > speed_ * (1 + 1e-9); }
   std::optional<std::size_t> edge_ahead(hal::Robot& robot, const Eigen::Vector2d& travel) const;
   void remember(hal::Robot& robot);
